@@ -1,0 +1,124 @@
+// Rigid-body model of the 2-DOF planar arm (spec §1). See arm_model.h.
+#include "blocks/robot/arm_model.h"
+
+#include "framework/types.h"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+namespace blockwork::robot {
+
+namespace {
+void RequirePositive(const char* who, const char* name, double value) {
+  if (!(value > 0.0) || !std::isfinite(value)) {
+    std::ostringstream os;
+    os << who << ": parameter '" << name << "' must be a finite number > 0, got " << value;
+    throw Error(os.str());
+  }
+}
+}  // namespace
+
+void ArmGeometry::Validate(const char* who) const {
+  RequirePositive(who, "m1", m1);
+  RequirePositive(who, "m2", m2);
+  RequirePositive(who, "l1", l1);
+  RequirePositive(who, "l2", l2);
+  if (!(g0 >= 0.0) || !std::isfinite(g0)) {
+    std::ostringstream os;
+    os << who << ": parameter 'g0' must be a finite number >= 0, got " << g0;
+    throw Error(os.str());
+  }
+}
+
+Vec5 LinkParameters(const ArmGeometry& g) {
+  Vec5 p;
+  p << (g.m1 + g.m2) * g.l1 * g.l1, g.m2 * g.l2 * g.l2, g.m2 * g.l1 * g.l2,
+      (g.m1 + g.m2) * g.l1 * g.g0, g.m2 * g.l2 * g.g0;
+  return p;
+}
+
+Mat2 MassMatrix(const ArmGeometry& g, const Vec2& q) {
+  const double c2 = std::cos(q(1));
+  const double a = (g.m1 + g.m2) * g.l1 * g.l1;
+  const double b = g.m2 * g.l2 * g.l2;
+  const double h = g.m2 * g.l1 * g.l2;
+  Mat2 M;
+  M << a + b + 2.0 * h * c2, b + h * c2,
+       b + h * c2, b;
+  return M;
+}
+
+Mat2 CoriolisMatrix(const ArmGeometry& g, const Vec2& q, const Vec2& qd) {
+  // Christoffel form: C = h s2 [[−q̇2, −(q̇1+q̇2)], [q̇1, 0]], h = m2 l1 l2.
+  const double hs = g.m2 * g.l1 * g.l2 * std::sin(q(1));
+  Mat2 C;
+  C << -hs * qd(1), -hs * (qd(0) + qd(1)),
+        hs * qd(0), 0.0;
+  return C;
+}
+
+Vec2 Gravity(const ArmGeometry& g, const Vec2& q) {
+  const double c1 = std::cos(q(0));
+  const double c12 = std::cos(q(0) + q(1));
+  return Vec2((g.m1 + g.m2) * g.g0 * g.l1 * c1 + g.m2 * g.g0 * g.l2 * c12,
+              g.m2 * g.g0 * g.l2 * c12);
+}
+
+Vec2 ForwardKinematics(const ArmGeometry& g, const Vec2& q) {
+  const double q12 = q(0) + q(1);
+  return Vec2(g.l1 * std::cos(q(0)) + g.l2 * std::cos(q12),
+              g.l1 * std::sin(q(0)) + g.l2 * std::sin(q12));
+}
+
+Mat2 Jacobian(const ArmGeometry& g, const Vec2& q) {
+  const double q12 = q(0) + q(1);
+  const double s1 = std::sin(q(0)), c1 = std::cos(q(0));
+  const double s12 = std::sin(q12), c12 = std::cos(q12);
+  Mat2 J;
+  J << -g.l1 * s1 - g.l2 * s12, -g.l2 * s12,
+        g.l1 * c1 + g.l2 * c12,  g.l2 * c12;
+  return J;
+}
+
+Mat2 JacobianDot(const ArmGeometry& g, const Vec2& q, const Vec2& qd) {
+  const double q12 = q(0) + q(1);
+  const double w12 = qd(0) + qd(1);
+  const double s1 = std::sin(q(0)), c1 = std::cos(q(0));
+  const double s12 = std::sin(q12), c12 = std::cos(q12);
+  Mat2 Jd;
+  Jd << -g.l1 * c1 * qd(0) - g.l2 * c12 * w12, -g.l2 * c12 * w12,
+        -g.l1 * s1 * qd(0) - g.l2 * s12 * w12, -g.l2 * s12 * w12;
+  return Jd;
+}
+
+Mat25 Regressor(const ArmGeometry& /*g*/, const Vec2& q, const Vec2& qd, const Vec2& a,
+                const Vec2& b) {
+  // Columns multiply p = [(m1+m2)l1², m2 l2², m2 l1 l2, (m1+m2) l1 g0, m2 l2 g0];
+  // the geometry enters only through p, hence g is unused.
+  const double c2 = std::cos(q(1)), s2 = std::sin(q(1));
+  const double c1 = std::cos(q(0)), c12 = std::cos(q(0) + q(1));
+  Mat25 Y;
+  Y << b(0), b(0) + b(1), c2 * (2.0 * b(0) + b(1)) - s2 * (qd(1) * a(0) + (qd(0) + qd(1)) * a(1)),
+           c1, c12,
+       0.0, b(0) + b(1), c2 * b(0) + s2 * qd(0) * a(0), 0.0, c12;
+  return Y;
+}
+
+Vec2 InverseKinematicsElbowUp(const ArmGeometry& g, const Vec2& x) {
+  const double r2 = x.squaredNorm();
+  const double c2 = (r2 - g.l1 * g.l1 - g.l2 * g.l2) / (2.0 * g.l1 * g.l2);
+  if (!(c2 >= -1.0 && c2 <= 1.0)) {
+    std::ostringstream os;
+    os << "InverseKinematicsElbowUp: tool position (" << x(0) << ", " << x(1)
+       << ") is out of reach (distance " << std::sqrt(r2) << " m, reach ["
+       << std::abs(g.l1 - g.l2) << ", " << g.l1 + g.l2 << "] m)";
+    throw Error(os.str());
+  }
+  const double q2 = std::acos(c2);  // in [0, π]: elbow up
+  const double s2 = std::sin(q2);
+  const double q1 = std::atan2(x(1), x(0)) - std::atan2(g.l2 * s2, g.l1 + g.l2 * c2);
+  return Vec2(q1, q2);
+}
+
+}  // namespace blockwork::robot
