@@ -1,0 +1,82 @@
+cmake_minimum_required(VERSION 3.20)
+project(blockwork VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BLOCKWORK_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(BLOCKWORK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(BLOCKWORK_BUILD_EXAMPLES "Build the examples" ON)
+option(BLOCKWORK_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS REQUIRED)
+find_package(Boost 1.71 REQUIRED)  # Boost.Graph is header-only
+
+set(BLOCKWORK_WARNINGS -Wall -Wextra -Wpedantic)
+if(BLOCKWORK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+
+# ---- libraries -------------------------------------------------------------
+file(GLOB BLOCKWORK_FRAMEWORK_SOURCES CONFIGURE_DEPENDS framework/*.cc)
+add_library(blockwork_framework ${BLOCKWORK_FRAMEWORK_SOURCES})
+add_library(blockwork::framework ALIAS blockwork_framework)
+set_target_properties(blockwork_framework PROPERTIES EXPORT_NAME framework OUTPUT_NAME blockwork_framework)
+target_include_directories(blockwork_framework PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/blockwork>)
+target_link_libraries(blockwork_framework
+  PUBLIC Eigen3::Eigen
+  PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial
+          SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolband SUNDIALS::sunmatrixdense
+          SUNDIALS::sunmatrixband SUNDIALS::sunnonlinsolfixedpoint Boost::boost)
+if(TARGET SUNDIALS::sunlinsolklu)
+  target_link_libraries(blockwork_framework PRIVATE SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse)
+  target_compile_definitions(blockwork_framework PRIVATE BLOCKWORK_HAVE_KLU=1)
+endif()
+target_compile_options(blockwork_framework PRIVATE ${BLOCKWORK_WARNINGS})
+
+file(GLOB BLOCKWORK_BLOCKS_SOURCES CONFIGURE_DEPENDS blocks/*.cc)
+add_library(blockwork_blocks ${BLOCKWORK_BLOCKS_SOURCES})
+add_library(blockwork::blocks ALIAS blockwork_blocks)
+set_target_properties(blockwork_blocks PROPERTIES EXPORT_NAME blocks OUTPUT_NAME blockwork_blocks)
+target_link_libraries(blockwork_blocks PUBLIC blockwork_framework)
+target_compile_options(blockwork_blocks PRIVATE ${BLOCKWORK_WARNINGS})
+
+file(GLOB BLOCKWORK_ROBOT_SOURCES CONFIGURE_DEPENDS blocks/robot/*.cc)
+add_library(blockwork_robot ${BLOCKWORK_ROBOT_SOURCES})
+add_library(blockwork::robot ALIAS blockwork_robot)
+set_target_properties(blockwork_robot PROPERTIES EXPORT_NAME robot OUTPUT_NAME blockwork_robot)
+target_link_libraries(blockwork_robot PUBLIC blockwork_blocks)
+target_compile_options(blockwork_robot PRIVATE ${BLOCKWORK_WARNINGS})
+
+file(GLOB BLOCKWORK_DIAGRAMS_SOURCES CONFIGURE_DEPENDS diagrams/*.cc)
+if(BLOCKWORK_DIAGRAMS_SOURCES)
+  add_library(blockwork_diagrams ${BLOCKWORK_DIAGRAMS_SOURCES})
+  add_library(blockwork::diagrams ALIAS blockwork_diagrams)
+  set_target_properties(blockwork_diagrams PROPERTIES EXPORT_NAME diagrams OUTPUT_NAME blockwork_diagrams)
+  target_link_libraries(blockwork_diagrams PUBLIC blockwork_robot)
+  target_compile_options(blockwork_diagrams PRIVATE ${BLOCKWORK_WARNINGS})
+endif()
+
+# ---- install + package config ----------------------------------------------
+include(cmake/Install.cmake OPTIONAL)
+
+# ---- examples, tests, benchmarks --------------------------------------------
+if(BLOCKWORK_BUILD_EXAMPLES AND EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
+  add_subdirectory(examples)
+endif()
+if(BLOCKWORK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BLOCKWORK_BUILD_BENCHMARKS AND EXISTS ${PROJECT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,227 @@
+#include "framework/context.h"
+
+#include "framework/diagram.h"
+#include "framework/leaf_system.h"
+
+namespace blockwork {
+
+struct Context::Storage {
+  double time{0.0};
+  Vector xc, xd, params, outputs;
+  std::vector<Vector> fixed;        // values of the root's fixed inputs
+  std::vector<bool> fixed_set;
+  std::vector<std::any> abstract;
+};
+
+Context::Context(const System* system) : system_(system) {}
+Context::~Context() = default;
+
+namespace {
+struct Totals {
+  int xc = 0, xd = 0, params = 0, outputs = 0, abstract = 0;
+};
+
+Totals Count(const std::vector<const LeafSystem*>& leaves) {
+  Totals t;
+  for (const LeafSystem* leaf : leaves) {
+    t.xc += leaf->num_continuous_states();
+    t.xd += leaf->num_discrete_states();
+    for (const auto& p : leaf->numeric_parameters()) t.params += static_cast<int>(p.default_value.size());
+    for (int j = 0; j < leaf->num_output_ports(); ++j) t.outputs += leaf->get_output_port(OutputPortIndex(j)).size();
+    t.abstract += static_cast<int>(leaf->abstract_state_models().size());
+  }
+  return t;
+}
+}  // namespace
+
+std::unique_ptr<Context> Context::CreateFor(const System& root) {
+  const auto& leaves = root.leaves();
+  const Totals totals = Count(leaves);
+  std::unique_ptr<Context> ctx(new Context(&root));
+  ctx->root_ = ctx.get();
+  ctx->owned_storage_ = std::make_unique<Storage>();
+  Storage& s = *ctx->owned_storage_;
+  ctx->storage_ = &s;
+  s.xc = Vector::Zero(totals.xc);
+  s.xd = Vector::Zero(totals.xd);
+  s.params = Vector::Zero(totals.params);
+  s.outputs = Vector::Zero(totals.outputs);
+  s.abstract.reserve(totals.abstract);
+  s.fixed.resize(root.num_input_ports());
+  s.fixed_set.assign(root.num_input_ports(), false);
+  for (int i = 0; i < root.num_input_ports(); ++i)
+    s.fixed[i] = Vector::Zero(root.get_input_port(InputPortIndex(i)).size());
+
+  // Lay out each leaf's segments; for a lone leaf the root is the leaf context.
+  int xc = 0, xd = 0, par = 0, out = 0;
+  std::vector<Context*> leaf_ctx;
+  for (const LeafSystem* leaf : leaves) {
+    Context* c = ctx.get();
+    if (root.is_diagram()) {
+      ctx->leaves_.emplace_back(new Context(leaf));
+      c = ctx->leaves_.back().get();
+      c->root_ = ctx.get();
+      c->storage_ = &s;
+    }
+    leaf_ctx.push_back(c);
+    c->time_ = &s.time;
+    c->xc_offset_ = xc;
+    c->xc_size_ = leaf->num_continuous_states();
+    c->xc_ = s.xc.data() + xc;
+    if (c->xc_size_ > 0) s.xc.segment(xc, c->xc_size_) = leaf->default_continuous_state();
+    xc += c->xc_size_;
+    c->xd_offset_ = xd;
+    c->xd_size_ = leaf->num_discrete_states();
+    c->xd_ = s.xd.data() + xd;
+    if (c->xd_size_ > 0) s.xd.segment(xd, c->xd_size_) = leaf->default_discrete_state();
+    xd += c->xd_size_;
+    for (const auto& p : leaf->numeric_parameters()) {
+      const int n = static_cast<int>(p.default_value.size());
+      c->param_offsets_.push_back(par);
+      c->param_sizes_.push_back(n);
+      if (n > 0) s.params.segment(par, n) = p.default_value;
+      par += n;
+    }
+    c->abstract_offset_ = static_cast<int>(s.abstract.size());
+    for (const auto& model : leaf->abstract_state_models()) s.abstract.push_back(model);
+    for (int j = 0; j < leaf->num_output_ports(); ++j) {
+      const int n = leaf->get_output_port(OutputPortIndex(j)).size();
+      c->outputs_.push_back(s.outputs.data() + out);
+      c->output_sizes_.push_back(n);
+      out += n;
+    }
+    c->inputs_.assign(leaf->num_input_ports(), nullptr);
+    for (int i = 0; i < leaf->num_input_ports(); ++i)
+      c->input_sizes_.push_back(leaf->get_input_port(InputPortIndex(i)).size());
+  }
+
+  if (root.is_diagram()) {
+    const auto& diagram = static_cast<const Diagram&>(root);
+    ctx->time_ = &s.time;
+    ctx->xc_ = s.xc.data();
+    ctx->xc_size_ = totals.xc;
+    ctx->xd_ = s.xd.data();
+    ctx->xd_size_ = totals.xd;
+    // Leaf inputs point at the connected output buffers; exported ones stay
+    // unset until the root's input is fixed.
+    for (size_t k = 0; k < leaves.size(); ++k) {
+      for (int i = 0; i < leaves[k]->num_input_ports(); ++i) {
+        const Diagram::FlatPort& src = diagram.flat_input_source(static_cast<int>(k), i);
+        if (src.leaf >= 0) leaf_ctx[k]->inputs_[i] = leaf_ctx[src.leaf]->outputs_[src.port];
+      }
+    }
+    ctx->inputs_.assign(root.num_input_ports(), nullptr);
+    for (int i = 0; i < root.num_input_ports(); ++i)
+      ctx->input_sizes_.push_back(root.get_input_port(InputPortIndex(i)).size());
+    for (int j = 0; j < root.num_output_ports(); ++j) {
+      const Diagram::FlatPort& src = diagram.flat_exported_output_source(OutputPortIndex(j));
+      ctx->outputs_.push_back(leaf_ctx[src.leaf]->outputs_[src.port]);
+      ctx->output_sizes_.push_back(root.get_output_port(OutputPortIndex(j)).size());
+    }
+  }
+  return ctx;
+}
+
+ConstVectorMap Context::numeric_parameter(ParameterIndex index) const {
+  if (index < 0 || index >= static_cast<int>(param_offsets_.size()))
+    throw Error("numeric_parameter: system '" + system_->path_name() + "' has no parameter with index " +
+                std::to_string(int(index)));
+  return ConstVectorMap(storage_->params.data() + param_offsets_[index], param_sizes_[index]);
+}
+
+VectorMap Context::get_mutable_numeric_parameter(ParameterIndex index) {
+  numeric_parameter(index);  // validates
+  return VectorMap(storage_->params.data() + param_offsets_[index], param_sizes_[index]);
+}
+
+std::any& Context::abstract_slot(AbstractStateIndex index) const {
+  const int k = abstract_offset_ + index;
+  if (system_->is_diagram() || index < 0 ||
+      index >= static_cast<int>(static_cast<const LeafSystem*>(system_)->abstract_state_models().size()))
+    throw Error("abstract state: system '" + system_->path_name() + "' has no abstract state with index " +
+                std::to_string(int(index)));
+  return storage_->abstract[k];
+}
+
+void Context::ThrowUnconnectedInput(InputPortIndex index) const {
+  throw Error("input port '" + system_->get_input_port(index).name() + "' of system '" + system_->path_name() +
+              "' is not connected and has no fixed value (use FixInputPortValue)");
+}
+
+void Context::FixInputPortValue(InputPortIndex index, const Vector& value) {
+  if (!is_root())
+    throw Error("FixInputPortValue: the context of '" + system_->path_name() +
+                "' belongs to a diagram; fix inputs on the diagram's root context");
+  const InputPort& port = system_->get_input_port(index);
+  if (value.size() != port.size())
+    throw Error("FixInputPortValue: input port '" + port.name() + "' of system '" + system_->name() +
+                "' has size " + std::to_string(port.size()) + ", but the value has size " +
+                std::to_string(value.size()));
+  Storage& s = *storage_;
+  s.fixed[index] = value;
+  s.fixed_set[index] = true;
+  const double* p = s.fixed[index].data();
+  inputs_[index] = p;
+  if (system_->is_diagram()) {
+    const auto& diagram = static_cast<const Diagram&>(*system_);
+    for (const Diagram::FlatPort& t : diagram.flat_exported_input_targets(index))
+      leaves_[t.leaf]->inputs_[t.port] = p;
+  }
+}
+
+void Context::FixInputPortValue(const std::string& port_name, const Vector& value) {
+  FixInputPortValue(system_->get_input_port(port_name).index(), value);
+}
+
+const Context& Context::GetSubsystemContext(const System& leaf) const {
+  if (!is_root())
+    throw Error("GetSubsystemContext: call it on the root context, not on the context of '" +
+                system_->path_name() + "'");
+  if (&leaf == system_ && !system_->is_diagram()) return *this;
+  if (system_->is_diagram()) {
+    const int k = static_cast<const Diagram&>(*system_).leaf_index(leaf);
+    if (k >= 0) return *leaves_[k];
+    if (leaf.is_diagram())
+      throw Error("GetSubsystemContext: '" + leaf.path_name() +
+                  "' is a diagram; only the contexts of leaf blocks can be retrieved");
+  }
+  throw Error("GetSubsystemContext: system '" + leaf.path_name() + "' is not part of system '" +
+              system_->path_name() + "'");
+}
+
+Context& Context::GetMutableSubsystemContext(const System& leaf) {
+  return const_cast<Context&>(static_cast<const Context*>(this)->GetSubsystemContext(leaf));
+}
+
+void Context::SetFrom(const Context& other) {
+  if (!is_root() || !other.is_root() || other.system_ != system_)
+    throw Error("SetFrom: both contexts must be root contexts of the same system ('" + system_->path_name() +
+                "' vs '" + other.system_->path_name() + "')");
+  const Storage& o = *other.storage_;
+  Storage& s = *storage_;
+  s.time = o.time;
+  s.xc = o.xc;
+  s.xd = o.xd;
+  s.params = o.params;
+  s.abstract = o.abstract;
+  for (size_t i = 0; i < o.fixed.size(); ++i)
+    if (o.fixed_set[i]) FixInputPortValue(InputPortIndex(static_cast<int>(i)), o.fixed[i]);
+}
+
+std::unique_ptr<Context> Context::Clone() const {
+  if (!is_root()) throw Error("Clone: only a root context can be cloned ('" + system_->path_name() + "')");
+  auto copy = system_->CreateDefaultContext();
+  copy->SetFrom(*this);
+  return copy;
+}
+
+VectorMap Context::all_continuous_state() { return VectorMap(storage_->xc.data(), storage_->xc.size()); }
+ConstVectorMap Context::all_continuous_state() const {
+  return ConstVectorMap(storage_->xc.data(), storage_->xc.size());
+}
+VectorMap Context::all_discrete_state() { return VectorMap(storage_->xd.data(), storage_->xd.size()); }
+ConstVectorMap Context::all_discrete_state() const {
+  return ConstVectorMap(storage_->xd.data(), storage_->xd.size());
+}
+
+}  // namespace blockwork

@@ -1,0 +1,265 @@
+#include "framework/diagram.h"
+
+#include "framework/context.h"
+
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/depth_first_search.hpp>
+#include <boost/graph/topological_sort.hpp>
+
+#include <algorithm>
+#include <sstream>
+
+namespace blockwork {
+
+namespace {
+using PortGraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS>;
+using Vertex = boost::graph_traits<PortGraph>::vertex_descriptor;
+using Edge = boost::graph_traits<PortGraph>::edge_descriptor;
+
+// Records the first back edge of a depth-first search and the tree
+// predecessors, so that the cycle it closes can be read off.
+struct CycleFinder : public boost::default_dfs_visitor {
+  CycleFinder(std::vector<Vertex>* pred, bool* found, Vertex* from, Vertex* to)
+      : pred_(pred), found_(found), from_(from), to_(to) {}
+  void tree_edge(Edge e, const PortGraph& g) const { (*pred_)[boost::target(e, g)] = boost::source(e, g); }
+  void back_edge(Edge e, const PortGraph& g) const {
+    if (*found_) return;
+    *found_ = true;
+    *from_ = boost::source(e, g);
+    *to_ = boost::target(e, g);
+  }
+  std::vector<Vertex>* pred_;
+  bool* found_;
+  Vertex* from_;
+  Vertex* to_;
+};
+}  // namespace
+
+Diagram::Diagram(std::string name, Blueprint blueprint) : System(std::move(name)) {
+  children_ = std::move(blueprint.systems);
+  connections_ = std::move(blueprint.connections);
+  exported_inputs_ = std::move(blueprint.exported_inputs);
+  exported_outputs_ = std::move(blueprint.exported_outputs);
+  for (auto& child : children_) child->parent_ = this;
+  for (const auto& e : exported_inputs_) AddInputPort(e.name, e.targets.front()->size());
+  Flatten();
+  ComputeSchedule();
+}
+
+Diagram::~Diagram() = default;
+
+std::unique_ptr<Context> Diagram::CreateDefaultContext() const { return Context::CreateFor(*this); }
+
+void Diagram::Flatten() {
+  // Leaves of every child, in child order; remember each child's first leaf.
+  std::map<const System*, int> child_offset;
+  for (const auto& child : children_) {
+    child_offset[child.get()] = static_cast<int>(leaves_.size());
+    for (const LeafSystem* leaf : child->leaves()) leaves_.push_back(leaf);
+  }
+  int n_inputs = 0;
+  for (size_t k = 0; k < leaves_.size(); ++k) {
+    leaf_index_[leaves_[k]] = static_cast<int>(k);
+    leaf_input_offset_.push_back(n_inputs);
+    n_inputs += leaves_[k]->num_input_ports();
+  }
+  input_sources_.assign(n_inputs, FlatPort{-2, -1});
+
+  auto resolve_output = [&](const OutputPort& port) {
+    const int off = child_offset.at(&port.system());
+    if (!port.system().is_diagram()) return FlatPort{off, int(port.index())};
+    const FlatPort s = static_cast<const Diagram&>(port.system()).flat_exported_output_source(port.index());
+    return FlatPort{s.leaf + off, s.port};
+  };
+  auto resolve_input = [&](const InputPort& port) {
+    const int off = child_offset.at(&port.system());
+    if (!port.system().is_diagram()) return std::vector<FlatPort>{{off, int(port.index())}};
+    std::vector<FlatPort> targets;
+    for (const FlatPort& t : static_cast<const Diagram&>(port.system()).flat_exported_input_targets(port.index()))
+      targets.push_back({t.leaf + off, t.port});
+    return targets;
+  };
+
+  // Wiring inside nested diagrams, shifted to this diagram's flat indices.
+  for (const auto& child : children_) {
+    if (!child->is_diagram()) continue;
+    const auto& d = static_cast<const Diagram&>(*child);
+    const int off = child_offset.at(child.get());
+    for (int l = 0; l < static_cast<int>(d.leaves().size()); ++l)
+      for (int i = 0; i < d.leaves()[l]->num_input_ports(); ++i) {
+        const FlatPort& s = d.flat_input_source(l, i);
+        if (s.leaf >= 0) input_sources_[leaf_input_offset_[l + off] + i] = {s.leaf + off, s.port};
+      }
+  }
+  for (const Connection& c : connections_) {
+    const FlatPort src = resolve_output(*c.from);
+    for (const FlatPort& t : resolve_input(*c.to)) input_sources_[leaf_input_offset_[t.leaf] + t.port] = src;
+  }
+  for (size_t k = 0; k < exported_inputs_.size(); ++k) {
+    flat_exported_inputs_.emplace_back();
+    for (const InputPort* target : exported_inputs_[k].targets)
+      for (const FlatPort& t : resolve_input(*target)) {
+        input_sources_[leaf_input_offset_[t.leaf] + t.port] = {-1, static_cast<int>(k)};
+        flat_exported_inputs_.back().push_back(t);
+      }
+  }
+  for (const auto& e : exported_outputs_) flat_exported_outputs_.push_back(resolve_output(*e.source));
+
+  int xc = 0, xd = 0;
+  for (size_t k = 0; k < leaves_.size(); ++k) {
+    xc_offsets_.push_back(xc);
+    xd_offsets_.push_back(xd);
+    if (leaves_[k]->num_continuous_states() > 0) stateful_leaves_.push_back(static_cast<int>(k));
+    xc += leaves_[k]->num_continuous_states();
+    xd += leaves_[k]->num_discrete_states();
+  }
+  set_num_continuous_states(xc);
+  set_num_discrete_states(xd);
+}
+
+void Diagram::ComputeSchedule() {
+  // Port graph: one vertex per leaf input and output port. Edges run from an
+  // output to each input it feeds, and from an input to each output of the
+  // same leaf that reads it directly (declared feedthrough).
+  const int n_leaves = static_cast<int>(leaves_.size());
+  std::vector<int> base(n_leaves + 1, 0);
+  for (int k = 0; k < n_leaves; ++k)
+    base[k + 1] = base[k] + leaves_[k]->num_input_ports() + leaves_[k]->num_output_ports();
+  auto in_v = [&](int k, int i) { return static_cast<Vertex>(base[k] + i); };
+  auto out_v = [&](int k, int j) { return static_cast<Vertex>(base[k] + leaves_[k]->num_input_ports() + j); };
+  PortGraph g(base[n_leaves]);
+  for (int k = 0; k < n_leaves; ++k) {
+    const LeafSystem& leaf = *leaves_[k];
+    for (int i = 0; i < leaf.num_input_ports(); ++i) {
+      const FlatPort& s = flat_input_source(k, i);
+      if (s.leaf >= 0) boost::add_edge(out_v(s.leaf, s.port), in_v(k, i), g);
+    }
+    for (int j = 0; j < leaf.num_output_ports(); ++j)
+      for (InputPortIndex i : leaf.get_output_port(OutputPortIndex(j)).feedthrough())
+        boost::add_edge(in_v(k, i), out_v(k, j), g);
+  }
+
+  // Names relative to this diagram: "ctrl.u0", "plant/arm.u".
+  auto leaf_name = [&](int k) {
+    std::string full = leaves_[k]->path_name();
+    const std::string prefix = path_name() + "/";
+    return full.compare(0, prefix.size(), prefix) == 0 ? full.substr(prefix.size()) : full;
+  };
+  auto vertex_name = [&](Vertex v) {
+    const int k = static_cast<int>(std::upper_bound(base.begin(), base.end(), static_cast<int>(v)) - base.begin()) - 1;
+    const int local = static_cast<int>(v) - base[k];
+    const int nin = leaves_[k]->num_input_ports();
+    const std::string port = local < nin ? leaves_[k]->get_input_port(InputPortIndex(local)).name()
+                                         : leaves_[k]->get_output_port(OutputPortIndex(local - nin)).name();
+    return leaf_name(k) + "." + port;
+  };
+
+  std::vector<Vertex> pred(boost::num_vertices(g));
+  bool found = false;
+  Vertex from = 0, to = 0;
+  boost::depth_first_search(g, boost::visitor(CycleFinder(&pred, &found, &from, &to)));
+  if (found) {
+    // The back edge from -> to closes the cycle to -> ... -> from -> to.
+    std::vector<Vertex> cycle{from};
+    for (Vertex v = from; v != to;) cycle.push_back(v = pred[v]);
+    std::reverse(cycle.begin(), cycle.end());
+    std::ostringstream os;
+    os << "Build: diagram '" << name() << "' has an algebraic loop: ";
+    for (Vertex v : cycle) os << vertex_name(v) << " -> ";
+    os << vertex_name(cycle.front())
+       << ". Every output on this path reads an input directly; break the loop with a block that has "
+          "state, or check whether a block declares more feedthrough than it uses.";
+    throw Error(os.str());
+  }
+
+  std::vector<Vertex> order;
+  boost::topological_sort(g, std::back_inserter(order));
+  std::reverse(order.begin(), order.end());
+  std::vector<int> position(order.size());
+  for (size_t p = 0; p < order.size(); ++p) position[order[p]] = static_cast<int>(p);
+  for (Vertex v : order) {
+    const int k = static_cast<int>(std::upper_bound(base.begin(), base.end(), static_cast<int>(v)) - base.begin()) - 1;
+    const int local = static_cast<int>(v) - base[k];
+    const int nin = leaves_[k]->num_input_ports();
+    if (local >= nin) schedule_.push_back({k, local - nin});
+  }
+
+  // Initialization order: a leaf after the ports it reads.
+  std::vector<std::pair<int, int>> keyed;
+  for (int k = 0; k < n_leaves; ++k) {
+    int key = -1;
+    for (int i = 0; i < leaves_[k]->num_input_ports(); ++i) key = std::max(key, position[in_v(k, i)]);
+    keyed.push_back({key, k});
+  }
+  std::stable_sort(keyed.begin(), keyed.end());
+  for (const auto& kk : keyed) init_order_.push_back(kk.second);
+
+  // Feedthrough of the exported outputs: which exported inputs reach them.
+  std::vector<std::vector<InputPortIndex>> ft(exported_outputs_.size());
+  for (size_t e = 0; e < flat_exported_inputs_.size(); ++e) {
+    std::vector<char> seen(boost::num_vertices(g), 0);
+    std::vector<Vertex> stack;
+    for (const FlatPort& t : flat_exported_inputs_[e]) stack.push_back(in_v(t.leaf, t.port));
+    while (!stack.empty()) {
+      Vertex v = stack.back();
+      stack.pop_back();
+      if (seen[v]) continue;
+      seen[v] = 1;
+      for (auto [it, end] = boost::adjacent_vertices(v, g); it != end; ++it) stack.push_back(*it);
+    }
+    for (size_t j = 0; j < flat_exported_outputs_.size(); ++j)
+      if (seen[out_v(flat_exported_outputs_[j].leaf, flat_exported_outputs_[j].port)])
+        ft[j].emplace_back(static_cast<int>(e));
+  }
+  for (size_t j = 0; j < exported_outputs_.size(); ++j)
+    AddOutputPort(exported_outputs_[j].name, exported_outputs_[j].source->size(), ft[j], nullptr);
+
+  for (const FlatPort& s : schedule_) schedule_calcs_.push_back({s.leaf, s.port, &leaves_[s.leaf]->get_output_port(OutputPortIndex(s.port)).calc_});
+}
+
+void Diagram::DoEvalAllOutputs(const Context& context) const {
+  for (const ScheduledCalc& e : schedule_calcs_) {
+    const Context& c = *context.leaves_[e.leaf];
+    (*e.calc)(c, c.mutable_output_buffer(OutputPortIndex(e.port)));
+  }
+}
+
+void Diagram::DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const {
+  DoEvalAllOutputs(context);
+  out = context.output_buffer(index);
+}
+
+void Diagram::DoCalcAllTimeDerivatives(const Context& context, VectorRef derivatives) const {
+  DoEvalAllOutputs(context);
+  for (int k : stateful_leaves_) {
+    const LeafSystem& leaf = *leaves_[k];
+    leaf.DoCalcTimeDerivatives(*context.leaves_[k],
+                               derivatives.segment(xc_offsets_[k], leaf.num_continuous_states()));
+  }
+}
+
+int Diagram::leaf_index(const System& leaf) const {
+  auto it = leaf_index_.find(&leaf);
+  return it == leaf_index_.end() ? -1 : it->second;
+}
+
+const System& Diagram::GetSubsystemByName(const std::string& name) const {
+  std::vector<std::string> names;
+  for (const auto& c : children_) {
+    if (c->name() == name) return *c;
+    names.push_back(c->name());
+  }
+  throw Error("GetSubsystemByName: diagram '" + this->name() + "' has no subsystem '" + name +
+              "'; valid subsystems: " + QuoteList(names));
+}
+
+const System& Diagram::GetSystemByPath(const std::string& path) const {
+  const auto slash = path.find('/');
+  const System& head = GetSubsystemByName(path.substr(0, slash));
+  if (slash == std::string::npos) return head;
+  if (!head.is_diagram())
+    throw Error("GetSystemByPath: '" + head.name() + "' in diagram '" + name() + "' is a leaf, not a diagram");
+  return static_cast<const Diagram&>(head).GetSystemByPath(path.substr(slash + 1));
+}
+
+}  // namespace blockwork

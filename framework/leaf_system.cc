@@ -1,0 +1,181 @@
+#include "framework/leaf_system.h"
+
+#include <cmath>
+
+namespace blockwork {
+
+LeafSystem::LeafSystem(std::string name) : System(std::move(name)) { leaves_.push_back(this); }
+
+LeafSystem::~LeafSystem() = default;
+
+std::unique_ptr<Context> LeafSystem::CreateDefaultContext() const { return Context::CreateFor(*this); }
+
+InputPortIndex LeafSystem::DeclareInputPort(std::string name, int size) {
+  if (name.empty()) name = "u" + std::to_string(num_input_ports());
+  return AddInputPort(std::move(name), size);
+}
+
+OutputPortIndex LeafSystem::DeclareVectorOutputPort(std::string name, int size, Feedthrough feedthrough,
+                                                    OutputCalc calc) {
+  if (name.empty()) name = "y" + std::to_string(num_output_ports());
+  if (!calc) throw Error("DeclareVectorOutputPort: output port '" + name + "' of system '" + this->name() +
+                         "' needs a calc function");
+  std::vector<InputPortIndex> inputs;
+  if (feedthrough.all()) {
+    for (int i = 0; i < num_input_ports(); ++i) inputs.emplace_back(i);
+  } else {
+    for (InputPortIndex i : feedthrough.inputs()) {
+      if (i < 0 || i >= num_input_ports())
+        throw Error("DeclareVectorOutputPort: output port '" + name + "' of system '" + this->name() +
+                    "' declares feedthrough from input index " + std::to_string(int(i)) +
+                    ", but the system has " + std::to_string(num_input_ports()) +
+                    " input ports (declare inputs before the outputs that read them)");
+      bool seen = false;
+      for (InputPortIndex j : inputs) seen = seen || j == i;
+      if (!seen) inputs.push_back(i);
+    }
+  }
+  return AddOutputPort(std::move(name), size, std::move(inputs), std::move(calc));
+}
+
+void LeafSystem::DeclareContinuousState(int size) {
+  if (size <= 0)
+    throw Error("DeclareContinuousState: system '" + name() + "' needs a positive state size, got " +
+                std::to_string(size));
+  DeclareContinuousState(Vector::Zero(size));
+}
+
+void LeafSystem::DeclareContinuousState(const Vector& initial_value, std::vector<std::string> names) {
+  if (num_continuous_states() > 0)
+    throw Error("DeclareContinuousState: system '" + name() + "' declared its continuous state twice");
+  if (initial_value.size() == 0)
+    throw Error("DeclareContinuousState: system '" + name() + "' needs a positive state size, got 0");
+  if (!names.empty() && static_cast<int>(names.size()) != initial_value.size())
+    throw Error("DeclareContinuousState: system '" + name() + "' gave " + std::to_string(names.size()) +
+                " state names for " + std::to_string(initial_value.size()) + " states");
+  default_xc_ = initial_value;
+  xc_names_ = std::move(names);
+  set_num_continuous_states(static_cast<int>(initial_value.size()));
+}
+
+void LeafSystem::DeclareDiscreteState(const Vector& initial_value) {
+  if (num_discrete_states() > 0)
+    throw Error("DeclareDiscreteState: system '" + name() + "' declared its discrete state twice");
+  if (initial_value.size() == 0)
+    throw Error("DeclareDiscreteState: system '" + name() + "' needs a positive state size, got 0");
+  default_xd_ = initial_value;
+  set_num_discrete_states(static_cast<int>(initial_value.size()));
+}
+
+ParameterIndex LeafSystem::DeclareNumericParameter(std::string name, const Vector& default_value) {
+  for (const auto& p : parameters_)
+    if (p.name == name)
+      throw Error("DeclareNumericParameter: system '" + this->name() + "' already has a parameter '" + name + "'");
+  parameters_.push_back({std::move(name), default_value});
+  return ParameterIndex(static_cast<int>(parameters_.size()) - 1);
+}
+
+ParameterIndex LeafSystem::GetParameterIndex(const std::string& name) const {
+  std::vector<std::string> names;
+  for (size_t i = 0; i < parameters_.size(); ++i) {
+    if (parameters_[i].name == name) return ParameterIndex(static_cast<int>(i));
+    names.push_back(parameters_[i].name);
+  }
+  throw Error("GetParameterIndex: system '" + this->name() + "' has no parameter '" + name +
+              "'; valid parameters: " + QuoteList(names));
+}
+
+namespace {
+void CheckTiming(const std::string& who, const char* what, double period, double offset, bool allow_zero_period) {
+  if (!std::isfinite(period) || period < 0.0 || (!allow_zero_period && period == 0.0))
+    throw Error(std::string(what) + ": system '" + who + "' needs a finite period > 0, got " +
+                std::to_string(period));
+  if (!std::isfinite(offset) || offset < 0.0)
+    throw Error(std::string(what) + ": system '" + who + "' needs a finite offset >= 0, got " +
+                std::to_string(offset));
+}
+}  // namespace
+
+void LeafSystem::DeclarePeriodicDiscreteUpdate(double period, double offset, DiscreteUpdateFn update) {
+  CheckTiming(name(), "DeclarePeriodicDiscreteUpdate", period, offset, false);
+  if (num_discrete_states() == 0)
+    throw Error("DeclarePeriodicDiscreteUpdate: system '" + name() +
+                "' has no discrete state; call DeclareDiscreteState first");
+  discrete_updates_.push_back({period, offset, std::move(update)});
+}
+
+void LeafSystem::DeclarePeriodicPublish(double period, double offset, ContextHandler publish) {
+  CheckTiming(name(), "DeclarePeriodicPublish", period, offset, false);
+  publishes_.push_back({period, offset, std::move(publish)});
+}
+
+void LeafSystem::DeclarePerStepPublish(ContextHandler publish) { publishes_.push_back({0.0, 0.0, std::move(publish)}); }
+
+void LeafSystem::DeclareWitnessFunction(std::string name, CrossingDirection direction, WitnessGuard guard,
+                                        ContextHandler handler) {
+  if (!guard) throw Error("DeclareWitnessFunction: witness '" + name + "' of system '" + this->name() +
+                          "' needs a guard function");
+  witnesses_.push_back({std::move(name), direction, std::move(guard), std::move(handler)});
+}
+
+void LeafSystem::DeclareInitializationEvent(ContextHandler handler) { init_events_.push_back(std::move(handler)); }
+
+void LeafSystem::DeclareTimeBreakpoints(std::vector<double> times) {
+  for (double t : times)
+    if (!std::isfinite(t))
+      throw Error("DeclareTimeBreakpoints: system '" + name() + "' declared a non-finite breakpoint");
+  breakpoints_.insert(breakpoints_.end(), times.begin(), times.end());
+}
+
+std::string LeafSystem::continuous_state_name(int i) const {
+  if (i >= 0 && i < static_cast<int>(xc_names_.size())) return xc_names_[i];
+  return "x" + std::to_string(i);
+}
+
+void LeafSystem::DoCalcTimeDerivatives(const Context&, VectorRef) const {
+  throw Error("CalcTimeDerivatives: system '" + name() +
+              "' declares continuous state but does not override DoCalcTimeDerivatives");
+}
+
+void LeafSystem::DoEvalAllOutputs(const Context& context) const {
+  for (int j = 0; j < num_output_ports(); ++j) {
+    const OutputPort& port = get_output_port(OutputPortIndex(j));
+    port.calc_(context, context.mutable_output_buffer(OutputPortIndex(j)));
+  }
+}
+
+void LeafSystem::DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const {
+  get_output_port(index).calc_(context, out);
+}
+
+void LeafSystem::DoCalcAllTimeDerivatives(const Context& context, VectorRef derivatives) const {
+  if (num_continuous_states() > 0) DoCalcTimeDerivatives(context, derivatives);
+}
+
+void LeafSystem::CalcLeafTimeDerivatives(const Context& context, VectorRef derivatives) const {
+  ValidateContext(context, "CalcLeafTimeDerivatives");
+  if (derivatives.size() != num_continuous_states())
+    throw Error("CalcLeafTimeDerivatives: system '" + name() + "' has " + std::to_string(num_continuous_states()) +
+                " continuous states, but the derivative vector has size " + std::to_string(derivatives.size()));
+  DoCalcAllTimeDerivatives(context, derivatives);
+}
+
+Vector LeafSystem::EvalTimeDerivatives(const Context& context) const {
+  Vector xdot(num_continuous_states());
+  CalcLeafTimeDerivatives(context, xdot);
+  return xdot;
+}
+
+Vector LeafSystem::EvalDiscreteUpdate(const Context& context) const {
+  ValidateContext(context, "EvalDiscreteUpdate");
+  Vector next = context.discrete_state();
+  for (const auto& u : discrete_updates_) u.update(context, next);
+  return next;
+}
+
+void LeafSystem::RunInitializationEvents(Context& context) const {
+  ValidateContext(context, "RunInitializationEvents");
+  for (const auto& h : init_events_) h(context);
+}
+
+}  // namespace blockwork

@@ -1,0 +1,168 @@
+#include "framework/system.h"
+
+#include "framework/context.h"
+
+#include <sstream>
+
+namespace blockwork {
+
+std::string QuoteList(const std::vector<std::string>& names) {
+  std::ostringstream os;
+  for (size_t i = 0; i < names.size(); ++i) os << (i ? ", '" : "'") << names[i] << "'";
+  if (names.empty()) os << "(none)";
+  return os.str();
+}
+
+std::string InputPort::qualified_name() const { return system_->name() + "." + name_; }
+std::string OutputPort::qualified_name() const { return system_->name() + "." + name_; }
+
+Vector InputPort::Eval(const Context& context) const {
+  system_->ValidateContext(context, "InputPort::Eval");
+  return context.input(index_);
+}
+
+bool OutputPort::HasDirectFeedthrough(InputPortIndex input) const {
+  for (InputPortIndex i : feedthrough_)
+    if (i == input) return true;
+  return false;
+}
+
+Vector OutputPort::Eval(const Context& context) const {
+  Vector out(size_);
+  system_->CalcOutput(context, index_, out);
+  return out;
+}
+
+System::System(std::string name) : name_(std::move(name)) {
+  if (name_.empty()) throw Error("System: a system needs a non-empty name");
+  if (name_.find_first_of("./ ") != std::string::npos)
+    throw Error("System '" + name_ + "': names may not contain '.', '/' or spaces");
+}
+
+System::~System() = default;
+
+std::string System::path_name() const {
+  return parent_ ? parent_->path_name() + "/" + name_ : name_;
+}
+
+const InputPort& System::get_input_port(InputPortIndex index) const {
+  if (index < 0 || index >= num_input_ports())
+    throw Error("get_input_port: system '" + name_ + "' has no input port with index " +
+                std::to_string(int(index)) + " (it has " + std::to_string(num_input_ports()) + ")");
+  return *inputs_[index];
+}
+
+const OutputPort& System::get_output_port(OutputPortIndex index) const {
+  if (index < 0 || index >= num_output_ports())
+    throw Error("get_output_port: system '" + name_ + "' has no output port with index " +
+                std::to_string(int(index)) + " (it has " + std::to_string(num_output_ports()) + ")");
+  return *outputs_[index];
+}
+
+namespace {
+template <class Ports>
+std::vector<std::string> PortNames(const Ports& ports) {
+  std::vector<std::string> names;
+  for (const auto& p : ports) names.push_back(p->name());
+  return names;
+}
+}  // namespace
+
+const InputPort& System::get_input_port(const std::string& name) const {
+  for (const auto& p : inputs_)
+    if (p->name() == name) return *p;
+  throw Error("get_input_port: system '" + name_ + "' has no input port '" + name +
+              "'; valid input ports: " + QuoteList(PortNames(inputs_)));
+}
+
+const OutputPort& System::get_output_port(const std::string& name) const {
+  for (const auto& p : outputs_)
+    if (p->name() == name) return *p;
+  throw Error("get_output_port: system '" + name_ + "' has no output port '" + name +
+              "'; valid output ports: " + QuoteList(PortNames(outputs_)));
+}
+
+bool System::HasInputPort(const std::string& name) const {
+  for (const auto& p : inputs_)
+    if (p->name() == name) return true;
+  return false;
+}
+
+bool System::HasOutputPort(const std::string& name) const {
+  for (const auto& p : outputs_)
+    if (p->name() == name) return true;
+  return false;
+}
+
+const InputPort& System::get_input_port() const {
+  if (num_input_ports() != 1)
+    throw Error("get_input_port: system '" + name_ + "' has " + std::to_string(num_input_ports()) +
+                " input ports, not exactly one; name the port: " + QuoteList(PortNames(inputs_)));
+  return *inputs_[0];
+}
+
+const OutputPort& System::get_output_port() const {
+  if (num_output_ports() != 1)
+    throw Error("get_output_port: system '" + name_ + "' has " + std::to_string(num_output_ports()) +
+                " output ports, not exactly one; name the port: " + QuoteList(PortNames(outputs_)));
+  return *outputs_[0];
+}
+
+InputPortIndex System::AddInputPort(std::string name, int size) {
+  if (size <= 0)
+    throw Error("DeclareInputPort: input port '" + name + "' of system '" + name_ +
+                "' must have a positive size, got " + std::to_string(size));
+  if (HasInputPort(name))
+    throw Error("DeclareInputPort: system '" + name_ + "' already has an input port named '" + name + "'");
+  InputPortIndex index(num_input_ports());
+  inputs_.emplace_back(new InputPort(this, index, std::move(name), size));
+  return index;
+}
+
+OutputPortIndex System::AddOutputPort(std::string name, int size, std::vector<InputPortIndex> feedthrough,
+                                      OutputCalc calc) {
+  if (size <= 0)
+    throw Error("DeclareVectorOutputPort: output port '" + name + "' of system '" + name_ +
+                "' must have a positive size, got " + std::to_string(size));
+  if (HasOutputPort(name))
+    throw Error("DeclareVectorOutputPort: system '" + name_ + "' already has an output port named '" + name +
+                "'");
+  OutputPortIndex index(num_output_ports());
+  outputs_.emplace_back(new OutputPort(this, index, std::move(name), size, std::move(feedthrough), std::move(calc)));
+  return index;
+}
+
+void System::ValidateContext(const Context& context, const char* caller) const {
+  if (&context.system() == this) return;
+  std::string msg = std::string(caller) + ": the context was created by system '" +
+                    context.system().path_name() + "', not by system '" + path_name() + "'";
+  if (context.is_root() && context.system().is_diagram() && !is_diagram())
+    msg += "; for a block inside a diagram pass diagram_context.GetSubsystemContext(block)";
+  else if (!context.is_root())
+    msg += "; it is the context of a block inside a diagram";
+  throw Error(msg);
+}
+
+void System::EvalAllOutputs(const Context& context) const {
+  ValidateContext(context, "EvalAllOutputs");
+  DoEvalAllOutputs(context);
+}
+
+void System::CalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const {
+  ValidateContext(context, "CalcOutput");
+  const OutputPort& port = get_output_port(index);
+  if (out.size() != port.size())
+    throw Error("CalcOutput: output port '" + port.name() + "' of system '" + name_ + "' has size " +
+                std::to_string(port.size()) + ", but the output vector has size " + std::to_string(out.size()));
+  DoCalcOutput(context, index, out);
+}
+
+void System::CalcTimeDerivatives(const Context& context, VectorRef derivatives) const {
+  ValidateContext(context, "CalcTimeDerivatives");
+  if (derivatives.size() != num_continuous_states())
+    throw Error("CalcTimeDerivatives: system '" + name_ + "' has " + std::to_string(num_continuous_states()) +
+                " continuous states, but the derivative vector has size " + std::to_string(derivatives.size()));
+  DoCalcAllTimeDerivatives(context, derivatives);
+}
+
+}  // namespace blockwork

@@ -1,0 +1,34 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test program per folder of tests/ (tests/<area>/*.cc -> <area>_tests),
+# linked against every blockwork library, so adding a test file or an area
+# needs no CMake edit.
+set(BLOCKWORK_TEST_LIBS blockwork::framework blockwork::blocks blockwork::robot)
+if(TARGET blockwork_diagrams)
+  list(APPEND BLOCKWORK_TEST_LIBS blockwork::diagrams)
+endif()
+
+file(GLOB areas RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT areas)
+foreach(area IN LISTS areas)
+  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area} OR area STREQUAL "data" OR area STREQUAL "support")
+    continue()
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cc)
+  if(NOT sources)
+    continue()
+  endif()
+  set(name ${area}_tests)
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${BLOCKWORK_TEST_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${BLOCKWORK_WARNINGS})
+  target_compile_definitions(${name} PRIVATE BLOCKWORK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             BLOCKWORK_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)
+endforeach()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/extra.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/extra.cmake)
+endif()
