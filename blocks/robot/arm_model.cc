@@ -1,6 +1,7 @@
 // Rigid-body model of the 2-DOF planar arm (spec §1). See arm_model.h.
 #include "blocks/robot/arm_model.h"
 
+#include "blocks/block_checks.h"
 #include "framework/types.h"
 
 #include <cmath>
@@ -12,9 +13,8 @@ namespace blockwork::robot {
 namespace {
 void RequirePositive(const char* who, const char* name, double value) {
   if (!(value > 0.0) || !std::isfinite(value)) {
-    std::ostringstream os;
-    os << who << ": parameter '" << name << "' must be a finite number > 0, got " << value;
-    throw Error(os.str());
+    throw Error(std::string(who) + ": parameter '" + name + "' is " +
+                block_checks::FormatDouble(value) + "; expected a finite number > 0");
   }
 }
 }  // namespace
@@ -25,9 +25,8 @@ void ArmGeometry::Validate(const char* who) const {
   RequirePositive(who, "l1", l1);
   RequirePositive(who, "l2", l2);
   if (!(g0 >= 0.0) || !std::isfinite(g0)) {
-    std::ostringstream os;
-    os << who << ": parameter 'g0' must be a finite number >= 0, got " << g0;
-    throw Error(os.str());
+    throw Error(std::string(who) + ": parameter 'g0' is " + block_checks::FormatDouble(g0) +
+                "; expected a finite number >= 0");
   }
 }
 

@@ -1,0 +1,113 @@
+#include "blocks/robot/flexible_joint_arm.h"
+
+#include "blocks/block_checks.h"
+
+#include <Eigen/LU>
+
+#include <cmath>
+
+namespace blockwork::robot {
+
+namespace {
+constexpr const char* kKind = "FlexibleJointArm";
+
+// State layout [q, q̇, θ, θ̇].
+Vec2 Q(const Context& c) { return c.continuous_state().segment<2>(0); }
+Vec2 Qd(const Context& c) { return c.continuous_state().segment<2>(2); }
+Vec2 Theta(const Context& c) { return c.continuous_state().segment<2>(4); }
+Vec2 Thetad(const Context& c) { return c.continuous_state().segment<2>(6); }
+}  // namespace
+
+void FlexibleJointArmParams::Validate(const std::string& name) const {
+  const std::string who = std::string(kKind) + " '" + name + "'";
+  geometry.Validate(who.c_str());
+  block_checks::CheckPositive(kKind, name, "Hm", Vector(Hm));
+  block_checks::CheckPositive(kKind, name, "Kj", Vector(Kj));
+  block_checks::CheckFinite(kKind, name, "q0", Vector(q0));
+  block_checks::CheckFinite(kKind, name, "qd0", Vector(qd0));
+  block_checks::CheckFinite(kKind, name, "theta0", Vector(theta0));
+  block_checks::CheckFinite(kKind, name, "thetad0", Vector(thetad0));
+}
+
+FlexibleJointArmParams FlexibleJointArm::SpecInitialCondition(FlexibleJointArmParams base,
+                                                              const Vec2& x_tool) {
+  base.q0 = InverseKinematicsElbowUp(base.geometry, x_tool);
+  base.qd0.setZero();
+  base.theta0 = base.q0 + Gravity(base.geometry, base.q0).cwiseQuotient(base.Kj);
+  base.thetad0.setZero();
+  return base;
+}
+
+FlexibleJointArm::FlexibleJointArm(FlexibleJointArmParams params, std::string name)
+    : LeafSystem(name), params_(std::move(params)) {
+  params_.Validate(name);
+  u_ = DeclareInputPort("u", 2);
+  F_s_ = DeclareInputPort("F_s", 2);
+  Vector x0(8);
+  x0 << params_.q0, params_.qd0, params_.theta0, params_.thetad0;
+  DeclareContinuousState(x0, {"q1", "q2", "qd1", "qd2", "theta1", "theta2", "thetad1", "thetad2"});
+  DeclareVectorOutputPort("q", 2, Feedthrough::None(), &FlexibleJointArm::CalcQ);
+  DeclareVectorOutputPort("qd", 2, Feedthrough::None(), &FlexibleJointArm::CalcQd);
+  DeclareVectorOutputPort("qdd", 2, Feedthrough::On({F_s_}), &FlexibleJointArm::CalcQdd);
+  DeclareVectorOutputPort("theta", 2, Feedthrough::None(), &FlexibleJointArm::CalcTheta);
+  DeclareVectorOutputPort("thetad", 2, Feedthrough::None(), &FlexibleJointArm::CalcThetad);
+  DeclareVectorOutputPort("tau_j", 2, Feedthrough::None(), &FlexibleJointArm::CalcTauJ);
+  DeclareVectorOutputPort("x", 2, Feedthrough::None(), &FlexibleJointArm::CalcX);
+  DeclareVectorOutputPort("xd", 2, Feedthrough::None(), &FlexibleJointArm::CalcXd);
+  DeclareVectorOutputPort("xdd", 2, Feedthrough::On({F_s_}), &FlexibleJointArm::CalcXdd);
+}
+
+double FlexibleJointArm::Energy(const Eigen::Ref<const Vector>& x) const {
+  const ArmGeometry& g = params_.geometry;
+  const Vec2 q = x.segment<2>(0), qd = x.segment<2>(2);
+  const Vec2 th = x.segment<2>(4), thd = x.segment<2>(6);
+  const Vec2 spring = th - q;
+  // Gravity potential of the two point masses (heights of the link ends).
+  const double y1 = g.l1 * std::sin(q(0));
+  const double y2 = ForwardKinematics(g, q)(1);
+  return 0.5 * qd.dot(MassMatrix(g, q) * qd) + 0.5 * thd.dot(params_.Hm.cwiseProduct(thd)) +
+         0.5 * spring.dot(params_.Kj.cwiseProduct(spring)) + g.g0 * (g.m1 * y1 + g.m2 * y2);
+}
+
+Vec2 FlexibleJointArm::LinkAcceleration(const Context& c) const {
+  const ArmGeometry& g = params_.geometry;
+  const Vec2 q = Q(c), qd = Qd(c);
+  const Vec2 tau_j = params_.Kj.cwiseProduct(Theta(c) - q);
+  const Vec2 F_s = c.input(F_s_);
+  const Vec2 rhs = tau_j - Jacobian(g, q).transpose() * F_s - CoriolisMatrix(g, q, qd) * qd -
+                   Gravity(g, q);
+  // M is symmetric positive definite for every q (det = m2 l1² l2² (m1 + m2 s2²) > 0);
+  // Eigen's fixed-size 2×2 inverse is closed form and does not allocate.
+  return MassMatrix(g, q).inverse() * rhs;
+}
+
+void FlexibleJointArm::DoCalcTimeDerivatives(const Context& c, VectorRef xdot) const {
+  const Vec2 tau_j = params_.Kj.cwiseProduct(Theta(c) - Q(c));
+  const Vec2 u = c.input(u_);
+  xdot.segment<2>(0) = Qd(c);
+  xdot.segment<2>(2) = LinkAcceleration(c);
+  xdot.segment<2>(4) = Thetad(c);
+  xdot.segment<2>(6) = (u - tau_j).cwiseQuotient(params_.Hm);
+}
+
+void FlexibleJointArm::CalcQ(const Context& c, VectorRef y) const { y = Q(c); }
+void FlexibleJointArm::CalcQd(const Context& c, VectorRef y) const { y = Qd(c); }
+void FlexibleJointArm::CalcQdd(const Context& c, VectorRef y) const { y = LinkAcceleration(c); }
+void FlexibleJointArm::CalcTheta(const Context& c, VectorRef y) const { y = Theta(c); }
+void FlexibleJointArm::CalcThetad(const Context& c, VectorRef y) const { y = Thetad(c); }
+void FlexibleJointArm::CalcTauJ(const Context& c, VectorRef y) const {
+  y = params_.Kj.cwiseProduct(Theta(c) - Q(c));
+}
+void FlexibleJointArm::CalcX(const Context& c, VectorRef y) const {
+  y = ForwardKinematics(params_.geometry, Q(c));
+}
+void FlexibleJointArm::CalcXd(const Context& c, VectorRef y) const {
+  y = Jacobian(params_.geometry, Q(c)) * Qd(c);
+}
+void FlexibleJointArm::CalcXdd(const Context& c, VectorRef y) const {
+  const Vec2 q = Q(c), qd = Qd(c);
+  y = Jacobian(params_.geometry, q) * LinkAcceleration(c) +
+      JacobianDot(params_.geometry, q, qd) * qd;
+}
+
+}  // namespace blockwork::robot

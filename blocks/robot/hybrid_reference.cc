@@ -1,0 +1,97 @@
+#include "blocks/robot/hybrid_reference.h"
+
+#include "blocks/block_checks.h"
+
+#include <cmath>
+
+namespace blockwork::robot {
+
+namespace {
+constexpr const char* kKind = "HybridReference";
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
+
+void HybridReferenceParams::Validate(const std::string& name) const {
+  using block_checks::FormatDouble;
+  block_checks::CheckFinite(kKind, name, "x0", Vector::Constant(1, x0));
+  block_checks::CheckFinite(kKind, name, "A_x", Vector::Constant(1, A_x));
+  block_checks::CheckPositive(kKind, name, "T_x", T_x);
+  block_checks::CheckFinite(kKind, name, "a_f", Vector::Constant(1, a_f));
+  block_checks::CheckPositive(kKind, name, "T_f", T_f);
+  block_checks::CheckNonNegative(kKind, name, "t1", t1);
+  if (!(t2 >= t1 && t2 <= T_f)) {
+    block_checks::Throw(kKind, name, "t2", FormatDouble(t2),
+                        "t1 <= t2 <= T_f (t1 = " + FormatDouble(t1) + ", T_f = " +
+                            FormatDouble(T_f) + ")");
+  }
+  block_checks::CheckFinite(kKind, name, "y_s", Vector::Constant(1, y_s));
+  block_checks::CheckPositive(kKind, name, "K_s", K_s);
+  // The spec's pieces join continuously only when the first sine peaks at t1
+  // and the third one reaches zero at T_f; elsewhere F_d (hence y_d) jumps.
+  const double tol = 1e-9 * T_f;
+  if (std::abs(t1 - 0.25 * T_f) > tol) {
+    block_checks::Throw(kKind, name, "t1", FormatDouble(t1),
+                        "T_f/4 = " + FormatDouble(0.25 * T_f) +
+                            " (otherwise F_d jumps at t1: the first sine must peak there)");
+  }
+  if (std::abs(t2 - t1 - 0.5 * T_f) > tol) {
+    block_checks::Throw(kKind, name, "t2", FormatDouble(t2),
+                        "t1 + T_f/2 = " + FormatDouble(t1 + 0.5 * T_f) +
+                            " (otherwise F_d jumps at T_f: the last sine must end at zero)");
+  }
+}
+
+HybridReferenceValue EvaluateHybridReference(const HybridReferenceParams& p, double t) {
+  const double wx = 2.0 * kPi / p.T_x;
+  const double wf = 2.0 * kPi / p.T_f;
+  double F = 0.0, Fd = 0.0, Fdd = 0.0;
+  auto sine = [&](double phase) {
+    F = p.a_f * std::sin(phase);
+    Fd = p.a_f * wf * std::cos(phase);
+    Fdd = -p.a_f * wf * wf * std::sin(phase);
+  };
+  if (t < p.t1) {
+    sine(wf * t);
+  } else if (t < p.t2) {
+    F = p.a_f;
+  } else if (t < p.T_f) {
+    sine(wf * (t - p.t2 + p.t1));
+  }  // else: no force after T_f
+  HybridReferenceValue v;
+  v.F = F;
+  v.Fd = Fd;
+  v.Fdd = Fdd;
+  v.x = Vec2(p.x0 + p.A_x * (1.0 - std::cos(wx * t)), p.y_s + F / p.K_s);
+  v.xd = Vec2(p.A_x * wx * std::sin(wx * t), Fd / p.K_s);
+  v.xdd = Vec2(p.A_x * wx * wx * std::cos(wx * t), Fdd / p.K_s);
+  return v;
+}
+
+HybridReference::HybridReference(HybridReferenceParams params, std::string name)
+    : LeafSystem(name), params_(params) {
+  params_.Validate(name);
+  DeclareVectorOutputPort("x_d", 2, Feedthrough::None(), &HybridReference::CalcX);
+  DeclareVectorOutputPort("xd_d", 2, Feedthrough::None(), &HybridReference::CalcXd);
+  DeclareVectorOutputPort("xdd_d", 2, Feedthrough::None(), &HybridReference::CalcXdd);
+  DeclareVectorOutputPort("F_d", 1, Feedthrough::None(), &HybridReference::CalcF);
+  DeclareVectorOutputPort("Fd_d", 1, Feedthrough::None(), &HybridReference::CalcFd);
+  DeclareTimeBreakpoints({params_.t1, params_.t2, params_.T_f});
+}
+
+void HybridReference::CalcX(const Context& c, VectorRef y) const {
+  y = EvaluateHybridReference(params_, c.time()).x;
+}
+void HybridReference::CalcXd(const Context& c, VectorRef y) const {
+  y = EvaluateHybridReference(params_, c.time()).xd;
+}
+void HybridReference::CalcXdd(const Context& c, VectorRef y) const {
+  y = EvaluateHybridReference(params_, c.time()).xdd;
+}
+void HybridReference::CalcF(const Context& c, VectorRef y) const {
+  y(0) = EvaluateHybridReference(params_, c.time()).F;
+}
+void HybridReference::CalcFd(const Context& c, VectorRef y) const {
+  y(0) = EvaluateHybridReference(params_, c.time()).Fd;
+}
+
+}  // namespace blockwork::robot

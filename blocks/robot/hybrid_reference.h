@@ -1,0 +1,72 @@
+// HybridReference: desired tool motion along the surface and desired normal
+// force into it, in closed form (spec §4; paper §4, its force profile F(t)).
+//
+//   x_d(t) = x_0 + A_x (1 − cos(2π t/T_x))
+//   F_d(t) = a_f sin(2π t/T_f)              t < t_1
+//          = a_f                             t_1 ≤ t < t_2
+//          = a_f sin(2π (t − t_2 + t_1)/T_f) t_2 ≤ t < T_f
+//          = 0                               t ≥ T_f
+//   y_d(t) = y_s + F_d(t)/K_s   (force goal as a position goal through the sensor spring)
+//   x_dh = [x_d, y_d], with ẋ_dh, ẍ_dh, F_d, Ḟ_d all differentiated analytically.
+//
+// F_d is continuous only if t_1 = T_f/4 and t_2 − t_1 = T_f/2 (the spec's
+// values); other values throw at construction. F_d is C¹ at t_1 and t_2 but
+// Ḟ_d jumps at T_f (docs/model.md, "Changes to the spec"). Pieces are
+// right-continuous: at a breakpoint the value of the piece that starts there.
+//
+// Inputs:  none.
+// Outputs: x_d (2), xd_d (2), xdd_d (2), F_d (1), Fd_d (1); functions of time only.
+// State:   none.
+// Events:  time breakpoints t_1, t_2, T_f (F̈_d jumps at t_1, t_2; Ḟ_d at T_f).
+// Params:  HybridReferenceParams (spec §4 defaults; y_s, K_s as in §2).
+#pragma once
+
+#include "blocks/robot/arm_model.h"
+#include "framework/leaf_system.h"
+
+#include <string>
+
+namespace blockwork::robot {
+
+struct HybridReferenceParams {
+  double x0{0.40};   // x_d(0), left end of the stroke [m]
+  double A_x{0.05};  // x amplitude [m] (x_d ∈ [x0, x0 + 2 A_x])
+  double T_x{1.5};   // x period [s]
+  double a_f{-2.0};  // force amplitude [N] (< 0: pushing down)
+  double T_f{10.0};  // force period and end of the force profile [s]
+  double t1{2.5};    // start of the plateau [s]
+  double t2{7.5};    // end of the plateau [s]
+  double y_s{-0.40}; // surface height [m]
+  double K_s{100.0}; // sensor stiffness [N/m]
+  void Validate(const std::string& name) const;
+};
+
+/// The reference and its derivatives at one time.
+struct HybridReferenceValue {
+  Vec2 x;    // x_dh
+  Vec2 xd;   // ẋ_dh
+  Vec2 xdd;  // ẍ_dh
+  double F;    // F_d
+  double Fd;   // Ḟ_d
+  double Fdd;  // F̈_d
+};
+
+/// Closed-form evaluation of spec §4 at time t.
+HybridReferenceValue EvaluateHybridReference(const HybridReferenceParams& p, double t);
+
+class HybridReference final : public LeafSystem {
+ public:
+  explicit HybridReference(HybridReferenceParams params = {}, std::string name = "reference");
+  const HybridReferenceParams& params() const { return params_; }
+
+ private:
+  void CalcX(const Context& c, VectorRef y) const;
+  void CalcXd(const Context& c, VectorRef y) const;
+  void CalcXdd(const Context& c, VectorRef y) const;
+  void CalcF(const Context& c, VectorRef y) const;
+  void CalcFd(const Context& c, VectorRef y) const;
+
+  HybridReferenceParams params_;
+};
+
+}  // namespace blockwork::robot

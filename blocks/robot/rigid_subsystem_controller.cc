@@ -1,0 +1,142 @@
+// Rigid-subsystem controller (spec §5). See rigid_subsystem_controller.h.
+#include "blocks/robot/rigid_subsystem_controller.h"
+
+#include <Eigen/LU>
+
+#include <cmath>
+#include <sstream>
+
+namespace blockwork::robot {
+
+namespace {
+
+[[noreturn]] void Fail(const std::string& who, const std::string& param, const std::string& what) {
+  throw Error("RigidSubsystemController '" + who + "': parameter '" + param + "' " + what);
+}
+
+template <class V>
+void RequireAll(const std::string& who, const char* param, const V& v, bool allow_zero) {
+  for (int i = 0; i < v.size(); ++i) {
+    const double x = v(i);
+    if (!std::isfinite(x) || x < 0.0 || (!allow_zero && x == 0.0)) {
+      std::ostringstream os;
+      os << "entry " << i << " is " << x << "; expected a finite number "
+         << (allow_zero ? ">= 0" : "> 0");
+      Fail(who, param, os.str());
+    }
+  }
+}
+
+}  // namespace
+
+void RigidSubsystemControllerParams::Validate(const std::string& who) const {
+  geometry.Validate(("RigidSubsystemController '" + who + "'").c_str());
+  for (int i = 0; i < 2; ++i) {
+    if (sigma(i) != 0.0 && sigma(i) != 1.0) {
+      Fail(who, "sigma", "must have entries 0 or 1 (a selection matrix)");
+    }
+  }
+  if (!std::isfinite(k_s) || !(k_s > 0.0)) Fail(who, "k_s", "must be a finite number > 0");
+  RequireAll(who, "lambda_r", lambda_r, false);
+  RequireAll(who, "r", r, true);
+  RequireAll(who, "gamma_r", gamma_r, true);
+  if (p_hat0.size() != 0) {
+    if (p_hat0.size() != 5) {
+      Fail(who, "p_hat0", "has size " + std::to_string(p_hat0.size()) + "; expected 5 or empty");
+    }
+    if (!p_hat0.allFinite()) Fail(who, "p_hat0", "must be finite");
+  } else if (!std::isfinite(p_hat0_scale)) {
+    Fail(who, "p_hat0_scale", "must be finite");
+  }
+}
+
+RigidSubsystemController::RigidSubsystemController(RigidSubsystemControllerParams params,
+                                                   std::string name)
+    : LeafSystem(name), params_(std::move(params)) {
+  params_.Validate(name);
+  p_true_ = LinkParameters(params_.geometry);
+  p_hat0_ = params_.p_hat0.size() == 5 ? Vec5(params_.p_hat0) : Vec5(params_.p_hat0_scale * p_true_);
+
+  q_ = DeclareInputPort("q", 2);
+  qd_ = DeclareInputPort("qd", 2);
+  x_d_ = DeclareInputPort("x_d", 2);
+  xd_d_ = DeclareInputPort("xd_d", 2);
+  xdd_d_ = DeclareInputPort("xdd_d", 2);
+  f_n_ = DeclareInputPort("F_n", 2);
+  ft_hat_ = DeclareInputPort("Ft_hat", 2);
+
+  tau_md_out_ = DeclareVectorOutputPort(
+      "tau_md", 2, Feedthrough::On({q_, qd_, x_d_, xd_d_, xdd_d_, f_n_, ft_hat_}),
+      &RigidSubsystemController::CalcTauMd);
+  s_r_prime_out_ = DeclareVectorOutputPort("s_r_prime", 2, Feedthrough::On({q_, qd_, x_d_, xd_d_}),
+                                           &RigidSubsystemController::CalcSPrime);
+  s_r_out_ = DeclareVectorOutputPort("s_r", 2, Feedthrough::On({q_, qd_, x_d_, xd_d_}),
+                                     &RigidSubsystemController::CalcSHybrid);
+
+  DeclareContinuousState(Vector(p_hat0_), {"p_hat0", "p_hat1", "p_hat2", "p_hat3", "p_hat4"});
+}
+
+RigidSubsystemController::Errors RigidSubsystemController::CalcErrors(const Context& c) const {
+  const Vec2 q = c.input(q_);
+  const Vec2 qd = c.input(qd_);
+  const ArmGeometry& g = params_.geometry;
+  Errors err;
+  err.e = ForwardKinematics(g, q) - Vec2(c.input(x_d_));
+  err.ed = Jacobian(g, q) * qd - Vec2(c.input(xd_d_));
+  err.s_prime = err.ed + params_.lambda_r.cwiseProduct(err.e);
+  return err;
+}
+
+void RigidSubsystemController::CalcRegressor(const Context& c, const Errors& err, Mat25* Y,
+                                             Vec2* qd_r) const {
+  const Vec2 q = c.input(q_);
+  const Vec2 qd = c.input(qd_);
+  const ArmGeometry& g = params_.geometry;
+  const Mat2 J_inv = Jacobian(g, q).inverse();  // closed-form 2×2 inverse, no allocation
+  const Vec2 v_r = Vec2(c.input(xd_d_)) - params_.lambda_r.cwiseProduct(err.e);
+  const Vec2 vd_r = Vec2(c.input(xdd_d_)) - params_.lambda_r.cwiseProduct(err.ed);
+  *qd_r = J_inv * v_r;
+  const Vec2 qdd_r = J_inv * (vd_r - JacobianDot(g, q, qd) * (*qd_r));
+  *Y = Regressor(g, q, qd, *qd_r, qdd_r);
+}
+
+Vec2 RigidSubsystemController::CalcReferenceJointVelocity(const Context& c) const {
+  const Errors err = CalcErrors(c);
+  const Vec2 q = c.input(q_);
+  const Vec2 v_r = Vec2(c.input(xd_d_)) - params_.lambda_r.cwiseProduct(err.e);
+  return Jacobian(params_.geometry, q).inverse() * v_r;
+}
+
+void RigidSubsystemController::CalcTauMd(const Context& c, VectorRef out) const {
+  const Errors err = CalcErrors(c);
+  Mat25 Y;
+  Vec2 qd_r;
+  CalcRegressor(c, err, &Y, &qd_r);
+  const Vec5 p_hat = c.continuous_state();
+  const Vec2 f_task = -params_.r.cwiseProduct(err.s_prime) + Vec2(c.input(f_n_)) +
+                      Vec2(c.input(ft_hat_));
+  out = Y * p_hat + Jacobian(params_.geometry, Vec2(c.input(q_))).transpose() * f_task;
+}
+
+void RigidSubsystemController::CalcSPrime(const Context& c, VectorRef out) const {
+  out = CalcErrors(c).s_prime;
+}
+
+void RigidSubsystemController::CalcSHybrid(const Context& c, VectorRef out) const {
+  const Vec2 s_prime = CalcErrors(c).s_prime;
+  // Σ + T K_s with T = I − Σ.
+  const Vec2 w = params_.sigma + (Vec2::Ones() - params_.sigma) * params_.k_s;
+  out = w.cwiseProduct(s_prime);
+}
+
+void RigidSubsystemController::DoCalcTimeDerivatives(const Context& c, VectorRef derivatives) const {
+  const Errors err = CalcErrors(c);
+  Mat25 Y;
+  Vec2 qd_r;
+  CalcRegressor(c, err, &Y, &qd_r);
+  // J⁻¹ s'_r = q̇ − q̇_r exactly (s'_r = J q̇ − v_r); use the difference directly.
+  const Vec2 sigma_q = Vec2(c.input(qd_)) - qd_r;
+  derivatives = -params_.gamma_r.cwiseProduct(Y.transpose() * sigma_q);
+}
+
+}  // namespace blockwork::robot

@@ -1,0 +1,88 @@
+// RigidSubsystemController: adaptive hybrid sliding controller of the rigid
+// (link) subsystem. Spec §5, paper eqs. (8)–(13).
+//
+//   e = x − x_dh,  ė = ẋ − ẋ_dh          (x = FK(q), ẋ = J q̇)
+//   s'_r = ė + Λ_r e                      position-form sliding error (eq. 9)
+//   s_r  = (Σ + T K_s) s'_r               hybrid sliding error (eq. 8), T = I − Σ
+//   v_r = ẋ_dh − Λ_r e,  v̇_r = ẍ_dh − Λ_r ė                        (eq. 10)
+//   q̇_r = J⁻¹ v_r,  q̈_r = J⁻¹ (v̇_r − J̇ q̇_r)
+//   τ_md = Y(q, q̇, q̇_r, q̈_r) p̂ + Jᵀ [ −R s'_r + F_n + F̂_t ]         (eq. 11/12)
+//   dp̂/dt = −Γ_r Yᵀ J⁻¹ s'_r   (J⁻¹ s'_r = q̇ − q̇_r)                (eq. 13)
+//
+// Inputs (all size 2):  q, qd (measured link angles/velocities), x_d, xd_d,
+//   xdd_d (x_dh and its derivatives, from HybridReference), F_n (measured
+//   normal contact force, the force the tool applies), Ft_hat (estimated
+//   tangential friction force, from FrictionMRAC).
+// Outputs:
+//   tau_md (2)     desired joint torque; reads every input.
+//   s_r_prime (2)  s'_r; reads q, qd, x_d, xd_d only (not xdd_d, F_n, Ft_hat).
+//   s_r (2)        hybrid s_r = (Σ + T K_s) s'_r, for plots; same feedthrough.
+// State: p̂ (5), the link-parameter estimate; p̂(0) = p_hat0_scale · p (or
+//   p_hat0 if given), p = LinkParameters(geometry).
+// With Γ_r = 0 the controller is non-adaptive (the no_adaptation ablation).
+#pragma once
+
+#include "blocks/robot/arm_model.h"
+#include "framework/leaf_system.h"
+
+#include <string>
+
+namespace blockwork::robot {
+
+struct RigidSubsystemControllerParams {
+  ArmGeometry geometry{};                     // controller's kinematic model
+  Vec2 sigma{1.0, 0.0};                       // diagonal of Σ (1: position-controlled)
+  double k_s{100.0};                          // sensor stiffness K_s [N/m] (for s_r only)
+  Vec2 lambda_r{250.0, 250.0};                // diagonal of Λ_r [1/s]
+  Vec2 r{50.0, 50.0};                         // diagonal of R [N s/m]
+  Vec5 gamma_r{Vec5::Constant(0.1)};          // diagonal of Γ_r (≥ 0)
+  double p_hat0_scale{0.8};                   // p̂(0) = scale · p unless p_hat0 is set
+  Vector p_hat0{};                            // explicit p̂(0) (size 5) or empty
+  /// Throws blockwork::Error naming `who` and the offending parameter.
+  void Validate(const std::string& who) const;
+};
+
+class RigidSubsystemController final : public LeafSystem {
+ public:
+  explicit RigidSubsystemController(RigidSubsystemControllerParams params = {},
+                                    std::string name = "rigid_controller");
+
+  const RigidSubsystemControllerParams& params() const { return params_; }
+  /// The true link parameters p of params().geometry.
+  const Vec5& true_parameters() const { return p_true_; }
+  const Vec5& initial_estimate() const { return p_hat0_; }
+
+  InputPortIndex q_port() const { return q_; }
+  InputPortIndex qd_port() const { return qd_; }
+  InputPortIndex x_d_port() const { return x_d_; }
+  InputPortIndex xd_d_port() const { return xd_d_; }
+  InputPortIndex xdd_d_port() const { return xdd_d_; }
+  InputPortIndex f_n_port() const { return f_n_; }
+  InputPortIndex ft_hat_port() const { return ft_hat_; }
+  OutputPortIndex tau_md_port() const { return tau_md_out_; }
+  OutputPortIndex s_r_prime_port() const { return s_r_prime_out_; }
+  OutputPortIndex s_r_port() const { return s_r_out_; }
+
+  /// The joint-space reference q̇_r = J⁻¹ v_r of the current context (tests, plots).
+  Vec2 CalcReferenceJointVelocity(const Context& context) const;
+
+ private:
+  struct Errors {
+    Vec2 e, ed, s_prime;
+  };
+  Errors CalcErrors(const Context& context) const;
+  void CalcTauMd(const Context& context, VectorRef out) const;
+  void CalcSPrime(const Context& context, VectorRef out) const;
+  void CalcSHybrid(const Context& context, VectorRef out) const;
+  /// Y(q, q̇, q̇_r, q̈_r) and q̇ − q̇_r, shared by τ_md and dp̂/dt.
+  void CalcRegressor(const Context& context, const Errors& err, Mat25* Y, Vec2* qd_r) const;
+  void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;
+
+  RigidSubsystemControllerParams params_;
+  Vec5 p_true_;
+  Vec5 p_hat0_;
+  InputPortIndex q_, qd_, x_d_, xd_d_, xdd_d_, f_n_, ft_hat_;
+  OutputPortIndex tau_md_out_, s_r_prime_out_, s_r_out_;
+};
+
+}  // namespace blockwork::robot

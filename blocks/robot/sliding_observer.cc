@@ -1,0 +1,134 @@
+// Sliding observer of τ_j and τ̇_j (spec §7). See sliding_observer.h.
+#include "blocks/robot/sliding_observer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace blockwork::robot {
+
+namespace {
+
+[[noreturn]] void Fail(const std::string& who, const char* param, double value, const char* expected) {
+  std::ostringstream os;
+  os << "SlidingObserver '" << who << "': parameter '" << param << "' is " << value << "; expected "
+     << expected;
+  throw Error(os.str());
+}
+
+void RequireDiag(const std::string& who, const char* param, const Vec2& v, bool allow_zero) {
+  for (int i = 0; i < 2; ++i) {
+    if (!std::isfinite(v(i)) || v(i) < 0.0 || (!allow_zero && v(i) == 0.0)) {
+      Fail(who, param, v(i), allow_zero ? "a finite number >= 0" : "a finite number > 0");
+    }
+  }
+}
+
+double Sat(double x, double eps) {
+  if (eps > 0.0) return std::clamp(x / eps, -1.0, 1.0);
+  return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0);
+}
+
+}  // namespace
+
+void SlidingObserverParams::Validate(const std::string& who) const {
+  RequireDiag(who, "gamma_1", gamma_1, false);
+  RequireDiag(who, "lambda_0", lambda_0, true);
+  RequireDiag(who, "delta_gain", delta_gain, false);
+  if (!std::isfinite(k1) || k1 < 0.0) Fail(who, "k1", k1, "a finite number >= 0");
+  if (!std::isfinite(k2) || !(k2 > 0.0)) Fail(who, "k2", k2, "a finite number > 0");
+  if (!std::isfinite(delta) || !(delta > 0.0)) Fail(who, "delta", delta, "a finite number > 0");
+  if (!std::isfinite(phi) || !(phi >= 1.0)) Fail(who, "phi", phi, "a finite number >= 1");
+  if (!std::isfinite(eps_o) || eps_o < 0.0) Fail(who, "eps_o", eps_o, "a finite number >= 0 (0: exact sign)");
+  if (std::isnan(c_u) || !(c_u >= 0.0)) Fail(who, "c_u", c_u, "a number >= 0 (+inf: no cap)");
+  RequireDiag(who, "h_m_hat", h_m_hat, false);
+  RequireDiag(who, "a_hat", a_hat, false);
+  RequireDiag(who, "d_h", d_h, true);
+  RequireDiag(who, "d_a", d_a, true);
+  for (int i = 0; i < 2; ++i) {
+    // The box must hold only positive inertias and compliances, or A⁻¹ is unbounded.
+    if (!(d_a(i) < a_hat(i))) Fail(who, "d_a", d_a(i), "< a_hat (A must stay positive)");
+    if (!(d_h(i) < h_m_hat(i))) Fail(who, "d_h", d_h(i), "< h_m_hat (H_m must stay positive)");
+  }
+}
+
+ObserverBounds DeriveObserverBounds(const Vec2& h_m_hat, const Vec2& a_hat, const Vec2& d_h,
+                                    const Vec2& d_a) {
+  ObserverBounds b;
+  for (int i = 0; i < 2; ++i) {
+    const double a_lo = a_hat(i) - d_a(i), a_hi = a_hat(i) + d_a(i);
+    const double h_lo = h_m_hat(i) - d_h(i), h_hi = h_m_hat(i) + d_h(i);
+    const double inv_hat = 1.0 / a_hat(i);
+    // 1/A is monotone in A, so the extremes are at the box ends.
+    b.d_ainv(i) = std::max(std::abs(1.0 / a_lo - inv_hat), std::abs(1.0 / a_hi - inv_hat));
+    // K = H/A is monotone in each argument: extremes at the corners.
+    const double k_hat = h_m_hat(i) * inv_hat;
+    b.d_k(i) = std::max(std::abs(h_hi / a_lo - k_hat), std::abs(h_lo / a_hi - k_hat));
+  }
+  return b;
+}
+
+SlidingObserver::SlidingObserver(SlidingObserverParams params, std::string name)
+    : LeafSystem(name), params_(params) {
+  params_.Validate(name);
+  bounds_ = DeriveObserverBounds(params_.h_m_hat, params_.a_hat, params_.d_h, params_.d_a);
+  a_hat_inv_ = params_.a_hat.cwiseInverse();
+  k_j_hat_ = a_hat_inv_.cwiseProduct(params_.h_m_hat);
+
+  tau_j_ = DeclareInputPort("tau_j", 2);
+  u_ = DeclareInputPort("u", 2);
+  qdd_ = DeclareInputPort("qdd", 2);
+  x1_out_ = DeclareVectorOutputPort("x1_hat", 2, Feedthrough::None(), &SlidingObserver::CalcX1);
+  x2_out_ = DeclareVectorOutputPort("x2_hat", 2, Feedthrough::None(), &SlidingObserver::CalcX2);
+  DeclareContinuousState(Vector::Zero(4), {"x1_hat0", "x1_hat1", "x2_hat0", "x2_hat1"});
+  DeclareInitializationEvent([this](Context& c) { StartOnMeasurement(c); });
+}
+
+Vec2 SlidingObserver::Lambda1(double t) const {
+  return params_.lambda_0 * std::exp(-params_.k1 * t) + Vec2::Constant(params_.k2);
+}
+
+Vec2 SlidingObserver::Lambda2(double t, const Vec2& u_minus_x1, const Vec2& qdd) const {
+  const Vec2 l1 = Lambda1(t);
+  Vec2 l2;
+  for (int i = 0; i < 2; ++i) {
+    const double du = std::min(std::abs(u_minus_x1(i)), params_.c_u);
+    l2(i) = params_.phi * l1(i) *
+            (params_.delta_gain(i) +
+             (bounds_.d_ainv(i) * du + bounds_.d_k(i) * std::abs(qdd(i))) / params_.delta);
+  }
+  return l2;
+}
+
+void SlidingObserver::StartOnMeasurement(Context& c) const {
+  VectorMap x = c.get_mutable_continuous_state();
+  x.head(2) = c.input(tau_j_);
+  x.tail(2).setZero();
+}
+
+void SlidingObserver::CalcX1(const Context& c, VectorRef out) const {
+  out = c.continuous_state().head(2);
+}
+
+void SlidingObserver::CalcX2(const Context& c, VectorRef out) const {
+  out = c.continuous_state().tail(2);
+}
+
+void SlidingObserver::DoCalcTimeDerivatives(const Context& c, VectorRef derivatives) const {
+  const ConstVectorMap x = c.continuous_state();
+  const Vec2 x1 = c.input(tau_j_);
+  const Vec2 qdd = c.input(qdd_);
+  const Vec2 u_minus_x1 = Vec2(c.input(u_)) - x1;
+  const Vec2 l1 = Lambda1(c.time());
+  const Vec2 l2 = Lambda2(c.time(), u_minus_x1, qdd);
+  for (int i = 0; i < 2; ++i) {
+    const double x1_err = x(i) - x1(i);
+    const double sw = Sat(x1_err, params_.eps_o);
+    const double gamma_2 = l2(i) / l1(i) * params_.gamma_1(i);
+    derivatives(i) = -params_.gamma_1(i) * x1_err - l1(i) * sw + x(2 + i);
+    derivatives(2 + i) = -gamma_2 * x1_err - l2(i) * sw + a_hat_inv_(i) * u_minus_x1(i) -
+                         k_j_hat_(i) * qdd(i);
+  }
+}
+
+}  // namespace blockwork::robot

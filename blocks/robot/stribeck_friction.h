@@ -1,0 +1,63 @@
+// StribeckFriction: friction between the tool and the surface (spec §3;
+// paper eq. 5, read with ṡ = d|ν|/dt in place of ν·dν/dt).
+//
+//   ν = ẋ_x (sliding velocity),  s = |ν|,  w = |f_n| (normal load)
+//   dμ/dt = ṡ (λ + ρ s − k μ),  μ(0) = μ_s,   λ = k μ_c + ρ/k
+//   closed form: μ(s) = μ_c + (ρ/k) s + (μ_s − μ_c) e^(−k s)
+//   f_t = μ(s) w sgn(ν),  F_t = [f_t, 0]   (force of the tool on the
+//   surface; the surface pushes the tool with −F_t, against the motion)
+//   sgn: exact sign, or tanh(ν/ε_v) (SignMode).
+//
+// Inputs:  xd (2, tool velocity), F_n (2, normal force [0, f_n]).
+// Outputs: F_t (2, reads xd and F_n), mu (1, the true μ(s), reads xd).
+// State:   none (the closed form holds).
+// Events:  in SignMode::kExact, witness "sliding_velocity" = ν (both
+//          directions, no-op handler): velocity reversal is a jump of f_t.
+// Params:  StribeckFrictionParams {μ_s 0.2, μ_c 0.15, ρ 1, k 10, sign kTanh,
+//          ε_v 1e-3 m/s}.
+#pragma once
+
+#include "framework/leaf_system.h"
+
+#include <string>
+
+namespace blockwork::robot {
+
+enum class SignMode { kExact, kTanh };
+
+struct StribeckFrictionParams {
+  double mu_s{0.2};    // static coefficient μ(0)
+  double mu_c{0.15};   // Coulomb coefficient
+  double rho{1.0};     // viscous slope parameter ρ (μ grows as (ρ/k) s)
+  double k{10.0};      // decay rate of the Stribeck term [s/m]
+  SignMode sign_mode{SignMode::kTanh};
+  double eps_v{1e-3};  // tanh regularization width [m/s]
+  /// λ = k μ_c + ρ/k (derived, spec §3).
+  double lambda() const { return k * mu_c + rho / k; }
+  /// Requires 0 ≤ μ_c ≤ μ_s, ρ ≥ 0, k > 0, ε_v > 0, all finite.
+  void Validate(const std::string& name) const;
+};
+
+/// μ(s) = μ_c + (ρ/k) s + (μ_s − μ_c) e^(−k s), for sliding speed s ≥ 0.
+double FrictionCoefficient(const StribeckFrictionParams& p, double s);
+/// sgn(ν) (0 at ν = 0) or tanh(ν/ε_v).
+double SignFunction(SignMode mode, double nu, double eps_v);
+
+class StribeckFriction final : public LeafSystem {
+ public:
+  explicit StribeckFriction(StribeckFrictionParams params = {}, std::string name = "friction");
+
+  const StribeckFrictionParams& params() const { return params_; }
+  InputPortIndex xd_port() const { return xd_; }
+  InputPortIndex F_n_port() const { return F_n_; }
+
+ private:
+  void CalcFt(const Context& c, VectorRef y) const;
+  void CalcMu(const Context& c, VectorRef y) const;
+
+  StribeckFrictionParams params_;
+  InputPortIndex xd_;
+  InputPortIndex F_n_;
+};
+
+}  // namespace blockwork::robot
