@@ -1,0 +1,55 @@
+// Construction-time validation shared by the primitive blocks.
+//
+// Every check throws blockwork::Error with one message form, so users and
+// tests see the same shape everywhere:
+//   "<Kind> '<name>': parameter '<param>' is <value>; expected <expectation>"
+#pragma once
+
+#include "framework/context.h"
+#include "framework/types.h"
+
+#include <string>
+#include <vector>
+
+namespace blockwork {
+namespace block_checks {
+
+/// "[1, 2, 3]" (at most 8 entries, then "...").
+std::string FormatVector(const Vector& v);
+std::string FormatInts(const std::vector<int>& v);
+/// Shortest round-trip text of a double ("0.1", "-2", "inf").
+std::string FormatDouble(double x);
+
+[[noreturn]] void Throw(const std::string& kind, const std::string& name, const std::string& param,
+                        const std::string& value_text, const std::string& expectation);
+
+/// size > 0.
+void CheckSize(const std::string& kind, const std::string& name, const std::string& param, int size);
+/// Every entry > 0.
+void CheckSizes(const std::string& kind, const std::string& name, const std::string& param,
+                const std::vector<int>& sizes);
+/// Finite and > 0.
+void CheckPositive(const std::string& kind, const std::string& name, const std::string& param,
+                   double value);
+/// Finite and >= 0.
+void CheckNonNegative(const std::string& kind, const std::string& name, const std::string& param,
+                      double value);
+/// Every entry finite and > 0 (resp. >= 0).
+void CheckPositive(const std::string& kind, const std::string& name, const std::string& param,
+                   const Vector& value);
+void CheckNonNegative(const std::string& kind, const std::string& name, const std::string& param,
+                      const Vector& value);
+/// Every entry finite (no NaN, no Inf).
+void CheckFinite(const std::string& kind, const std::string& name, const std::string& param,
+                 const Vector& value);
+/// value.size() == expected.
+void CheckVectorSize(const std::string& kind, const std::string& name, const std::string& param,
+                     const Vector& value, int expected);
+
+/// `context` if it is `self`'s own context, else `self`'s subsystem context
+/// inside the root context `context` (accessors accept either).
+const Context& OwnContext(const System& self, const Context& context);
+Context& OwnContext(const System& self, Context& context);
+
+}  // namespace block_checks
+}  // namespace blockwork

@@ -1,0 +1,360 @@
+#include "blocks/block_registry.h"
+
+#include "blocks/adder.h"
+#include "blocks/block_checks.h"
+#include "blocks/constant.h"
+#include "blocks/demux.h"
+#include "blocks/first_order_lag.h"
+#include "blocks/gain.h"
+#include "blocks/gaussian_noise_source.h"
+#include "blocks/integrator.h"
+#include "blocks/mux.h"
+#include "blocks/product.h"
+#include "blocks/saturation.h"
+#include "blocks/signal_logger.h"
+#include "blocks/zero_order_hold.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace blockwork {
+
+using block_checks::FormatDouble;
+using Kind = BlockParameterSpec::Kind;
+
+// ---- BlockArguments ----------------------------------------------------------
+
+void BlockArguments::Fail(const std::string& key, const std::string& what) const {
+  throw Error("MakeBlock('" + type_ + "', '" + name_ + "'): parameter '" + key + "' " + what);
+}
+
+const std::vector<double>& BlockArguments::numbers(const std::string& key) const {
+  auto it = numbers_.find(key);
+  if (it == numbers_.end()) Fail(key, "is missing");
+  return it->second;
+}
+
+Vector BlockArguments::vector(const std::string& key) const {
+  const std::vector<double>& v = numbers(key);
+  if (v.empty()) Fail(key, "is empty; expected at least one number");
+  return Eigen::Map<const Vector>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+Vector BlockArguments::vector(const std::string& key, int size) const {
+  Vector v = vector(key);
+  if (v.size() == 1 && size != 1) return Vector::Constant(size, v[0]);
+  if (v.size() != size) {
+    Fail(key, "has " + std::to_string(v.size()) + " numbers; expected 1 or " + std::to_string(size));
+  }
+  return v;
+}
+
+double BlockArguments::scalar(const std::string& key) const {
+  const std::vector<double>& v = numbers(key);
+  if (v.size() != 1) Fail(key, "has " + std::to_string(v.size()) + " numbers; expected exactly one");
+  return v[0];
+}
+
+double BlockArguments::scalar(const std::string& key, double default_value) const {
+  return numbers_.count(key) ? scalar(key) : default_value;
+}
+
+namespace {
+bool IsIntegral(double x, double limit) { return std::isfinite(x) && x == std::floor(x) && std::abs(x) <= limit; }
+}  // namespace
+
+int BlockArguments::integer(const std::string& key) const {
+  const double x = scalar(key);
+  if (!IsIntegral(x, 2147483647.0)) Fail(key, "is " + FormatDouble(x) + "; expected an integer");
+  return static_cast<int>(x);
+}
+
+int BlockArguments::integer(const std::string& key, int default_value) const {
+  return numbers_.count(key) ? integer(key) : default_value;
+}
+
+std::vector<int> BlockArguments::integers(const std::string& key) const {
+  std::vector<int> out;
+  for (double x : numbers(key)) {
+    if (!IsIntegral(x, 2147483647.0)) {
+      Fail(key, "contains " + FormatDouble(x) + "; expected integers");
+    }
+    out.push_back(static_cast<int>(x));
+  }
+  return out;
+}
+
+std::uint64_t BlockArguments::unsigned_integer(const std::string& key, std::uint64_t default_value) const {
+  if (!numbers_.count(key)) return default_value;
+  const double x = scalar(key);
+  // Doubles represent every integer up to 2^53 exactly.
+  if (!IsIntegral(x, 9007199254740992.0) || x < 0.0) {
+    Fail(key, "is " + FormatDouble(x) + "; expected an integer in [0, 2^53]");
+  }
+  return static_cast<std::uint64_t>(x);
+}
+
+bool BlockArguments::flag(const std::string& key, bool default_value) const {
+  if (!numbers_.count(key)) return default_value;
+  const double x = scalar(key);
+  if (x != 0.0 && x != 1.0) Fail(key, "is " + FormatDouble(x) + "; expected 0 or 1");
+  return x == 1.0;
+}
+
+const std::string& BlockArguments::string(const std::string& key) const {
+  auto it = strings_.find(key);
+  if (it == strings_.end()) Fail(key, "is missing");
+  return it->second;
+}
+
+// ---- BlockRegistry -----------------------------------------------------------
+
+void BlockRegistry::Register(const std::string& type, BlockType spec) {
+  if (type.empty()) throw Error("BlockRegistry::Register: empty type name");
+  if (!spec.factory) throw Error("BlockRegistry::Register('" + type + "'): no factory");
+  if (Has(type)) throw Error("BlockRegistry::Register: type '" + type + "' is already registered");
+  types_.emplace(type, std::move(spec));
+}
+
+std::vector<std::string> BlockRegistry::type_names() const {
+  std::vector<std::string> names;
+  for (const auto& entry : types_) names.push_back(entry.first);
+  return names;
+}
+
+const BlockType& BlockRegistry::Get(const std::string& type) const {
+  auto it = types_.find(type);
+  if (it == types_.end()) {
+    throw Error("MakeBlock: unknown block type '" + type + "'; valid types: " + QuoteList(type_names()));
+  }
+  return it->second;
+}
+
+std::string BlockRegistry::Describe(const std::string& type) const {
+  const BlockType& spec = Get(type);
+  std::string out = type + ": " + spec.description + "\n";
+  for (const BlockParameterSpec& p : spec.parameters) {
+    out += "  " + p.key + " (" + (p.kind == Kind::kString ? "string" : "numbers") + ", " +
+           (p.required ? "required" : "optional") + "): " + p.description + "\n";
+  }
+  return out;
+}
+
+std::unique_ptr<System> BlockRegistry::Make(const std::string& type, const std::string& name,
+                                            const ParameterMap& numbers,
+                                            const StringParameterMap& strings) const {
+  const BlockType& spec = Get(type);
+  const std::string where = "MakeBlock('" + type + "', '" + name + "'): ";
+  std::vector<std::string> valid;
+  for (const BlockParameterSpec& p : spec.parameters) valid.push_back(p.key);
+  auto find = [&spec](const std::string& key) -> const BlockParameterSpec* {
+    for (const BlockParameterSpec& p : spec.parameters) {
+      if (p.key == key) return &p;
+    }
+    return nullptr;
+  };
+  auto check_given = [&](const std::string& key, Kind kind) {
+    const BlockParameterSpec* p = find(key);
+    if (p == nullptr) {
+      throw Error(where + "unknown parameter '" + key + "'; valid parameters: " + QuoteList(valid));
+    }
+    if (p->kind != kind) {
+      throw Error(where + "parameter '" + key + "' must be " +
+                  (p->kind == Kind::kString ? "a string" : "a list of numbers"));
+    }
+  };
+  for (const auto& entry : numbers) check_given(entry.first, Kind::kNumbers);
+  for (const auto& entry : strings) check_given(entry.first, Kind::kString);
+  for (const BlockParameterSpec& p : spec.parameters) {
+    const bool given = p.kind == Kind::kString ? strings.count(p.key) != 0 : numbers.count(p.key) != 0;
+    if (p.required && !given) {
+      throw Error(where + "missing parameter '" + p.key + "' (" + p.description + ")");
+    }
+  }
+  const BlockArguments args(type, name, numbers, strings);
+  return spec.factory(args);
+}
+
+// ---- the primitive blocks ------------------------------------------------------
+
+namespace {
+
+BlockParameterSpec Req(std::string key, std::string description) {
+  return {std::move(key), Kind::kNumbers, true, std::move(description)};
+}
+BlockParameterSpec Opt(std::string key, std::string description) {
+  return {std::move(key), Kind::kNumbers, false, std::move(description)};
+}
+BlockParameterSpec OptString(std::string key, std::string description) {
+  return {std::move(key), Kind::kString, false, std::move(description)};
+}
+
+// "size" when given, else the size of `key`.
+int SizeOr(const BlockArguments& a, const std::string& key) {
+  return a.has("size") ? a.integer("size") : static_cast<int>(a.vector(key).size());
+}
+
+std::unique_ptr<System> MakeGain(const BlockArguments& a) {
+  if (a.has("k") && a.has("matrix")) a.Fail("matrix", "cannot be given together with 'k'");
+  if (!a.has("k") && !a.has("matrix")) {
+    a.Fail("k", "is missing (give 'k' with 'size', or 'matrix' with 'rows')");
+  }
+  if (a.has("k")) {
+    if (a.has("rows")) a.Fail("rows", "goes with 'matrix', not 'k'");
+    return std::make_unique<Gain>(a.scalar("k"), a.integer("size", 1), a.name());
+  }
+  if (a.has("size")) a.Fail("size", "goes with 'k', not 'matrix' (use 'rows')");
+  const std::vector<double>& m = a.numbers("matrix");
+  const int rows = a.integer("rows", 1);
+  if (rows <= 0 || m.empty() || m.size() % static_cast<size_t>(rows) != 0) {
+    a.Fail("matrix", "has " + std::to_string(m.size()) + " numbers, not a positive multiple of rows = " +
+                         std::to_string(rows));
+  }
+  const int cols = static_cast<int>(m.size()) / rows;
+  // Row-major in the parameter list: reads like the matrix written out.
+  const Matrix K = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      m.data(), rows, cols);
+  return std::make_unique<Gain>(K, a.name());
+}
+
+std::unique_ptr<System> MakeAdder(const BlockArguments& a) {
+  const int size = a.integer("size");
+  if (a.has("signs") && a.has("num_inputs")) a.Fail("num_inputs", "cannot be given together with 'signs'");
+  if (!a.has("signs") && !a.has("num_inputs")) {
+    a.Fail("signs", "is missing (give 'signs', e.g. \"+-\", or 'num_inputs')");
+  }
+  if (a.has("signs")) return std::make_unique<Adder>(a.string("signs"), size, a.name());
+  return std::make_unique<Adder>(a.integer("num_inputs"), size, a.name());
+}
+
+std::unique_ptr<System> MakeIntegrator(const BlockArguments& a) {
+  if (a.has("initial_value")) {
+    return std::make_unique<Integrator>(a.vector("initial_value", SizeOr(a, "initial_value")), a.name());
+  }
+  if (!a.has("size")) a.Fail("size", "is missing (give 'size' or 'initial_value')");
+  return std::make_unique<Integrator>(a.integer("size"), a.name());
+}
+
+std::unique_ptr<System> MakeDemux(const BlockArguments& a) {
+  const std::vector<int> sizes = a.integers("output_sizes");
+  const int sum = std::accumulate(sizes.begin(), sizes.end(), 0);
+  return std::make_unique<Demux>(a.integer("input_size", sum), sizes, a.name());
+}
+
+std::unique_ptr<System> MakeSaturation(const BlockArguments& a) {
+  const int size = a.has("size") ? a.integer("size")
+                                 : static_cast<int>(std::max(a.vector("lower").size(), a.vector("upper").size()));
+  return std::make_unique<Saturation>(a.vector("lower", size), a.vector("upper", size), a.name());
+}
+
+std::unique_ptr<System> MakeZoh(const BlockArguments& a) {
+  const double period = a.scalar("period");
+  const double offset = a.scalar("offset", 0.0);
+  if (a.has("initial_value")) {
+    return std::make_unique<ZeroOrderHold>(a.vector("initial_value", SizeOr(a, "initial_value")), period,
+                                           offset, a.name());
+  }
+  if (!a.has("size")) a.Fail("size", "is missing (give 'size' or 'initial_value')");
+  return std::make_unique<ZeroOrderHold>(a.integer("size"), period, offset, a.name());
+}
+
+std::unique_ptr<System> MakeNoise(const BlockArguments& a) {
+  return std::make_unique<GaussianNoiseSource>(a.vector("std", SizeOr(a, "std")), a.scalar("period"),
+                                               a.unsigned_integer("seed", 0), a.name(),
+                                               a.scalar("offset", 0.0));
+}
+
+std::unique_ptr<System> MakeLag(const BlockArguments& a) {
+  const int size = SizeOr(a, "tau");
+  FirstOrderLag::Options options;
+  if (a.has("initial_value")) options.initial_value = a.vector("initial_value", size);
+  options.start_at_rest = a.flag("start_at_rest", false);
+  return std::make_unique<FirstOrderLag>(a.vector("tau", size), a.name(), options);
+}
+
+std::unique_ptr<System> MakeLogger(const BlockArguments& a) {
+  const int size = a.integer("size");
+  if (!a.has("period")) {
+    if (a.has("offset")) a.Fail("offset", "needs 'period' (without it the logger records every step)");
+    return std::make_unique<SignalLogger>(size, a.name());
+  }
+  return std::make_unique<SignalLogger>(size, a.scalar("period"), a.scalar("offset", 0.0), a.name());
+}
+
+}  // namespace
+
+BlockRegistry BlockRegistry::WithPrimitiveBlocks() {
+  BlockRegistry r;
+  r.Register("constant", {"y = value",
+                          {Req("value", "the output vector")},
+                          [](const BlockArguments& a) -> std::unique_ptr<System> {
+                            return std::make_unique<Constant>(a.vector("value"), a.name());
+                          }});
+  r.Register("gain", {"y = K u (matrix) or y = k u (scalar)",
+                      {Opt("k", "scalar gain"), Opt("size", "vector size for 'k' (default 1)"),
+                       Opt("matrix", "matrix gain K, row by row"),
+                       Opt("rows", "number of rows of 'matrix' (default 1)")},
+                      MakeGain});
+  r.Register("adder", {"y = sum of signed inputs u0, u1, ...",
+                       {Req("size", "size of each input and of the output"),
+                        OptString("signs", "one '+' or '-' per input, e.g. \"+-\""),
+                        Opt("num_inputs", "number of inputs, all '+' (instead of 'signs')")},
+                       MakeAdder});
+  r.Register("integrator", {"dx/dt = u, y = x",
+                            {Opt("size", "state size"), Opt("initial_value", "x(t0) (default zeros)")},
+                            MakeIntegrator});
+  r.Register("mux", {"y = [u0; u1; ...]",
+                     {Req("input_sizes", "size of each input")},
+                     [](const BlockArguments& a) -> std::unique_ptr<System> {
+                       return std::make_unique<Mux>(a.integers("input_sizes"), a.name());
+                     }});
+  r.Register("demux", {"splits u into y0, y1, ...",
+                       {Req("output_sizes", "size of each output"),
+                        Opt("input_size", "size of u (default: sum of output_sizes)")},
+                       MakeDemux});
+  r.Register("saturation", {"y = min(max(u, lower), upper)",
+                            {Req("lower", "lower limits"), Req("upper", "upper limits"),
+                             Opt("size", "size, when the limits are single numbers")},
+                            MakeSaturation});
+  r.Register("zero_order_hold", {"samples u at offset + k*period and holds it",
+                                 {Req("period", "sample period > 0"), Opt("offset", "first sample time (default 0)"),
+                                  Opt("size", "size"), Opt("initial_value", "output before the first sample")},
+                                 MakeZoh});
+  r.Register("gaussian_noise", {"i.i.d. Gaussian samples at a period, zero-order held",
+                                {Req("std", "standard deviations"), Req("period", "sample period > 0"),
+                                 Opt("seed", "integer seed (default 0)"), Opt("offset", "first sample time"),
+                                 Opt("size", "size, when 'std' is a single number")},
+                                MakeNoise});
+  r.Register("first_order_lag", {"dx/dt = (u - x)/tau, y = x",
+                                 {Req("tau", "time constants > 0"), Opt("size", "size, when 'tau' is a single number"),
+                                  Opt("initial_value", "x(t0) (default zeros)"),
+                                  Opt("start_at_rest", "1: start at x(t0) = u(t0)")},
+                                 MakeLag});
+  r.Register("product", {"y = u0 .* u1",
+                         {Req("size", "size of each input and of the output")},
+                         [](const BlockArguments& a) -> std::unique_ptr<System> {
+                           return std::make_unique<Product>(a.integer("size"), a.name());
+                         }});
+  r.Register("signal_logger", {"records (t, u) every step, or at offset + k*period",
+                               {Req("size", "input size"), Opt("period", "log period (default: every step)"),
+                                Opt("offset", "first log time (default 0)")},
+                               MakeLogger});
+  return r;
+}
+
+BlockRegistry& DefaultBlockRegistry() {
+  static BlockRegistry registry = BlockRegistry::WithPrimitiveBlocks();
+  return registry;
+}
+
+void RegisterBlock(const std::string& type, BlockType spec) {
+  DefaultBlockRegistry().Register(type, std::move(spec));
+}
+
+std::unique_ptr<System> MakeBlock(const std::string& type, const std::string& name,
+                                  const ParameterMap& numbers, const StringParameterMap& strings) {
+  return DefaultBlockRegistry().Make(type, name, numbers, strings);
+}
+
+}  // namespace blockwork

@@ -1,0 +1,39 @@
+// Integrator: vector integrator with an initial value.
+//
+//   input ports:  u (size n)
+//   output ports: y (size n), Feedthrough::None (the output is the state)
+//   state:        continuous x (size n), default x(t0) = initial_value
+//   parameters:   initial_value (the default continuous state; change the
+//                 context's continuous state to start elsewhere)
+//   equations:    dx/dt = u,  y = x
+//   throws:       size <= 0, non-finite initial value
+#pragma once
+
+#include "framework/leaf_system.h"
+
+#include <string>
+
+namespace blockwork {
+
+class Integrator final : public LeafSystem {
+ public:
+  /// Starts at zero.
+  explicit Integrator(int size, std::string name = "integrator");
+  /// Starts at `initial_value` (its size is the block's size).
+  explicit Integrator(const Vector& initial_value, std::string name = "integrator");
+
+  InputPortIndex u() const { return u_; }
+  OutputPortIndex y() const { return y_; }
+  int size() const { return size_; }
+
+ private:
+  void Init(const Vector& initial_value);
+  void CalcY(const Context& context, VectorRef y) const;
+  void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;
+
+  int size_;
+  InputPortIndex u_;
+  OutputPortIndex y_;
+};
+
+}  // namespace blockwork

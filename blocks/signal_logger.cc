@@ -1,0 +1,135 @@
+#include "blocks/signal_logger.h"
+
+#include "blocks/block_checks.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+namespace blockwork {
+
+// ---- SignalLog -----------------------------------------------------------
+
+void SignalLog::Append(double t, const Eigen::Ref<const Vector>& value) {
+  if (value.size() != size_) {
+    throw Error("SignalLog::Append: value of size " + std::to_string(value.size()) +
+                " in a log of size " + std::to_string(size_));
+  }
+  times_.push_back(t);
+  data_.insert(data_.end(), value.data(), value.data() + size_);
+}
+
+void SignalLog::Clear() {
+  times_.clear();
+  data_.clear();
+}
+
+void SignalLog::Reserve(int num_samples) {
+  times_.reserve(static_cast<size_t>(num_samples));
+  data_.reserve(static_cast<size_t>(num_samples) * static_cast<size_t>(size_));
+}
+
+void SignalLog::WriteCsv(const std::string& path, const std::vector<std::string>& column_names) const {
+  namespace fs = std::filesystem;
+  std::vector<std::string> header;
+  if (column_names.empty()) {
+    header.push_back("time");
+    for (int i = 0; i < size_; ++i) header.push_back("u" + std::to_string(i));
+  } else if (static_cast<int>(column_names.size()) == size_) {
+    header.push_back("time");
+    header.insert(header.end(), column_names.begin(), column_names.end());
+  } else if (static_cast<int>(column_names.size()) == size_ + 1) {
+    header = column_names;
+  } else {
+    throw Error("SignalLog::WriteCsv('" + path + "'): " + std::to_string(column_names.size()) +
+                " column names for a log of size " + std::to_string(size_) + "; expected " +
+                std::to_string(size_) + " (value columns) or " + std::to_string(size_ + 1) +
+                " (with the time column)");
+  }
+  if (path.empty()) throw Error("SignalLog::WriteCsv: empty path");
+
+  // Write next to the target, then rename: readers never see a half file,
+  // and rename within one folder is atomic on POSIX file systems.
+  const fs::path target(path);
+  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const fs::path tmp =
+      folder / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
+                std::to_string(reinterpret_cast<std::uintptr_t>(this)));
+  {
+    std::ofstream out(tmp, std::ios::out | std::ios::trunc);
+    if (!out) {
+      const int err = errno;
+      throw Error("SignalLog::WriteCsv: cannot write '" + path + "': cannot create a file in folder '" +
+                  folder.string() + "' (" + std::strerror(err) + ")");
+    }
+    out.precision(std::numeric_limits<double>::max_digits10);
+    for (size_t j = 0; j < header.size(); ++j) out << (j ? "," : "") << header[j];
+    out << '\n';
+    for (int k = 0; k < num_samples(); ++k) {
+      out << times_[static_cast<size_t>(k)];
+      const double* v = data_.data() + static_cast<size_t>(k) * static_cast<size_t>(size_);
+      for (int i = 0; i < size_; ++i) out << ',' << v[i];
+      out << '\n';
+    }
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(tmp, ignored);
+      throw Error("SignalLog::WriteCsv: cannot write '" + path + "': writing '" + tmp.string() +
+                  "' failed");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw Error("SignalLog::WriteCsv: cannot write '" + path + "': rename from '" + tmp.string() +
+                "' failed (" + ec.message() + ")");
+  }
+}
+
+// ---- SignalLogger ----------------------------------------------------------
+
+SignalLogger::SignalLogger(int size, std::string name)
+    : LeafSystem(std::move(name)), size_(size), period_(0.0), offset_(0.0) {
+  Init();
+}
+
+SignalLogger::SignalLogger(int size, double period, double offset, std::string name)
+    : LeafSystem(std::move(name)), size_(size), period_(period), offset_(offset) {
+  block_checks::CheckPositive("SignalLogger", this->name(), "period", period_);
+  block_checks::CheckNonNegative("SignalLogger", this->name(), "offset", offset_);
+  Init();
+}
+
+void SignalLogger::Init() {
+  block_checks::CheckSize("SignalLogger", name(), "size", size_);
+  u_ = DeclareInputPort("u", size_);
+  log_ = DeclareAbstractState(SignalLog(size_));
+  const InputPortIndex u = u_;
+  const AbstractStateIndex log = log_;
+  ContextHandler record = [u, log](Context& c) {
+    c.get_mutable_abstract_state<SignalLog>(log).Append(c.time(), c.input(u));
+  };
+  if (per_step()) {
+    DeclarePerStepPublish(std::move(record));
+  } else {
+    DeclarePeriodicPublish(period_, offset_, std::move(record));
+  }
+}
+
+const SignalLog& SignalLogger::GetLog(const Context& context) const {
+  return block_checks::OwnContext(*this, context).get_abstract_state<SignalLog>(log_);
+}
+
+SignalLog& SignalLogger::GetMutableLog(Context& context) const {
+  return block_checks::OwnContext(*this, context).get_mutable_abstract_state<SignalLog>(log_);
+}
+
+}  // namespace blockwork

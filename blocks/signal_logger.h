@@ -1,0 +1,90 @@
+// SignalLogger: records its input over time, for plots and CSV files.
+//
+//   input ports:  u (size n)
+//   output ports: none
+//   state:        abstract SignalLog (in the context, so the block stays
+//                 immutable and each context/run has its own log)
+//   parameters:   mode (fixed): per step, or at a fixed rate (period > 0,
+//                 offset >= 0)
+//   behaviour:    per step:   a per-step publish appends (t, u(t)) at the
+//                             initial time and after every integrator step
+//                             (and event); one time may appear twice
+//                             around a discrete jump.
+//                 fixed rate: a periodic publish appends (t_k, u(t_k)) at
+//                             exactly t_k = offset + k*period, k = 0, 1, ...
+//                             (the simulator computes t_k by multiplication,
+//                             so there is no drift over long runs).
+//   throws:       size <= 0, period <= 0, offset < 0
+//
+// SignalLog stores times as a std::vector<double> and values as one column
+// per sample: values() is an n x num_samples() matrix (a view, valid until
+// the log grows). WriteCsv writes "time,<names>" then one row per sample,
+// atomically (a temporary file in the same folder, then rename), and throws
+// blockwork::Error naming the path if the folder cannot be written.
+#pragma once
+
+#include "framework/leaf_system.h"
+
+#include <string>
+#include <vector>
+
+namespace blockwork {
+
+class SignalLog {
+ public:
+  explicit SignalLog(int size = 0) : size_(size) {}
+
+  /// Entries per sample.
+  int size() const { return size_; }
+  int num_samples() const { return static_cast<int>(times_.size()); }
+  bool empty() const { return times_.empty(); }
+  const std::vector<double>& times() const { return times_; }
+  /// size() x num_samples(), column k is the value at times()[k].
+  Eigen::Map<const Matrix> values() const {
+    return Eigen::Map<const Matrix>(data_.data(), size_, num_samples());
+  }
+  ConstVectorMap value(int k) const { return ConstVectorMap(data_.data() + k * size_, size_); }
+
+  void Append(double t, const Eigen::Ref<const Vector>& value);
+  void Clear();
+  void Reserve(int num_samples);
+
+  /// Writes the log as CSV. `column_names`: empty (then "time,u0,u1,..."),
+  /// size() names for the value columns, or size() + 1 names including the
+  /// time column's. Full double precision (17 significant digits).
+  void WriteCsv(const std::string& path, const std::vector<std::string>& column_names = {}) const;
+
+ private:
+  int size_;
+  std::vector<double> times_;
+  std::vector<double> data_;  // column-major, size_ per sample
+};
+
+class SignalLogger final : public LeafSystem {
+ public:
+  /// Logs after every integrator step (per-step publish).
+  explicit SignalLogger(int size, std::string name = "logger");
+  /// Logs at t = offset + k * period exactly.
+  SignalLogger(int size, double period, double offset = 0.0, std::string name = "logger");
+
+  InputPortIndex u() const { return u_; }
+  int size() const { return size_; }
+  bool per_step() const { return period_ == 0.0; }
+  double period() const { return period_; }  // 0 for per step
+  double offset() const { return offset_; }
+
+  /// The log in `context`: this logger's own context or a root context of a
+  /// diagram containing it.
+  const SignalLog& GetLog(const Context& context) const;
+  SignalLog& GetMutableLog(Context& context) const;
+
+ private:
+  void Init();
+
+  int size_;
+  double period_, offset_;
+  InputPortIndex u_;
+  AbstractStateIndex log_;
+};
+
+}  // namespace blockwork
