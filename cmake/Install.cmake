@@ -1,0 +1,27 @@
+# Installs headers, libraries and a CMake package config so a downstream
+# project can find_package(blockwork) and link blockwork::framework etc.
+include(CMakePackageConfigHelpers)
+
+set(_bw_targets blockwork_framework blockwork_blocks blockwork_robot)
+if(TARGET blockwork_diagrams)
+  list(APPEND _bw_targets blockwork_diagrams)
+endif()
+install(TARGETS ${_bw_targets} EXPORT blockworkTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(dir framework blocks blocks/robot diagrams)
+  file(GLOB _headers ${PROJECT_SOURCE_DIR}/${dir}/*.h)
+  if(_headers)
+    install(FILES ${_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/blockwork/${dir})
+  endif()
+endforeach()
+
+set(_bw_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/blockwork)
+install(EXPORT blockworkTargets NAMESPACE blockwork:: DESTINATION ${_bw_cmake_dir})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/blockworkConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/blockworkConfig.cmake INSTALL_DESTINATION ${_bw_cmake_dir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/blockworkConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/blockworkConfig.cmake ${PROJECT_BINARY_DIR}/blockworkConfigVersion.cmake
+  DESTINATION ${_bw_cmake_dir})

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Builds and runs every test: a Release build, then the same suite under
+# AddressSanitizer + UndefinedBehaviorSanitizer in a separate build folder.
+#   scripts/test.sh          everything (what CI runs)
+#   scripts/test.sh --fast   Release build only, for everyday work
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+jobs=2
+fast=0
+[ "${1:-}" = "--fast" ] && fast=1
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$jobs"
+(cd build && ctest --output-on-failure -j"$jobs")
+
+if [ "$fast" -eq 0 ]; then
+  # Sanitized build: tests only (no benchmarks/examples), optimized so the
+  # simulation tests stay fast; any report fails the run.
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBLOCKWORK_SANITIZE=ON \
+        -DBLOCKWORK_BUILD_BENCHMARKS=OFF -DBLOCKWORK_BUILD_EXAMPLES=OFF
+  cmake --build build-asan -j"$jobs"
+  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+  export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  (cd build-asan && ctest --output-on-failure -j"$jobs" -LE no_sanitizer)
+fi

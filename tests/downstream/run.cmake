@@ -1,0 +1,21 @@
+# ctest driver: install the build tree into a fresh prefix, then configure,
+# build and run tests/downstream against it.
+file(REMOVE_RECURSE ${WORK})
+execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK}/prefix RESULT_VARIABLE r OUTPUT_QUIET)
+if(r)
+  message(FATAL_ERROR "cmake --install failed (${r})")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/downstream -B ${WORK}/build
+                        -DCMAKE_PREFIX_PATH=${WORK}/prefix -DCMAKE_BUILD_TYPE=Release ${EXTRA_FLAGS}
+                RESULT_VARIABLE r)
+if(r)
+  message(FATAL_ERROR "configuring the downstream project failed (${r})")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK}/build RESULT_VARIABLE r)
+if(r)
+  message(FATAL_ERROR "building the downstream project failed (${r})")
+endif()
+execute_process(COMMAND ${WORK}/build/downstream RESULT_VARIABLE r)
+if(r)
+  message(FATAL_ERROR "the downstream program failed (${r})")
+endif()
