@@ -22,7 +22,7 @@ foreach(area IN LISTS areas)
   set(name ${area}_tests)
   add_executable(${name} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cc)
   # Framework-level tests depend on the framework alone.
-  if(area STREQUAL "framework" OR area STREQUAL "simulator" OR area STREQUAL "randomized")
+  if(area STREQUAL "framework" OR area STREQUAL "simulator" OR area STREQUAL "randomized" OR area STREQUAL "graphviz")
     target_link_libraries(${name} PRIVATE blockwork::framework GTest::gmock GTest::gtest GTest::gtest_main)
   else()
     target_link_libraries(${name} PRIVATE ${BLOCKWORK_TEST_LIBS} GTest::gmock GTest::gtest GTest::gtest_main)
