@@ -1,0 +1,204 @@
+// The paper's closed loop (spec closed-loop.md §1–§9) as a Diagram, and its
+// ablation variants (spec §11) as rewirings of the same blocks.
+//
+//   paper_closed_loop
+//   ├── robot_environment   (plant side: sensors and surface included)
+//   │     arm: FlexibleJointArm            u, F_s -> q, qd, qdd, theta, thetad, tau_j, x, xd, xdd
+//   │     contact: ContactForceSensor      x -> F_n
+//   │     friction: StribeckFriction       xd, F_n -> F_t, mu
+//   │     force_sum: Adder(++)             F_s = F_n + F_t   (what the wrist sensor measures)
+//   │     torque_sensor: Adder(++)         tau_j_meas = tau_j + n
+//   │     torque_noise: Constant 0         n (swapped for a GaussianNoiseSource by the noise variants)
+//   ├── controller
+//   │     reference: HybridReference       x_d, xd_d, xdd_d, F_d, Fd_d
+//   │     rigid_controller                 -> tau_md, s_r_prime
+//   │     tau_md_filter: DerivativeFilter  tau_md -> tau_md_dot (yd), tau_md_ddot (ydd)
+//   │     joint_torque_controller          -> u
+//   │     observer: SlidingObserver        tau_j_meas, u, qdd -> x1_hat, x2_hat
+//   │     friction_mrac: FrictionMRAC      xd, xdd, F_s, s_r_prime -> mu_hat, Ft_hat
+//   └── trace_mux -> trace_logger (SignalLogger at options.log_period)
+//
+// The two sub-diagrams talk only through exported ports with matching names:
+// every input the controller exports (q, qd, qdd, xd, xdd, F_n, F_s,
+// tau_j_meas) is connected to the plant output of the same name, and the
+// controller's "u" drives the plant's "u". A variant may therefore remove
+// controller blocks freely; whatever the controller still needs is wired.
+//
+// Feedthrough: no algebraic loop, because every chain starts at a state:
+// u reads qdd, tau_md, tau_md_ddot; qdd reads F_s only (not u); F_s reads
+// x, xd (state); tau_md reads Ft_hat, which reads xd and F_s.
+//
+// Variants (ClosedLoopVariant): `configure` edits the options before the
+// blocks are made (a parameter change), `rewire` edits the two sub-diagram
+// builders after the nominal wiring and before Build (DiagramBuilder's
+// Connect / Disconnect / AddSystem / RemoveSystem / Export*). A seventh
+// ablation is one VariantRegistry::Register call (docs/results.md shows one).
+#pragma once
+
+#include "blocks/adder.h"
+#include "blocks/signal_logger.h"
+#include "blocks/robot/contact_force_sensor.h"
+#include "blocks/robot/derivative_filter.h"
+#include "blocks/robot/flexible_joint_arm.h"
+#include "blocks/robot/friction_mrac.h"
+#include "blocks/robot/hybrid_reference.h"
+#include "blocks/robot/joint_torque_controller.h"
+#include "blocks/robot/rigid_subsystem_controller.h"
+#include "blocks/robot/sliding_observer.h"
+#include "blocks/robot/stribeck_friction.h"
+#include "framework/diagram.h"
+#include "framework/diagram_builder.h"
+#include "framework/simulator.h"
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace blockwork::diagrams {
+
+/// The built-in variants of spec §11 (their registry names by to_string).
+enum class Ablation {
+  kNominal,                     // "nominal"
+  kNoFrictionComp,              // "no_friction_comp": F̂_t := 0
+  kMeasuredFriction,            // "measured_friction": F̂_t := measured [f_t, 0]
+  kNoObserver,                  // "no_observer": DerivativeFilter (ω_f = 5e4) on measured τ_j
+  kNoObserverSlowFilter,        // "no_observer_slow_filter": the same with ω_f = 1000 (diverges)
+  kRigidControlOnly,            // "rigid_control_only": u := τ_md (diverges)
+  kNoAdaptation,                // "no_adaptation": Γ_r = 0
+  kTorqueSensorNoise,           // "torque_sensor_noise": noise, observer uncapped (c_u = ∞)
+  kTorqueSensorNoiseCapped,     // "torque_sensor_noise_capped": noise, c_u = T_m
+  kTorqueSensorNoiseNoObserver  // "torque_sensor_noise_no_observer": noise + no_observer
+};
+std::string to_string(Ablation ablation);
+std::vector<Ablation> AllAblations();
+
+/// Everything the closed loop is made of, with the spec's values as defaults.
+struct ClosedLoopOptions {
+  // ---- plant side -----------------------------------------------------------
+  robot::FlexibleJointArmParams arm{robot::FlexibleJointArm::SpecInitialCondition()};  // §1, §9
+  robot::ContactForceSensorParams contact{};    // §2
+  robot::StribeckFrictionParams friction{};     // §3 (sign mode: tanh, ε_v = 1e-3)
+  // ---- controller side ------------------------------------------------------
+  robot::HybridReferenceParams reference{};     // §4
+  robot::RigidSubsystemControllerParams rigid{};  // §5 (Γ_r, p̂(0) = 0.8 p)
+  robot::DerivativeFilterParams tau_md_filter{2, 1000.0};  // §6: τ̇_md, τ̈_md (ω_f)
+  robot::JointTorqueControllerParams joint_torque{};  // §6 (φ_J = 1)
+  robot::SlidingObserverParams observer{};      // §7 (ε_o = 1e-3, c_u = ∞)
+  robot::FrictionMracParams mrac{};             // §8
+  /// The filter that replaces the observer in the no_observer variants (§11.3).
+  robot::DerivativeFilterParams tau_j_filter{2, 5e4};
+  // ---- torque-sensor noise (§11.6; used by the noise variants) -------------
+  double torque_noise_std{0.05};      // [N m]
+  double torque_noise_period{1e-3};   // 1 kHz, held between samples
+  std::uint64_t torque_noise_seed{20240611};
+  // ---- simulation -------------------------------------------------------------
+  SimulatorConfig simulator{};        // CVODE BDF; tolerances set in Defaults()
+  std::string variant{"nominal"};
+  double log_period{1e-3};            // trace rate (1 kHz)
+  bool log{true};                     // add the trace logger
+
+  /// The spec's scenario: the defaults above plus the simulator settings
+  /// this reproduction uses (docs/results.md): BDF, rtol 1e-7, atol 1e-9.
+  static ClosedLoopOptions Defaults();
+
+  /// Sets the sign function of the plant's friction and of the MRAC together
+  /// (they must agree, spec §8).
+  void SetFrictionSign(robot::SignMode mode, double eps_v = 1e-3);
+  /// Throws blockwork::Error when parameters that several blocks share
+  /// disagree (sign mode / ε_v; y_s, K_s; Ĥ_m, Â, D_H, D_A; geometry).
+  void CheckConsistency() const;
+};
+
+/// The builders and blocks of a closed loop between nominal wiring and
+/// Build; what a variant's `rewire` edits. Block pointers stay valid after
+/// Build (the diagram owns the blocks); a variant that removes a block sets
+/// its pointer to nullptr.
+struct ClosedLoopAssembly {
+  explicit ClosedLoopAssembly(ClosedLoopOptions opts);
+  ClosedLoopOptions options;  // after the variant's configure
+  DiagramBuilder plant{"robot_environment"};
+  DiagramBuilder controller{"controller"};
+  // plant side
+  robot::FlexibleJointArm* arm{nullptr};
+  robot::ContactForceSensor* contact{nullptr};
+  robot::StribeckFriction* friction{nullptr};
+  Adder* force_sum{nullptr};
+  Adder* torque_sensor{nullptr};
+  const System* torque_noise{nullptr};  // Constant 0 nominally
+  // controller side
+  robot::HybridReference* reference{nullptr};
+  robot::RigidSubsystemController* rigid{nullptr};
+  robot::DerivativeFilter* tau_md_filter{nullptr};
+  robot::JointTorqueController* joint_torque{nullptr};
+  robot::SlidingObserver* observer{nullptr};
+  robot::FrictionMRAC* mrac{nullptr};
+  robot::DerivativeFilter* tau_j_filter{nullptr};  // no_observer variants only
+};
+
+/// One ablation: a name, what it shows, and the edits that make it.
+struct ClosedLoopVariant {
+  std::string name;
+  std::string description;
+  std::function<void(ClosedLoopOptions&)> configure;   // may be empty
+  std::function<void(ClosedLoopAssembly&)> rewire;     // may be empty
+  bool expected_to_diverge{false};
+};
+
+/// Variants by name. BuiltIn() holds the spec's ablations; Register adds more.
+class VariantRegistry {
+ public:
+  static VariantRegistry BuiltIn();
+  /// Throws if the name is empty or taken.
+  void Register(ClosedLoopVariant variant);
+  /// Throws listing the known names.
+  const ClosedLoopVariant& Get(const std::string& name) const;
+  bool Has(const std::string& name) const;
+  std::vector<std::string> names() const;
+
+ private:
+  std::vector<ClosedLoopVariant> variants_;
+};
+
+// Rewiring steps the built-in variants are made of (reusable by new ones).
+/// Disconnects the MRAC's F̂_t from the rigid controller (the caller then
+/// feeds rigid_controller.Ft_hat from elsewhere). The MRAC keeps running,
+/// out of the loop, so μ̂ is still traced.
+void DisconnectFrictionEstimate(ClosedLoopAssembly& a);
+/// Replaces the observer by a DerivativeFilter (options.tau_j_filter) on the
+/// measured τ_j; its y, yd become the exported x1_hat, x2_hat.
+void ReplaceObserverByDerivativeFilter(ClosedLoopAssembly& a);
+/// Swaps the zero torque-sensor noise for a GaussianNoiseSource
+/// (options.torque_noise_std, _period, _seed).
+void AddTorqueSensorNoise(ClosedLoopAssembly& a);
+
+/// One column group of the trace logger's input.
+struct TraceSignal {
+  std::string name;   // exported port name, e.g. "q" (plant) or "x1_hat" (controller)
+  int offset;         // first entry in the logged vector
+  int size;
+};
+
+struct ClosedLoop {
+  std::unique_ptr<Diagram> diagram;
+  ClosedLoopOptions options;  // effective options (after the variant's configure)
+  const Diagram* plant{nullptr};
+  const Diagram* controller{nullptr};
+  // Blocks (nullptr when the variant removed them).
+  const robot::FlexibleJointArm* arm{nullptr};
+  const robot::StribeckFriction* friction{nullptr};
+  const robot::RigidSubsystemController* rigid{nullptr};
+  const robot::JointTorqueController* joint_torque{nullptr};
+  const robot::SlidingObserver* observer{nullptr};
+  const robot::FrictionMRAC* mrac{nullptr};
+  const SignalLogger* logger{nullptr};
+  /// What the logger's columns hold, in order.
+  std::vector<TraceSignal> trace_signals;
+};
+
+/// Builds the closed loop of options.variant (looked up in `registry`).
+ClosedLoop BuildClosedLoop(const ClosedLoopOptions& options,
+                           const VariantRegistry& registry = VariantRegistry::BuiltIn());
+
+}  // namespace blockwork::diagrams

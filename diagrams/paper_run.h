@@ -1,0 +1,82 @@
+// Running the paper's closed loop: the simulation with a divergence guard
+// and progress, the 1 kHz trace (spec §10 signals, SI units) and the
+// summary metrics of spec §10. Used by examples/paper_reproduction and by
+// tests/diagrams.
+#pragma once
+
+#include "diagrams/paper_closed_loop.h"
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace blockwork::diagrams {
+
+/// A table: named columns, one row per sample at the trace rate.
+struct Trace {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  int column(const std::string& name) const;  // throws listing the columns
+  bool has_column(const std::string& name) const;
+  /// Full precision CSV ("nan" for signals the variant does not have),
+  /// written atomically (temporary file in the same folder, then rename).
+  void WriteCsv(const std::string& path) const;
+};
+
+/// The columns written for every variant, in this order (issue 4 and spec
+/// §10): t, q1, q2, theta1, theta2, thetadot1, thetadot2, tau_j1, tau_j2,
+/// tau_j_dot1, tau_j_dot2, x, y, x_d, y_d, F_d, f_n, f_t, x1_hat1, x1_hat2,
+/// x2_hat1, x2_hat2, u1, u2, mu, mu_hat, p_hat1..p_hat5, then extras:
+/// qd1, qd2, xd, yd, tau_j_meas1/2, tau_md1/2, contact.
+std::vector<std::string> TraceColumns();
+
+struct RunOptions {
+  double t_final{10.0};
+  /// Divergence guard: stop when a continuous state is not finite or its
+  /// magnitude exceeds this.
+  double state_limit{1e6};
+  /// Progress line on this stream (nullptr: silent), shown only once the
+  /// run has taken more than a second of wall time.
+  std::ostream* progress{nullptr};
+  std::string label;  // prefix of the progress line
+};
+
+struct RunResult {
+  std::string variant;
+  bool completed{false};  // reached t_final
+  bool diverged{false};   // stopped by the guard or by a solver failure
+  double t_reached{0.0};
+  /// "completed", "diverged at t = ... s: ..." or "solver failure at t = ... s: ...".
+  std::string status;
+  SimulatorStats stats;
+  double wall_s{0.0};
+  Trace trace;
+};
+
+/// Builds options.variant, simulates it to run.t_final and returns the trace.
+/// Never throws for a failing or diverging run: the result says what happened.
+RunResult RunClosedLoop(const ClosedLoopOptions& options, const RunOptions& run,
+                        const VariantRegistry& registry = VariantRegistry::BuiltIn());
+
+/// max / RMS of a nonnegative error signal over the whole trace and over
+/// t ∈ [1, 10] s (after the start transient; to the end of the trace if shorter).
+struct ErrorStats {
+  double max_all{0}, rms_all{0}, max_1_10{0}, rms_1_10{0};
+  bool available{false};  // false when the variant lacks the signal (e.g. no x̂_2)
+};
+
+struct Metrics {
+  ErrorStats x_err;        // |x − x_d|
+  ErrorStats force_err;    // |f_n − F_d|
+  ErrorStats tau_dot_err;  // max over joints |x̂_2 − τ̇_j|
+  ErrorStats mu_err;       // |μ̂ − μ| while sliding (s > v_min) and loaded (|f_n| > f_min)
+  double max_abs_u{0};     // max over the run of |u_i| [N m]
+  double max_abs_u_1_10{0};
+};
+Metrics ComputeMetrics(const Trace& trace);
+
+/// Writes `text` to `path` atomically (temporary file in the same folder,
+/// then rename); throws blockwork::Error naming the path on failure.
+void WriteFileAtomically(const std::string& path, const std::string& text);
+
+}  // namespace blockwork::diagrams

@@ -1,0 +1,174 @@
+// The paper's closed loop: it builds (per-port feedthrough, no algebraic
+// loop), every ablation builds by rewiring, and the structure is what
+// diagrams/paper_closed_loop.h says.
+#include "diagrams/paper_closed_loop.h"
+
+#include "blocks/constant.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace blockwork::diagrams {
+namespace {
+
+std::set<std::string> LeafNames(const Diagram& d) {
+  std::set<std::string> names;
+  for (const LeafSystem* leaf : d.leaves()) names.insert(leaf->path_name());
+  return names;
+}
+
+TEST(PaperClosedLoop, NominalBuildsWithNestedPlantAndController) {
+  ClosedLoop loop = BuildClosedLoop(ClosedLoopOptions::Defaults());
+  ASSERT_NE(loop.diagram, nullptr);
+  EXPECT_EQ(loop.diagram->name(), "paper_closed_loop");
+  EXPECT_EQ(loop.diagram->GetSubsystemByName("robot_environment").is_diagram(), true);
+  EXPECT_EQ(loop.diagram->GetSubsystemByName("controller").is_diagram(), true);
+  // State: arm 8, rigid p̂ 5, τ_md filter 4, observer 4, MRAC 4.
+  EXPECT_EQ(loop.diagram->num_continuous_states(), 8 + 5 + 4 + 4 + 4);
+  const auto names = LeafNames(*loop.diagram);
+  for (const char* n : {"paper_closed_loop/robot_environment/arm", "paper_closed_loop/robot_environment/contact",
+                        "paper_closed_loop/robot_environment/friction",
+                        "paper_closed_loop/controller/observer", "paper_closed_loop/controller/friction_mrac",
+                        "paper_closed_loop/controller/joint_torque_controller"})
+    EXPECT_TRUE(names.count(n)) << n;
+  // The loop closes through the plant's u: the controller's u drives it.
+  EXPECT_TRUE(loop.controller->HasOutputPort("u"));
+  EXPECT_TRUE(loop.plant->HasInputPort("u"));
+}
+
+TEST(PaperClosedLoop, FeedthroughIsPerPortSoTheLoopHasNoAlgebraicLoop) {
+  ClosedLoop loop = BuildClosedLoop(ClosedLoopOptions::Defaults());
+  const auto& arm = *loop.arm;
+  // u acts on θ̈ only: q̈ must not read u (else u → q̈ → controller → u is a loop).
+  EXPECT_FALSE(arm.get_output_port("qdd").HasDirectFeedthrough(arm.u_port()));
+  EXPECT_TRUE(arm.get_output_port("qdd").HasDirectFeedthrough(arm.F_s_port()));
+  // The controller's u does read q̈ directly (eq. 30), which is why the above matters.
+  const auto& jtc = *loop.joint_torque;
+  EXPECT_TRUE(jtc.get_output_port("u").HasDirectFeedthrough(jtc.qdd_port()));
+  // The diagram evaluates: outputs at t = 0 are finite.
+  auto context = loop.diagram->CreateDefaultContext();
+  loop.diagram->EvalAllOutputs(*context);
+  const auto u = context->GetSubsystemContext(jtc).output_buffer(jtc.u_port());
+  EXPECT_TRUE(u.allFinite());
+}
+
+TEST(PaperClosedLoop, EveryAblationBuilds) {
+  const VariantRegistry registry = VariantRegistry::BuiltIn();
+  for (Ablation ab : AllAblations()) {
+    ClosedLoopOptions o = ClosedLoopOptions::Defaults();
+    o.variant = to_string(ab);
+    ASSERT_TRUE(registry.Has(o.variant)) << o.variant;
+    ClosedLoop loop = BuildClosedLoop(o, registry);
+    ASSERT_NE(loop.diagram, nullptr) << o.variant;
+    auto context = loop.diagram->CreateDefaultContext();
+    EXPECT_NO_THROW(loop.diagram->EvalAllOutputs(*context)) << o.variant;
+  }
+  EXPECT_EQ(registry.names().size(), AllAblations().size());
+}
+
+TEST(PaperClosedLoop, AblationsRewireTheSameBlocks) {
+  auto build = [](Ablation ab) {
+    ClosedLoopOptions o = ClosedLoopOptions::Defaults();
+    o.variant = to_string(ab);
+    return BuildClosedLoop(o);
+  };
+  const std::string c = "paper_closed_loop/controller/", p = "paper_closed_loop/robot_environment/";
+  {
+    ClosedLoop l = build(Ablation::kNoObserver);
+    const auto n = LeafNames(*l.diagram);
+    EXPECT_FALSE(n.count(c + "observer"));
+    EXPECT_TRUE(n.count(c + "tau_j_filter"));
+    EXPECT_EQ(l.observer, nullptr);
+    // The filter, not the observer, feeds the torque loop's τ̇_j.
+    const auto& f = dynamic_cast<const robot::DerivativeFilter&>(l.diagram->GetSystemByPath("controller/tau_j_filter"));
+    EXPECT_EQ(f.params().omega_f, 5e4);
+  }
+  {
+    ClosedLoop l = build(Ablation::kNoObserverSlowFilter);
+    const auto& f = dynamic_cast<const robot::DerivativeFilter&>(l.diagram->GetSystemByPath("controller/tau_j_filter"));
+    EXPECT_EQ(f.params().omega_f, 1000.0);
+  }
+  {
+    ClosedLoop l = build(Ablation::kRigidControlOnly);
+    const auto n = LeafNames(*l.diagram);
+    EXPECT_FALSE(n.count(c + "joint_torque_controller"));
+    EXPECT_FALSE(n.count(c + "observer"));
+    EXPECT_EQ(l.diagram->num_continuous_states(), 8 + 5 + 4);  // arm, p̂, MRAC
+    EXPECT_FALSE(l.controller->HasInputPort("tau_j_meas"));
+  }
+  {
+    ClosedLoop l = build(Ablation::kNoAdaptation);
+    EXPECT_EQ(l.rigid->params().gamma_r.norm(), 0.0);
+  }
+  {
+    ClosedLoop l = build(Ablation::kNoFrictionComp);
+    EXPECT_TRUE(LeafNames(*l.diagram).count(c + "Ft_hat_zero"));
+    EXPECT_TRUE(LeafNames(*l.diagram).count(c + "friction_mrac"));  // still estimating, out of the loop
+  }
+  {
+    ClosedLoop l = build(Ablation::kMeasuredFriction);
+    EXPECT_TRUE(LeafNames(*l.diagram).count(c + "tangential_part"));
+  }
+  {
+    ClosedLoop l = build(Ablation::kTorqueSensorNoise);
+    EXPECT_EQ(l.diagram->num_discrete_states(), 2);  // the held noise sample
+    EXPECT_TRUE(std::isinf(l.observer->params().c_u));
+    ClosedLoop capped = build(Ablation::kTorqueSensorNoiseCapped);
+    EXPECT_EQ(capped.observer->params().c_u, 10.0);
+    ClosedLoop no_obs = build(Ablation::kTorqueSensorNoiseNoObserver);
+    EXPECT_EQ(no_obs.observer, nullptr);
+    EXPECT_EQ(no_obs.diagram->num_discrete_states(), 2);
+  }
+  EXPECT_EQ(build(Ablation::kNominal).diagram->num_discrete_states(), 0);
+  (void)p;
+}
+
+// A seventh ablation is a few lines (the examples of docs/results.md).
+TEST(PaperClosedLoop, ASeventhAblationIsAFewLines) {
+  VariantRegistry registry = VariantRegistry::BuiltIn();
+  // A parameter change...
+  registry.Register({"exact_friction_sign", "plant and MRAC with the exact sgn(ν)",
+                     [](ClosedLoopOptions& o) { o.SetFrictionSign(robot::SignMode::kExact); }, {}});
+  // ...and a rewiring: the torque loop without the Â τ̈_md feedforward.
+  registry.Register({"no_tau_md_ddot", "joint torque controller with τ̈_md := 0", {},
+                     [](ClosedLoopAssembly& a) {
+                       a.controller.Disconnect("tau_md_filter.ydd", "joint_torque_controller.tau_md_ddot");
+                       a.controller.AddSystem<Constant>(Vector::Zero(2), "zero");
+                       a.controller.Connect("zero.y", "joint_torque_controller.tau_md_ddot");
+                     }});
+  ClosedLoopOptions o = ClosedLoopOptions::Defaults();
+  o.variant = "exact_friction_sign";
+  ClosedLoop loop = BuildClosedLoop(o, registry);
+  EXPECT_EQ(loop.friction->params().sign_mode, robot::SignMode::kExact);
+  EXPECT_EQ(loop.mrac->params().sign_mode, robot::SignMode::kExact);
+  o.variant = "no_tau_md_ddot";
+  ClosedLoop rewired = BuildClosedLoop(o, registry);
+  EXPECT_NO_THROW(rewired.diagram->GetSystemByPath("controller/zero"));
+
+  // A wrong edit is reported by Build, not built: removing the rigid
+  // controller leaves the torque loop's tau_md input unconnected.
+  registry.Register({"broken", "", {}, [](ClosedLoopAssembly& a) { a.controller.RemoveSystem(*a.rigid); }});
+  o.variant = "broken";
+  EXPECT_THROW(BuildClosedLoop(o, registry), Error);
+}
+
+TEST(PaperClosedLoop, UnknownVariantAndInconsistentOptionsThrow) {
+  ClosedLoopOptions o = ClosedLoopOptions::Defaults();
+  o.variant = "no_such_thing";
+  try {
+    BuildClosedLoop(o);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("rigid_control_only"), std::string::npos) << e.what();
+  }
+  ClosedLoopOptions s = ClosedLoopOptions::Defaults();
+  s.friction.sign_mode = robot::SignMode::kExact;  // the MRAC still uses tanh
+  EXPECT_THROW(BuildClosedLoop(s), Error);
+  ClosedLoopOptions k = ClosedLoopOptions::Defaults();
+  k.contact.K_s = 200.0;
+  EXPECT_THROW(BuildClosedLoop(k), Error);
+}
+
+}  // namespace
+}  // namespace blockwork::diagrams
