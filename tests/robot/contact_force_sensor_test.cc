@@ -1,0 +1,112 @@
+// Tests of the ContactForceSensor block (spec §2): unilateral spring force,
+// contact indicator, penetration witness.
+#include "blocks/robot/contact_force_sensor.h"
+
+#include "framework/context.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace blockwork::robot {
+namespace {
+
+class ContactForceSensorTest : public ::testing::Test {
+ protected:
+  void SetY(double y) { ctx_->FixInputPortValue("x", Vector(Eigen::Vector2d(0.42, y))); }
+  Vector Fn() { return sensor_.get_output_port("F_n").Eval(*ctx_); }
+  double Contact() { return sensor_.get_output_port("contact").Eval(*ctx_)(0); }
+  double Witness() { return sensor_.witness_functions().at(0).guard(*ctx_); }
+
+  ContactForceSensor sensor_;  // spec defaults: y_s = −0.40, K_s = 100
+  std::unique_ptr<Context> ctx_ = sensor_.CreateDefaultContext();
+};
+
+TEST_F(ContactForceSensorTest, PortsAndFeedthrough) {
+  ASSERT_EQ(sensor_.num_input_ports(), 1);
+  EXPECT_EQ(sensor_.get_input_port("x").size(), 2);
+  EXPECT_EQ(sensor_.get_output_port("F_n").size(), 2);
+  EXPECT_EQ(sensor_.get_output_port("contact").size(), 1);
+  const InputPortIndex x = sensor_.get_input_port("x").index();
+  EXPECT_TRUE(sensor_.get_output_port("F_n").HasDirectFeedthrough(x));
+  EXPECT_TRUE(sensor_.get_output_port("contact").HasDirectFeedthrough(x));
+  EXPECT_EQ(sensor_.num_continuous_states(), 0);
+}
+
+TEST_F(ContactForceSensorTest, NoForceOutOfContact) {
+  for (double y : {-0.3999, -0.39, 0.0, 0.5}) {
+    SetY(y);
+    EXPECT_EQ(Fn(), Vector::Zero(2)) << "y = " << y;
+    EXPECT_EQ(Contact(), 0.0);
+  }
+}
+
+TEST_F(ContactForceSensorTest, SpringForceInContact) {
+  // δ = 0.003 m → f_n = −100 · 0.003 = −0.3 N (the tool pushes down).
+  SetY(-0.403);
+  Vector F = Fn();
+  EXPECT_EQ(F(0), 0.0);
+  EXPECT_NEAR(F(1), -0.3, 1e-13);
+  EXPECT_EQ(Contact(), 1.0);
+  // The spec's nominal force −2 N is 2 cm of spring compression.
+  SetY(-0.42);
+  EXPECT_NEAR(Fn()(1), -2.0, 1e-12);
+  // Independent of the x coordinate.
+  ctx_->FixInputPortValue("x", Vector(Eigen::Vector2d(-0.3, -0.42)));
+  EXPECT_NEAR(Fn()(1), -2.0, 1e-12);
+}
+
+TEST_F(ContactForceSensorTest, ForceIsContinuousAtTheSurface) {
+  SetY(-0.40);
+  EXPECT_EQ(Fn()(1), 0.0);
+  EXPECT_EQ(Contact(), 0.0);  // δ = 0 is not contact
+  SetY(-0.40 - 1e-9);
+  EXPECT_NEAR(Fn()(1), -1e-7, 1e-12);
+}
+
+TEST_F(ContactForceSensorTest, WitnessIsPenetrationAndChangesSignAtTheSurface) {
+  ASSERT_EQ(sensor_.witness_functions().size(), 1u);
+  EXPECT_EQ(sensor_.witness_functions()[0].direction, CrossingDirection::kBoth);
+  SetY(-0.403);
+  EXPECT_NEAR(Witness(), 0.003, 1e-15);
+  SetY(-0.39);
+  EXPECT_NEAR(Witness(), -0.01, 1e-15);
+  SetY(-0.40 + 1e-7);
+  EXPECT_LT(Witness(), 0.0);
+  EXPECT_EQ(Contact(), 0.0);
+  SetY(-0.40 - 1e-7);
+  EXPECT_GT(Witness(), 0.0);
+  EXPECT_EQ(Contact(), 1.0);
+  SetY(-0.40);
+  EXPECT_EQ(Witness(), 0.0);
+  // The handler changes nothing in the context.
+  SetY(-0.41);
+  const Vector before = Fn();
+  sensor_.witness_functions()[0].handler(*ctx_);
+  EXPECT_EQ(Fn(), before);
+}
+
+TEST_F(ContactForceSensorTest, ParametersAreUsed) {
+  ContactForceSensor other({0.1, 250.0});
+  auto ctx = other.CreateDefaultContext();
+  ctx->FixInputPortValue("x", Vector(Eigen::Vector2d(0.0, 0.09)));
+  EXPECT_NEAR(other.get_output_port("F_n").Eval(*ctx)(1), -2.5, 1e-12);
+}
+
+TEST(ContactForceSensorValidation, NonPositiveStiffnessThrowsNamingIt) {
+  for (double K : {0.0, -100.0}) {
+    try {
+      ContactForceSensor s({-0.4, K}, "sensor");
+      FAIL() << "expected Error for K_s = " << K;
+    } catch (const Error& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("ContactForceSensor"), std::string::npos) << m;
+      EXPECT_NE(m.find("sensor"), std::string::npos) << m;
+      EXPECT_NE(m.find("K_s"), std::string::npos) << m;
+    }
+  }
+  EXPECT_THROW(ContactForceSensor({std::nan(""), 100.0}), Error);
+}
+
+}  // namespace
+}  // namespace blockwork::robot
