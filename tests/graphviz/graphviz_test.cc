@@ -345,6 +345,23 @@ TEST(Graphviz, PortSizesLabelEdges) {
   EXPECT_TRUE(Contains(dot, "  blk_sizes__a:o0 -> blk_sizes__c:i0 [label=\"3\"];\n"));
 }
 
+TEST(Graphviz, SanitizedIdsStayUnique) {
+  // "x/a/b" and "x/a__b" both sanitize to x__a__b; the later one gets a suffix.
+  DiagramBuilder inner("a");
+  auto* b = inner.AddSystem<Gain>("b", 1, 1.0);
+  inner.ExportInput(b->get_input_port(), "u");
+  inner.ExportOutput(b->get_output_port(), "y");
+  DiagramBuilder outer("x");
+  auto* a = outer.AddSystem(inner.Build());
+  auto* ab = outer.AddSystem<Gain>("a__b", 1, 1.0);
+  outer.Connect(a->get_output_port("y"), ab->get_input_port());
+  outer.ExportInput(a->get_input_port("u"), "u");
+  const std::string dot = GetGraphvizString(*outer.Build());
+  EXPECT_TRUE(Contains(dot, "blk_x__a__b [shape=Mrecord, label=\"{{<i0> u}|b|{<o0> y}}\"];"));
+  EXPECT_TRUE(Contains(dot, "blk_x__a__b_2 [shape=Mrecord, label=\"{{<i0> u}|a__b|{<o0> y}}\"];"));
+  EXPECT_TRUE(Contains(dot, "out_x__a_0 -> blk_x__a__b_2:i0;"));
+}
+
 TEST(Graphviz, EscapesRecordSpecialCharacters) {
   OddNames odd;
   const std::string dot = GetGraphvizString(odd);
