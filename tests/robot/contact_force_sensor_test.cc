@@ -110,3 +110,59 @@ TEST(ContactForceSensorValidation, NonPositiveStiffnessThrowsNamingIt) {
 
 }  // namespace
 }  // namespace blockwork::robot
+
+// Beyond the block-level tests: in a small diagram (arm + sensor, no friction),
+// the simulator must stop on the penetration witness at contact onset.
+#include "blocks/robot/flexible_joint_arm.h"
+#include "framework/diagram.h"
+#include "framework/diagram_builder.h"
+#include "framework/simulator.h"
+
+namespace blockwork::robot {
+namespace {
+
+TEST(ContactForceSensorInDiagram, SimulatorStopsAtContactOnset) {
+  // The tool starts 1 cm above the surface, at rest; the motors hold gravity
+  // and add a constant 5 N downward push at the tool, so it falls onto the
+  // surface and is caught by the sensor spring.
+  FlexibleJointArmParams ap = FlexibleJointArm::SpecInitialCondition({}, Vec2(0.40, -0.39));
+  const Vec2 u = Gravity(ap.geometry, ap.q0) +
+                 Jacobian(ap.geometry, ap.q0).transpose() * Vec2(0.0, -5.0);
+  DiagramBuilder b("contact_drop");
+  b.AddSystem<FlexibleJointArm>(ap, "arm");
+  b.AddSystem<ContactForceSensor>(ContactForceSensorParams{}, "contact");
+  b.Connect("arm.x", "contact.x");
+  b.Connect("contact.F_n", "arm.F_s");  // frictionless: F_s = F_n
+  b.ExportInput(b.GetInputPortByName("arm.u"), "u");
+  b.ExportOutput(b.GetOutputPortByName("arm.x"), "x");
+  b.ExportOutput(b.GetOutputPortByName("contact.F_n"), "F_n");
+  std::unique_ptr<Diagram> d = b.Build();
+  SimulatorConfig config;
+  config.rtol = 1e-9;
+  config.atol = 1e-11;
+  Simulator sim(*d, config);
+  sim.get_mutable_context().FixInputPortValue("u", Vector(u));
+  long events_seen = 0;
+  double first_event_t = -1.0, first_event_y = 0.0;
+  sim.set_monitor([&](const Context& c) {
+    if (sim.stats().witness_events > events_seen) {
+      events_seen = sim.stats().witness_events;
+      if (first_event_t < 0) {
+        first_event_t = c.time();
+        first_event_y = d->get_output_port("x").Eval(c)(1);
+      }
+    }
+    return MonitorStatus::Continue();
+  });
+  sim.AdvanceTo(0.5);
+  ASSERT_GE(sim.stats().witness_events, 1);
+  EXPECT_GT(first_event_t, 0.0);
+  // Located on the surface to well within the integration tolerance.
+  EXPECT_NEAR(first_event_y, -0.40, 1e-7);
+  // And by the end the tool is pressing on the surface.
+  const Vector F_n = d->get_output_port("F_n").Eval(sim.get_context());
+  EXPECT_LT(F_n(1), 0.0);
+}
+
+}  // namespace
+}  // namespace blockwork::robot
