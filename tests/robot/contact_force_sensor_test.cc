@@ -2,7 +2,11 @@
 // contact indicator, penetration witness.
 #include "blocks/robot/contact_force_sensor.h"
 
+#include "blocks/robot/flexible_joint_arm.h"
 #include "framework/context.h"
+#include "framework/diagram.h"
+#include "framework/diagram_builder.h"
+#include "framework/simulator.h"
 
 #include <gtest/gtest.h>
 
@@ -113,11 +117,6 @@ TEST(ContactForceSensorValidation, NonPositiveStiffnessThrowsNamingIt) {
 
 // Beyond the block-level tests: in a small diagram (arm + sensor, no friction),
 // the simulator must stop on the penetration witness at contact onset.
-#include "blocks/robot/flexible_joint_arm.h"
-#include "framework/diagram.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
-
 namespace blockwork::robot {
 namespace {
 
