@@ -1,0 +1,136 @@
+// Simulator: integrates a System's continuous state with SUNDIALS and runs
+// its discrete, zero-crossing, breakpoint and publish events.
+//
+// Hybrid semantics (docs/simulator.md has the exact pseudocode):
+//   Initialize(): run initialization events (Diagram::initialization_order(),
+//     outputs re-evaluated before each), then the events due at t0
+//     (discrete updates, publishes), then start the integrator.
+//   AdvanceTo(t_final): while t < t_final:
+//     t_stop = min(next periodic update time, next breakpoint, t_final)
+//     take one integrator step (ONE_STEP mode, stop time t_stop) with root
+//       finding on all witness functions; periodic publishes inside the step
+//       run on the dense-output state (no forced stop);
+//     at the step's end time t, in this order: handlers of the triggered
+//       witnesses (leaf order, then declaration order); every discrete
+//       update due at t (all read the same context, committed together);
+//       breakpoint bookkeeping; publishes due at t and per-step publishes
+//       (leaf order, then declaration order); any of the first three
+//       reinitializes the integrator; then the monitor.
+//   A diagram without continuous state (and without witnesses) uses no
+//   integrator: time jumps from one event time to the next.
+#pragma once
+
+#include "framework/context.h"
+#include "framework/system.h"
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace blockwork {
+
+enum class IntegratorKind {
+  kCvodeBdf,     // CVODE BDF, Newton, dense direct linear solver (default; stiff)
+  kCvodeAdams,   // CVODE Adams-Moulton, fixed-point iteration (non-stiff)
+  kArkodeErk,    // ARKODE explicit Dormand-Prince 5(4)
+  kArkodeEsdirk  // ARKODE ESDIRK 5(4) 7 stages, L-stable, stiffly accurate
+                 // (ARKODE_ESDIRK547L2SA2_7_4_5: all stage times inside the step); stiff
+};
+std::string to_string(IntegratorKind kind);
+/// "bdf", "adams", "erk", "esdirk" (and the to_string names); throws listing the valid names.
+IntegratorKind IntegratorKindFromString(const std::string& name);
+
+enum class LinearSolverKind { kDense, kBanded, kKlu };
+
+struct SimulatorConfig {
+  IntegratorKind integrator{IntegratorKind::kCvodeBdf};
+  double rtol{1e-6};
+  double atol{1e-8};
+  Vector atol_per_state;  // empty: use atol for every state; else one per state
+  double max_step{0.0};   // 0: no limit
+  double initial_step{0.0};  // 0: the integrator chooses
+  /// Most integrator steps allowed between two events (or from the start of
+  /// an AdvanceTo call to the first event); exceeding it throws.
+  long max_steps{100000};
+  int max_bdf_order{5};  // 1..5, CVODE BDF only
+  /// Linear solver of the Newton iteration (kCvodeBdf and kArkodeEsdirk only).
+  /// kDense and kBanded use SUNDIALS' difference-quotient Jacobian; kKlu
+  /// (when SUNDIALS was built with KLU) uses a column-grouped finite-difference
+  /// sparse Jacobian on a sparsity pattern found by perturbation at start.
+  LinearSolverKind linear_solver{LinearSolverKind::kDense};
+  /// For kBanded: -1 derives the bandwidth from the sparsity pattern found by
+  /// perturbation at the initial state.
+  int band_upper{-1}, band_lower{-1};
+  /// Throws (naming block and port/state) when a derivative or output is NaN/Inf.
+  bool check_finite{true};
+};
+
+struct SimulatorStats {
+  long steps{0};
+  long rhs_evals{0};
+  long jacobian_evals{0};
+  long nonlinear_iterations{0};
+  long nonlinear_convergence_failures{0};
+  long error_test_failures{0};
+  long root_function_evals{0};
+  long discrete_updates{0};
+  long witness_events{0};
+  long breakpoints{0};
+  long reinitializations{0};
+  long events() const { return discrete_updates + witness_events + breakpoints; }
+};
+
+/// What a monitor returns after each step.
+struct MonitorStatus {
+  bool stop{false};
+  std::string reason;
+  static MonitorStatus Continue() { return {}; }
+  static MonitorStatus Stop(std::string why) { return {true, std::move(why)}; }
+};
+using Monitor = std::function<MonitorStatus(const Context&)>;
+
+struct SimulationResult {
+  double t_final{0.0};       // time reached
+  bool stopped_early{false};
+  std::string stop_reason;   // empty when t_final was reached
+};
+
+class Simulator {
+ public:
+  /// The simulator keeps a reference to `system`, which must outlive it,
+  /// and owns its context (created from the system, or the one given).
+  explicit Simulator(const System& system, SimulatorConfig config = {});
+  Simulator(const System& system, std::unique_ptr<Context> context, SimulatorConfig config = {});
+  ~Simulator();
+
+  Context& get_mutable_context() { return *context_; }
+  const Context& get_context() const { return *context_; }
+  const SimulatorConfig& config() const { return config_; }
+  const SimulatorStats& stats() const { return stats_; }
+
+  /// Called after every integrator step (after the events at its end time)
+  /// with the current context, whose output buffers are then valid.
+  void set_monitor(Monitor monitor) { monitor_ = std::move(monitor); }
+
+  /// Runs initialization events and the events due at the initial time
+  /// (context().time()), then (re)starts the integrator and resets the
+  /// statistics. Called by the first AdvanceTo if not called before; call it
+  /// again after changing the context's time.
+  void Initialize();
+  /// Simulates up to t_final (>= the current time), processing the events
+  /// at t_final too. May be called repeatedly; changes made to the context's
+  /// state between calls are picked up (the integrator restarts).
+  SimulationResult AdvanceTo(double t_final);
+
+ private:
+  struct Impl;
+  const System& system_;
+  std::unique_ptr<Context> context_;
+  SimulatorConfig config_;
+  SimulatorStats stats_;
+  Monitor monitor_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace blockwork

@@ -1,0 +1,252 @@
+// Hybrid semantics: periodic discrete updates, witness functions, time
+// breakpoints, initialization events, publishes and the monitor.
+#include "simulator/test_systems.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace blockwork::simtest {
+namespace {
+
+TEST(SimulatorEvents, DiscreteSystemMatchesDifferenceEquationExactly) {
+  const double a = 0.9, b = 0.37, x0 = 1.0, h = 0.1;
+  auto rec = WithRecorder(std::make_unique<DiscreteAffine>("affine", a, b, x0, h), h);
+  Simulator sim(*rec.diagram);
+  sim.AdvanceTo(2.0);
+  const auto& t = rec.recorder->times();
+  const auto& v = rec.recorder->values();
+  ASSERT_EQ(t.size(), 21u);  // samples at 0, 0.1, ..., 2.0
+  // The update at t_k runs before the publish at t_k: the value seen at t_k
+  // is x[k+1] of x[k+1] = a x[k] + b, x[0] = x0 (the update at t = 0 included).
+  double x = x0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    x = a * x + b;
+    EXPECT_EQ(t[k], static_cast<double>(k) * h);  // multiplied, not accumulated
+    EXPECT_EQ(v[k][0], x) << "k = " << k;
+  }
+  EXPECT_EQ(sim.stats().discrete_updates, 21);
+  EXPECT_EQ(sim.stats().steps, 0);  // no continuous state: no integrator
+}
+
+TEST(SimulatorEvents, PeriodicUpdateAtTimeZeroAndAtOffsets) {
+  DiagramBuilder builder("counters");
+  auto* at_zero = builder.AddSystem<DiscreteAffine>("at_zero", 1.0, 1.0, 0.0, 0.1);
+  auto* offset = builder.AddSystem<DiscreteAffine>("offset", 1.0, 1.0, 0.0, 0.25, 0.1);
+  auto diagram = builder.Build();
+  Simulator sim(*diagram);
+  sim.Initialize();
+  const Context& c = sim.get_context();
+  EXPECT_EQ(c.GetSubsystemContext(*at_zero).discrete_state()[0], 1.0);  // the update at t = 0 ran
+  EXPECT_EQ(c.GetSubsystemContext(*offset).discrete_state()[0], 0.0);   // first at t = 0.1
+  sim.AdvanceTo(1.0);
+  EXPECT_EQ(c.GetSubsystemContext(*at_zero).discrete_state()[0], 11.0);  // 0, 0.1, ..., 1.0
+  EXPECT_EQ(c.GetSubsystemContext(*offset).discrete_state()[0], 4.0);    // 0.1, 0.35, 0.6, 0.85
+  EXPECT_EQ(c.time(), 1.0);
+}
+
+TEST(SimulatorEvents, SimultaneousUpdatesReadTheSamePreUpdateContext) {
+  DiagramBuilder builder("chain");
+  auto* counter = builder.AddSystem<DiscreteAffine>("counter", 1.0, 1.0, 0.0, 0.1);
+  auto* sampler = builder.AddSystem<TestSampler>("sampler", 0.1);
+  builder.Connect(counter->get_output_port(), sampler->get_input_port());
+  auto diagram = builder.Build();
+  Simulator sim(*diagram);
+  for (int k = 1; k <= 5; ++k) {
+    sim.AdvanceTo(0.1 * k);
+    const Context& c = sim.get_context();
+    // The sampler saw the counter's value from before the same instant's update.
+    EXPECT_EQ(c.GetSubsystemContext(*counter).discrete_state()[0], k + 1.0);
+    EXPECT_EQ(c.GetSubsystemContext(*sampler).discrete_state()[0], k + 0.0);
+  }
+}
+
+TEST(SimulatorEvents, SampledContinuousSignalAndIntegratorRestarts) {
+  // A sampler reading a continuous decay samples exp(-t_k) at the exact times.
+  DiagramBuilder builder("sampled");
+  auto* ode = builder.AddSystem<LinearOde>("decay", Matrix::Constant(1, 1, -1.0), Vector::Ones(1));
+  auto* sampler = builder.AddSystem<TestSampler>("sampler", 0.25);
+  builder.Connect(ode->get_output_port(), sampler->get_input_port());
+  auto diagram = builder.Build();
+  SimulatorConfig config;
+  config.rtol = 1e-10;
+  config.atol = 1e-12;
+  Simulator sim(*diagram, config);
+  sim.AdvanceTo(1.0);
+  EXPECT_NEAR(sim.get_context().GetSubsystemContext(*sampler).discrete_state()[0], std::exp(-1.0), 1e-9);
+  EXPECT_EQ(sim.stats().discrete_updates, 5);   // 0, 0.25, 0.5, 0.75, 1.0
+  EXPECT_EQ(sim.stats().reinitializations, 3);  // after 0.25, 0.5, 0.75 (lazily, before the next step)
+  EXPECT_EQ(sim.stats().events(), 5);
+}
+
+TEST(SimulatorEvents, BouncingBallImpactTimesMatchAnalytic) {
+  const double h0 = 1.0, g = 9.81, e = 0.8;
+  for (IntegratorKind kind : kAllIntegrators) {
+    BouncingBall ball(h0, g, e);
+    SimulatorConfig config;
+    config.integrator = kind;
+    config.rtol = 1e-11;
+    config.atol = 1e-12;
+    Simulator sim(ball, config);
+    // Impacts: t1 = sqrt(2 h0 / g); each flight after impact k lasts 2 e^k v1 / g.
+    const double t1 = std::sqrt(2 * h0 / g), v1 = g * t1;
+    std::vector<double> expected{t1};
+    for (int k = 1; k < 6; ++k) expected.push_back(expected.back() + 2 * std::pow(e, k) * v1 / g);
+    sim.AdvanceTo(expected.back() + 0.1);
+    ASSERT_EQ(ball.impacts().size(), expected.size()) << to_string(kind);
+    for (std::size_t k = 0; k < expected.size(); ++k)
+      EXPECT_NEAR(ball.impacts()[k], expected[k], 1e-8) << to_string(kind) << " impact " << k;
+    EXPECT_EQ(sim.stats().witness_events, 6);
+    // Energy after impact k is e^(2k) of the initial one.
+    const auto x = sim.get_context().continuous_state();
+    const double energy = 0.5 * x[1] * x[1] + g * x[0];
+    EXPECT_NEAR(energy, g * h0 * std::pow(e, 12), 1e-7) << to_string(kind);
+  }
+}
+
+TEST(SimulatorEvents, WitnessOnTimeWithoutContinuousState) {
+  // Discrete-only diagram with a time witness: a dummy state carries the
+  // root finding.
+  class Alarm : public LeafSystem {
+   public:
+    Alarm() : LeafSystem("alarm") {
+      DeclareDiscreteState(Vector::Zero(2));
+      DeclareVectorOutputPort("y", 2, Feedthrough::None(),
+                              [](const Context& c, VectorRef y) { y = c.discrete_state(); });
+      DeclareWitnessFunction(
+          "t_alarm", CrossingDirection::kRising, [](const Context& c) { return c.time() - 0.625; },
+          [](Context& c) {
+            c.get_mutable_discrete_state()[0] += 1;
+            c.get_mutable_discrete_state()[1] = c.time();
+          });
+    }
+  } alarm;
+  Simulator sim(alarm);
+  sim.AdvanceTo(2.0);
+  EXPECT_EQ(sim.get_context().discrete_state()[0], 1.0);
+  EXPECT_NEAR(sim.get_context().discrete_state()[1], 0.625, 1e-12);
+}
+
+TEST(SimulatorEvents, TimeBreakpointIsHitExactly) {
+  // y = max(0, t - 0.3) integrated: x(1) = 0.7^2 / 2.
+  DiagramBuilder builder("kink");
+  auto* src = builder.AddSystem<TimeSource>(
+      "ramp", [](double t) { return std::max(0.0, t - 0.3); }, std::vector<double>{0.3});
+  auto* integ = builder.AddSystem<TestIntegrator>("integ", 1);
+  auto* rec = builder.AddSystem<Recorder>("steps", 1, 0.0);
+  builder.Connect(src->get_output_port(), integ->get_input_port());
+  builder.Connect(integ->get_output_port(), rec->get_input_port());
+  auto diagram = builder.Build();
+  SimulatorConfig config;
+  config.rtol = 1e-10;
+  config.atol = 1e-12;
+  Simulator sim(*diagram, config);
+  sim.AdvanceTo(1.0);
+  const auto& t = rec->times();
+  EXPECT_EQ(std::count(t.begin(), t.end(), 0.3), 1);  // a step ended exactly at the kink
+  EXPECT_EQ(sim.stats().breakpoints, 1);
+  EXPECT_EQ(sim.stats().reinitializations, 1);
+  EXPECT_NEAR(sim.get_context().GetSubsystemContext(*integ).continuous_state()[0], 0.245, 1e-9);
+  for (std::size_t i = 1; i < t.size(); ++i) EXPECT_GT(t[i], t[i - 1]);
+}
+
+TEST(SimulatorEvents, InitializationEventSetsStateFromInput) {
+  DiagramBuilder builder("init");
+  auto* src = builder.AddSystem<TimeSource>("level", [](double) { return 3.5; });
+  auto* lag = builder.AddSystem<LagStartingOnInput>("lag", 0.1);
+  builder.Connect(src->get_output_port(), lag->get_input_port());
+  auto diagram = builder.Build();
+  Simulator sim(*diagram);
+  sim.Initialize();
+  EXPECT_EQ(sim.get_context().GetSubsystemContext(*lag).continuous_state()[0], 3.5);
+  sim.AdvanceTo(1.0);  // at rest on its input: stays there
+  EXPECT_NEAR(sim.get_context().GetSubsystemContext(*lag).continuous_state()[0], 3.5, 1e-12);
+}
+
+TEST(SimulatorEvents, InitializationRunsUpstreamFirst) {
+  // Two lags in series, declared downstream first: the downstream lag must
+  // start on the upstream lag's initialized value, not on its default 0.
+  DiagramBuilder builder("init_chain");
+  auto* second = builder.AddSystem<LagStartingOnInput>("second", 0.1);
+  auto* first = builder.AddSystem<LagStartingOnInput>("first", 0.1);
+  auto* src = builder.AddSystem<TimeSource>("level", [](double) { return -2.0; });
+  builder.Connect(src->get_output_port(), first->get_input_port());
+  builder.Connect(first->get_output_port(), second->get_input_port());
+  auto diagram = builder.Build();
+  Simulator sim(*diagram);
+  sim.Initialize();
+  EXPECT_EQ(sim.get_context().GetSubsystemContext(*first).continuous_state()[0], -2.0);
+  EXPECT_EQ(sim.get_context().GetSubsystemContext(*second).continuous_state()[0], -2.0);
+}
+
+TEST(SimulatorEvents, MonitorStopsEarlyWithReasonAndState) {
+  LinearOde ode("decay", Matrix::Constant(1, 1, -1.0), Vector::Ones(1));
+  SimulatorConfig config;
+  config.rtol = 1e-9;
+  config.atol = 1e-12;
+  Simulator sim(ode, config);
+  int calls = 0;
+  sim.set_monitor([&](const Context& c) {
+    ++calls;
+    if (c.continuous_state()[0] < 0.5) return MonitorStatus::Stop("x fell below 0.5");
+    return MonitorStatus::Continue();
+  });
+  const SimulationResult r = sim.AdvanceTo(10.0);
+  EXPECT_TRUE(r.stopped_early);
+  EXPECT_EQ(r.stop_reason, "x fell below 0.5");
+  EXPECT_EQ(sim.get_context().time(), r.t_final);
+  EXPECT_GT(r.t_final, std::log(2.0));  // stopped on the first step past x = 0.5
+  EXPECT_LT(r.t_final, 2.0);
+  EXPECT_NEAR(sim.get_context().continuous_state()[0], std::exp(-r.t_final), 1e-8);
+  EXPECT_EQ(calls, sim.stats().steps);  // once after every step
+  // Without a stop the run reaches the end and says so.
+  sim.set_monitor(nullptr);
+  const SimulationResult r2 = sim.AdvanceTo(3.0);
+  EXPECT_FALSE(r2.stopped_early);
+  EXPECT_TRUE(r2.stop_reason.empty());
+  EXPECT_EQ(r2.t_final, 3.0);
+  EXPECT_NEAR(sim.get_context().continuous_state()[0], std::exp(-3.0), 1e-8);
+}
+
+TEST(SimulatorEvents, PeriodicPublishUsesDenseOutputWithoutForcingSteps) {
+  auto rec = WithRecorder(
+      std::make_unique<LinearOde>("decay", Matrix::Constant(1, 1, -1.0), Vector::Ones(1)), 0.01);
+  SimulatorConfig config;
+  config.rtol = 1e-8;
+  config.atol = 1e-10;
+  Simulator sim(*rec.diagram, config);
+  sim.AdvanceTo(5.0);
+  const auto& t = rec.recorder->times();
+  ASSERT_EQ(t.size(), 501u);
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    EXPECT_EQ(t[k], static_cast<double>(k) * 0.01);
+    EXPECT_NEAR(rec.recorder->values()[k][0], std::exp(-t[k]), 1e-7);
+  }
+  EXPECT_LT(sim.stats().steps, 250);  // far fewer steps than publishes
+  EXPECT_EQ(sim.stats().reinitializations, 0);
+  EXPECT_EQ(sim.stats().events(), 0);  // publishes are not events
+}
+
+TEST(SimulatorEvents, AdvanceToContinuesAndPicksUpStateChanges) {
+  LinearOde ode("decay", Matrix::Constant(1, 1, -1.0), Vector::Ones(1));
+  SimulatorConfig config;
+  config.rtol = 1e-10;
+  config.atol = 1e-12;
+  Simulator sim(ode, config);
+  for (int k = 1; k <= 4; ++k) {
+    const SimulationResult r = sim.AdvanceTo(0.25 * k);
+    EXPECT_EQ(r.t_final, 0.25 * k);
+    EXPECT_EQ(sim.get_context().time(), 0.25 * k);
+  }
+  EXPECT_NEAR(sim.get_context().continuous_state()[0], std::exp(-1.0), 1e-9);
+  EXPECT_EQ(sim.stats().reinitializations, 0);  // plain continuation, no restart
+  // A state change between calls restarts the integrator from the new state.
+  sim.get_mutable_context().get_mutable_continuous_state()[0] = 2.0;
+  sim.AdvanceTo(2.0);
+  EXPECT_NEAR(sim.get_context().continuous_state()[0], 2.0 * std::exp(-1.0), 1e-9);
+  EXPECT_EQ(sim.stats().reinitializations, 1);
+}
+
+}  // namespace
+}  // namespace blockwork::simtest
