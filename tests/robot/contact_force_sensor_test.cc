@@ -8,6 +8,8 @@
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
 
+#include "support/allocation_counter.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
@@ -161,6 +163,20 @@ TEST(ContactForceSensorInDiagram, SimulatorStopsAtContactOnset) {
   // And by the end the tool is pressing on the surface.
   const Vector F_n = d->get_output_port("F_n").Eval(sim.get_context());
   EXPECT_LT(F_n(1), 0.0);
+}
+
+TEST_F(ContactForceSensorTest, EvaluationDoesNotAllocate) {
+  SetY(-0.41);
+  Vector F(2), c(1);
+  double w = 0.0;
+  const long n = test::CountAllocations([&] {
+    sensor_.CalcOutput(*ctx_, OutputPortIndex(0), F);
+    sensor_.CalcOutput(*ctx_, OutputPortIndex(1), c);
+    w = sensor_.witness_functions()[0].guard(*ctx_);
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_NEAR(F(1), -1.0, 1e-12);
+  EXPECT_NEAR(w, 0.01, 1e-15);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include "framework/context.h"
 #include "framework/simulator.h"
 
+#include "support/allocation_counter.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -232,6 +234,20 @@ TEST(FlexibleJointArmTest, ValidationNamesBlockAndParameter) {
   p.q0(0) = std::nan("");
   EXPECT_NE(message(p).find("q0"), std::string::npos);
   EXPECT_EQ(message(FlexibleJointArmParams()), "");
+}
+
+TEST(FlexibleJointArmTest, EvaluationDoesNotAllocate) {
+  FlexibleJointArm arm(MovingParams(9.81));
+  auto ctx = arm.CreateDefaultContext();
+  ctx->FixInputPortValue("u", V2(1, 2));
+  ctx->FixInputPortValue("F_s", V2(0.5, -2));
+  Vector y(2), xdot(8);
+  const long n = test::CountAllocations([&] {
+    for (int k = 0; k < arm.num_output_ports(); ++k) arm.CalcOutput(*ctx, OutputPortIndex(k), y);
+    arm.CalcLeafTimeDerivatives(*ctx, xdot);
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_GT(xdot.norm(), 0.0);
 }
 
 }  // namespace

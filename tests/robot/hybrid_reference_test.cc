@@ -5,6 +5,8 @@
 
 #include "framework/context.h"
 
+#include "support/allocation_counter.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -174,6 +176,19 @@ TEST(HybridReferenceTest, ValidationNamesTheParameter) {
   p = HybridReferenceParams();
   p.T_f = 0.0;
   EXPECT_NE(message(p).find("T_f"), std::string::npos);
+}
+
+TEST(HybridReferenceTest, EvaluationDoesNotAllocate) {
+  HybridReference ref;
+  auto ctx = ref.CreateDefaultContext();
+  ctx->SetTime(3.3);
+  Vector y2(2), y1(1);
+  const long n = test::CountAllocations([&] {
+    for (int k = 0; k < 3; ++k) ref.CalcOutput(*ctx, OutputPortIndex(k), y2);
+    for (int k = 3; k < 5; ++k) ref.CalcOutput(*ctx, OutputPortIndex(k), y1);
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_EQ(y1(0), 0.0);  // Ḟ_d on the plateau
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 
 #include "framework/context.h"
 
+#include "support/allocation_counter.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -204,6 +206,24 @@ TEST(StribeckFrictionValidation, RejectsInconsistentParameters) {
   p = StribeckFrictionParams();
   p.mu_s = p.mu_c;  // no Stribeck dip: allowed
   EXPECT_EQ(message(p), "");
+}
+
+TEST_F(StribeckFrictionBlockTest, EvaluationDoesNotAllocate) {
+  StribeckFrictionParams p;
+  p.sign_mode = SignMode::kExact;
+  StribeckFriction b(p);
+  auto ctx = b.CreateDefaultContext();
+  Set(b, *ctx, 0.1, -2.0);
+  Vector F(2), mu(1);
+  double w = 0.0;
+  const long n = test::CountAllocations([&] {
+    b.CalcOutput(*ctx, b.get_output_port("F_t").index(), F);
+    b.CalcOutput(*ctx, b.get_output_port("mu").index(), mu);
+    w = b.witness_functions()[0].guard(*ctx);
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_GT(F(0), 0.0);
+  EXPECT_EQ(w, 0.1);
 }
 
 }  // namespace
