@@ -1037,6 +1037,7 @@ SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
         // state of the failing evaluation (the message names that one).
         if (nx > 0) context.all_continuous_state() = x_accepted;
         context.SetTime(t);
+        need_reinit = true;  // a later AdvanceTo restarts from there
         if (pending) RethrowPending();
         ThrowFlag(flag, t, t_stop);
       }
