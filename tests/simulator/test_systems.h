@@ -119,6 +119,7 @@ class TestSampler : public LeafSystem {
 class BouncingBall : public LeafSystem {
  public:
   BouncingBall(double h0, double g, double e) : LeafSystem("ball"), g_(g), e_(e) {
+    impacts_.reserve(64);  // the handler must not allocate (allocation test)
     DeclareContinuousState((Vector(2) << h0, 0.0).finished(), {"h", "v"});
     DeclareVectorOutputPort("y", 2, Feedthrough::None(), &BouncingBall::CalcY);
     DeclareWitnessFunction(
