@@ -1,0 +1,161 @@
+#include "blocks/block_registry.h"
+
+#include "blocks/adder.h"
+#include "blocks/first_order_lag.h"
+#include "blocks/gain.h"
+#include "blocks/gaussian_noise_source.h"
+#include "blocks/signal_logger.h"
+#include "blocks/zero_order_hold.h"
+#include "framework/context.h"
+#include "framework/leaf_system.h"
+
+#include "block_test_util.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace blockwork {
+namespace {
+
+using block_test::ErrorOf;
+using block_test::Vec;
+using ::testing::HasSubstr;
+
+TEST(BlockRegistry, ListsThePrimitiveTypes) {
+  const std::vector<std::string> expected = {"adder",      "constant",        "demux",           "first_order_lag",
+                                             "gain",       "gaussian_noise",  "integrator",      "mux",
+                                             "product",    "saturation",      "signal_logger",   "zero_order_hold"};
+  EXPECT_EQ(BlockRegistry::WithPrimitiveBlocks().type_names(), expected);
+  for (const std::string& type : expected) EXPECT_TRUE(DefaultBlockRegistry().Has(type)) << type;
+  EXPECT_THAT(DefaultBlockRegistry().Describe("gain"), HasSubstr("k (numbers, optional): scalar gain"));
+}
+
+TEST(BlockRegistry, BuildsEachPrimitiveWithItsPorts) {
+  struct Case {
+    std::string type;
+    ParameterMap numbers;
+    StringParameterMap strings;
+    int inputs, outputs, out_size, xc, xd;
+  };
+  const std::vector<Case> cases = {
+      {"constant", {{"value", {1, 2, 3}}}, {}, 0, 1, 3, 0, 0},
+      {"gain", {{"k", {2}}, {"size", {4}}}, {}, 1, 1, 4, 0, 0},
+      {"gain", {{"matrix", {1, 2, 3, 4, 5, 6}}, {"rows", {2}}}, {}, 1, 1, 2, 0, 0},
+      {"adder", {{"size", {2}}}, {{"signs", "+-+"}}, 3, 1, 2, 0, 0},
+      {"adder", {{"size", {1}}, {"num_inputs", {2}}}, {}, 2, 1, 1, 0, 0},
+      {"integrator", {{"size", {3}}}, {}, 1, 1, 3, 3, 0},
+      {"integrator", {{"initial_value", {1, 2}}}, {}, 1, 1, 2, 2, 0},
+      {"mux", {{"input_sizes", {1, 2}}}, {}, 2, 1, 3, 0, 0},
+      {"demux", {{"output_sizes", {1, 2}}}, {}, 1, 2, 1, 0, 0},
+      {"saturation", {{"lower", {-1}}, {"upper", {1}}, {"size", {3}}}, {}, 1, 1, 3, 0, 0},
+      {"zero_order_hold", {{"period", {0.1}}, {"size", {2}}}, {}, 1, 1, 2, 0, 2},
+      {"gaussian_noise", {{"std", {0.05}}, {"period", {1e-3}}, {"size", {2}}, {"seed", {7}}}, {}, 0, 1, 2, 0, 2},
+      {"first_order_lag", {{"tau", {0.1, 0.2}}}, {}, 1, 1, 2, 2, 0},
+      {"product", {{"size", {2}}}, {}, 2, 1, 2, 0, 0},
+      {"signal_logger", {{"size", {2}}, {"period", {0.01}}}, {}, 1, 0, 0, 0, 0},
+  };
+  for (const Case& c : cases) {
+    auto block = MakeBlock(c.type, "b", c.numbers, c.strings);
+    ASSERT_NE(block, nullptr) << c.type;
+    EXPECT_EQ(block->name(), "b");
+    EXPECT_EQ(block->num_input_ports(), c.inputs) << c.type;
+    EXPECT_EQ(block->num_output_ports(), c.outputs) << c.type;
+    if (c.outputs > 0) {
+      EXPECT_EQ(block->get_output_port(OutputPortIndex(0)).size(), c.out_size) << c.type;
+    }
+    EXPECT_EQ(block->num_continuous_states(), c.xc) << c.type;
+    EXPECT_EQ(block->num_discrete_states(), c.xd) << c.type;
+  }
+}
+
+TEST(BlockRegistry, ParametersReachTheBlock) {
+  auto gain = MakeBlock("gain", "g", {{"matrix", {1, 2, 3, 4, 5, 6}}, {"rows", {2}}});
+  auto ctx = gain->CreateDefaultContext();
+  ctx->FixInputPortValue(InputPortIndex(0), Vec({1.0, 0.0, 0.0}));
+  EXPECT_EQ(gain->get_output_port().Eval(*ctx), Vec({1.0, 4.0}));  // row-major: first column is [1, 4]
+  auto adder = MakeBlock("adder", "a", {{"size", {1}}}, {{"signs", "-+"}});
+  EXPECT_EQ(static_cast<const Adder&>(*adder).signs(), "-+");
+  auto zoh = MakeBlock("zero_order_hold", "z", {{"period", {0.2}}, {"offset", {0.1}}, {"initial_value", {5}}});
+  EXPECT_EQ(static_cast<const ZeroOrderHold&>(*zoh).offset(), 0.1);
+  EXPECT_EQ(zoh->CreateDefaultContext()->discrete_state(), Vec({5.0}));
+  auto noise = MakeBlock("gaussian_noise", "n", {{"std", {0.05}}, {"period", {1e-3}}, {"seed", {99}}});
+  EXPECT_EQ(static_cast<const GaussianNoiseSource&>(*noise).seed(), 99u);
+  auto lag = MakeBlock("first_order_lag", "l", {{"tau", {0.5}}, {"size", {2}}, {"start_at_rest", {1}}});
+  EXPECT_TRUE(static_cast<const FirstOrderLag&>(*lag).start_at_rest());
+  auto logger = MakeBlock("signal_logger", "log", {{"size", {1}}});
+  EXPECT_TRUE(static_cast<const SignalLogger&>(*logger).per_step());
+}
+
+TEST(BlockRegistry, ErrorsNameTheProblem) {
+  EXPECT_THAT(ErrorOf([] { MakeBlock("gian", "g", {}); }),
+              HasSubstr("MakeBlock: unknown block type 'gian'; valid types: 'adder', 'constant', 'demux'"));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("product", "p", {}); }),
+              HasSubstr("MakeBlock('product', 'p'): missing parameter 'size'"));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("product", "p", {{"size", {1}}, {"sise", {2}}}); }),
+              HasSubstr("MakeBlock('product', 'p'): unknown parameter 'sise'; valid parameters: 'size'"));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("adder", "a", {{"size", {1}}, {"signs", {1}}}); }),
+              HasSubstr("MakeBlock('adder', 'a'): parameter 'signs' must be a string"));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("product", "p", {}, {{"size", "2"}}); }),
+              HasSubstr("MakeBlock('product', 'p'): parameter 'size' must be a list of numbers"));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("product", "p", {{"size", {2.5}}}); }),
+              HasSubstr("MakeBlock('product', 'p'): parameter 'size' is 2.5; expected an integer"));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("product", "p", {{"size", {1, 2}}}); }),
+              HasSubstr("parameter 'size' has 2 numbers; expected exactly one"));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("adder", "a", {{"size", {1}}}); }),
+              HasSubstr("MakeBlock('adder', 'a'): parameter 'signs' is missing (give 'signs'"));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("gain", "g", {{"k", {1}}, {"matrix", {1}}}); }),
+              HasSubstr("parameter 'matrix' cannot be given together with 'k'"));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("gain", "g", {{"matrix", {1, 2, 3}}, {"rows", {2}}}); }),
+              HasSubstr("parameter 'matrix' has 3 numbers, not a positive multiple of rows = 2"));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("saturation", "s", {{"lower", {0, 0}}, {"upper", {1, 1, 1}}}); }),
+              HasSubstr("parameter 'lower' has 2 numbers; expected 1 or 3"));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("gaussian_noise", "n", {{"std", {1}}, {"period", {1}}, {"seed", {-1}}}); }),
+              HasSubstr("parameter 'seed' is -1; expected an integer in [0, 2^53]"));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("first_order_lag", "l", {{"tau", {1}}, {"start_at_rest", {2}}}); }),
+              HasSubstr("parameter 'start_at_rest' is 2; expected 0 or 1"));
+  // The block's own validation still applies.
+  EXPECT_THAT(ErrorOf([] { MakeBlock("zero_order_hold", "z", {{"period", {-1}}, {"size", {1}}}); }),
+              HasSubstr("ZeroOrderHold 'z': parameter 'period' is -1; expected a finite value > 0"));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("adder", "a", {{"size", {1}}}, {{"signs", "+x"}}); }),
+              HasSubstr("Adder 'a': parameter 'signs' is \"+x\""));
+}
+
+class Doubler final : public LeafSystem {
+ public:
+  Doubler(std::string name, int size) : LeafSystem(std::move(name)) {
+    u_ = DeclareInputPort("u", size);
+    DeclareVectorOutputPort("y", size, Feedthrough::On({u_}),
+                            [this](const Context& c, VectorRef y) { y = 2.0 * c.input(u_); });
+  }
+
+ private:
+  InputPortIndex u_;
+};
+
+BlockType DoublerType() {
+  return {"y = 2 u",
+          {{"size", BlockParameterSpec::Kind::kNumbers, true, "size"}},
+          [](const BlockArguments& a) -> std::unique_ptr<System> {
+            return std::make_unique<Doubler>(a.name(), a.integer("size"));
+          }};
+}
+
+TEST(BlockRegistry, OtherLibrariesRegisterTheirBlocks) {
+  BlockRegistry registry;
+  registry.Register("doubler", DoublerType());
+  auto d = registry.Make("doubler", "dbl", {{"size", {2}}});
+  auto ctx = d->CreateDefaultContext();
+  ctx->FixInputPortValue(InputPortIndex(0), Vec({1.0, -3.0}));
+  EXPECT_EQ(d->get_output_port().Eval(*ctx), Vec({2.0, -6.0}));
+  EXPECT_THAT(ErrorOf([&] { registry.Register("doubler", DoublerType()); }),
+              HasSubstr("BlockRegistry::Register: type 'doubler' is already registered"));
+  EXPECT_THAT(ErrorOf([&] { registry.Make("gain", "g", {}); }), HasSubstr("valid types: 'doubler'"));
+  EXPECT_THAT(ErrorOf([&] { registry.Register("empty", BlockType{}); }),
+              HasSubstr("BlockRegistry::Register('empty'): no factory"));
+  // The default registry, as the robot library would use it.
+  if (!DefaultBlockRegistry().Has("test_doubler")) RegisterBlock("test_doubler", DoublerType());
+  EXPECT_EQ(MakeBlock("test_doubler", "d2", {{"size", {3}}})->get_output_port().size(), 3);
+}
+
+}  // namespace
+}  // namespace blockwork

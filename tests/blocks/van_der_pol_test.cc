@@ -1,0 +1,89 @@
+// Van der Pol from primitive blocks (issue 5, item 5):
+//   x1' = x2,  x2' = mu (1 - x1^2) x2 - x1,  x(0) = [2, 0],
+// built from two integrators, a constant, products, adders and a gain, and
+// checked against reference values of x(20) for mu = 1.
+#include "blocks/adder.h"
+#include "blocks/constant.h"
+#include "blocks/gain.h"
+#include "blocks/integrator.h"
+#include "blocks/product.h"
+#include "framework/diagram_builder.h"
+#include "framework/simulator.h"
+
+#include "block_test_util.h"
+
+#include <gtest/gtest.h>
+
+namespace blockwork {
+namespace {
+
+using block_test::Vec;
+
+std::unique_ptr<Diagram> VanDerPol(double mu) {
+  DiagramBuilder b("vdp");
+  auto* x1 = b.AddSystem<Integrator>(Vec({2.0}), "x1");
+  auto* x2 = b.AddSystem<Integrator>(Vec({0.0}), "x2");
+  auto* one = b.AddSystem<Constant>(1.0, "one");
+  auto* sq = b.AddSystem<Product>(1, "x1_squared");
+  auto* damp = b.AddSystem<Adder>("+-", 1, "one_minus_x1_squared");
+  auto* prod = b.AddSystem<Product>(1, "times_x2");
+  auto* k = b.AddSystem<Gain>(mu, 1, "mu");
+  auto* sum = b.AddSystem<Adder>("+-", 1, "x2_dot");
+  b.Connect(x2->get_output_port(), x1->get_input_port());
+  b.Connect(x1->get_output_port(), sq->get_input_port(sq->u0()));
+  b.Connect(x1->get_output_port(), sq->get_input_port(sq->u1()));
+  b.Connect(one->get_output_port(), damp->get_input_port(damp->u(0)));
+  b.Connect(sq->get_output_port(), damp->get_input_port(damp->u(1)));
+  b.Connect(damp->get_output_port(), prod->get_input_port(prod->u0()));
+  b.Connect(x2->get_output_port(), prod->get_input_port(prod->u1()));
+  b.Connect(prod->get_output_port(), k->get_input_port());
+  b.Connect(k->get_output_port(), sum->get_input_port(sum->u(0)));
+  b.Connect(x1->get_output_port(), sum->get_input_port(sum->u(1)));
+  b.Connect(sum->get_output_port(), x2->get_input_port());
+  b.ExportOutput(x1->get_output_port(), "x1");
+  b.ExportOutput(x2->get_output_port(), "x2");
+  return b.Build();
+}
+
+TEST(VanDerPolFromPrimitives, DerivativesMatchTheEquations) {
+  auto d = VanDerPol(1.5);
+  auto ctx = d->CreateDefaultContext();
+  ctx->all_continuous_state() = Vec({0.5, -2.0});  // leaf order x1, x2
+  Vector xdot(2);
+  d->CalcTimeDerivatives(*ctx, xdot);
+  EXPECT_DOUBLE_EQ(xdot[0], -2.0);
+  EXPECT_DOUBLE_EQ(xdot[1], 1.5 * (1.0 - 0.25) * -2.0 - 0.5);
+}
+
+TEST(VanDerPolFromPrimitives, MuOneMatchesReferenceAtT20) {
+  auto d = VanDerPol(1.0);
+  SimulatorConfig config;
+  config.rtol = 1e-10;
+  config.atol = 1e-10;
+  Simulator sim(*d, config);
+  sim.AdvanceTo(20.0);
+  // Reference x(20) = [2.008150, -0.042509], given to 6 decimals (rounding
+  // error <= 5e-7); at rtol 1e-10 the solution's own error is far smaller.
+  EXPECT_NEAR(d->get_output_port("x1").Eval(sim.get_context())[0], 2.008150, 1e-6);
+  EXPECT_NEAR(d->get_output_port("x2").Eval(sim.get_context())[0], -0.042509, 1e-6);
+}
+
+TEST(VanDerPolFromPrimitives, StiffMuThousandMatchesReferenceAtT3000) {
+  // Relaxation oscillation: x1 jumps between about +-2 in O(1/mu) time every
+  // ~(3 - 2 ln 2) mu s; BDF takes the slow phases in large steps.
+  auto d = VanDerPol(1000.0);
+  SimulatorConfig config;
+  config.rtol = 1e-9;
+  config.atol = 1e-9;
+  config.max_steps = 1000000;
+  Simulator sim(*d, config);
+  sim.AdvanceTo(3000.0);
+  // Reference x(3000) = [-1.510607, 0.001178], given to 6 decimals. On the
+  // slow manifold x2 ~ -x1 / (mu (x1^2 - 1)) is tiny and x1 drifts slowly,
+  // so x1 is the sensitive one (this run: 1.2e-6 from the reference).
+  EXPECT_NEAR(d->get_output_port("x1").Eval(sim.get_context())[0], -1.510607, 5e-6);
+  EXPECT_NEAR(d->get_output_port("x2").Eval(sim.get_context())[0], 0.001178, 2e-6);
+}
+
+}  // namespace
+}  // namespace blockwork
