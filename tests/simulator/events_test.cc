@@ -128,6 +128,41 @@ TEST(SimulatorEvents, WitnessOnTimeWithoutContinuousState) {
   EXPECT_NEAR(sim.get_context().discrete_state()[1], 0.625, 1e-12);
 }
 
+TEST(SimulatorEvents, WitnessAtAnUpdateTimeRunsBeforeTheUpdate) {
+  // Witness g = t - 0.5 and a periodic update (period 0.25) at the same
+  // instant: the handler (a := 1) runs first, the update (b := a) sees it.
+  class Both : public LeafSystem {
+   public:
+    Both() : LeafSystem("both") {
+      DeclareDiscreteState(Vector::Zero(3));
+      DeclareVectorOutputPort("y", 3, Feedthrough::None(),
+                              [](const Context& c, VectorRef y) { y = c.discrete_state(); });
+      DeclareWitnessFunction(
+          "half", CrossingDirection::kRising, [](const Context& c) { return c.time() - 0.5; },
+          [](Context& c) {
+            c.get_mutable_discrete_state()[0] = 1;
+            c.get_mutable_discrete_state()[2] = c.time();
+          });
+      DeclarePeriodicDiscreteUpdate(0.25, 0.0,
+                                    [](const Context& c, VectorRef next) { next[1] = c.discrete_state()[0]; });
+    }
+  } both;
+  for (IntegratorKind kind : kAllIntegrators) {
+    SimulatorConfig config;
+    config.integrator = kind;
+    Simulator sim(both, config);
+    sim.AdvanceTo(0.25);
+    EXPECT_EQ(sim.get_context().discrete_state()[1], 0.0);
+    sim.AdvanceTo(0.5);
+    const auto x = sim.get_context().discrete_state();
+    EXPECT_EQ(x[0], 1.0) << to_string(kind);
+    EXPECT_EQ(x[1], 1.0) << to_string(kind);  // the update at 0.5 saw the handler's a = 1
+    EXPECT_DOUBLE_EQ(x[2], 0.5) << to_string(kind);
+    EXPECT_EQ(sim.stats().witness_events, 1);
+    EXPECT_EQ(sim.stats().discrete_updates, 3);  // 0, 0.25, 0.5
+  }
+}
+
 TEST(SimulatorEvents, TimeBreakpointIsHitExactly) {
   // y = max(0, t - 0.3) integrated: x(1) = 0.7^2 / 2.
   DiagramBuilder builder("kink");
