@@ -65,6 +65,7 @@ std::unique_ptr<Context> Context::CreateFor(const System& root) {
     }
     leaf_ctx.push_back(c);
     c->time_ = &s.time;
+    c->params_ = s.params.data();
     c->xc_offset_ = xc;
     c->xc_size_ = leaf->num_continuous_states();
     c->xc_ = s.xc.data() + xc;
@@ -98,6 +99,7 @@ std::unique_ptr<Context> Context::CreateFor(const System& root) {
   if (root.is_diagram()) {
     const auto& diagram = static_cast<const Diagram&>(root);
     ctx->time_ = &s.time;
+    ctx->params_ = s.params.data();
     ctx->xc_ = s.xc.data();
     ctx->xc_size_ = totals.xc;
     ctx->xd_ = s.xd.data();
@@ -122,16 +124,14 @@ std::unique_ptr<Context> Context::CreateFor(const System& root) {
   return ctx;
 }
 
-ConstVectorMap Context::numeric_parameter(ParameterIndex index) const {
-  if (index < 0 || index >= static_cast<int>(param_offsets_.size()))
-    throw Error("numeric_parameter: system '" + system_->path_name() + "' has no parameter with index " +
-                std::to_string(int(index)));
-  return ConstVectorMap(storage_->params.data() + param_offsets_[index], param_sizes_[index]);
+void Context::ThrowBadParameter(ParameterIndex index) const {
+  throw Error("numeric_parameter: system '" + system_->path_name() + "' has no parameter with index " +
+              std::to_string(int(index)));
 }
 
 VectorMap Context::get_mutable_numeric_parameter(ParameterIndex index) {
   numeric_parameter(index);  // validates
-  return VectorMap(storage_->params.data() + param_offsets_[index], param_sizes_[index]);
+  return VectorMap(params_ + param_offsets_[index], param_sizes_[index]);
 }
 
 std::any& Context::abstract_slot(AbstractStateIndex index) const {

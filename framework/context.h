@@ -50,7 +50,11 @@ class Context {
   }
   bool has_input_value(InputPortIndex index) const { return inputs_.at(index) != nullptr; }
 
-  ConstVectorMap numeric_parameter(ParameterIndex index) const;
+  /// Inline: blocks read their parameters in every evaluation.
+  ConstVectorMap numeric_parameter(ParameterIndex index) const {
+    if (static_cast<unsigned>(int(index)) >= param_offsets_.size()) ThrowBadParameter(index);
+    return ConstVectorMap(params_ + param_offsets_[index], param_sizes_[index]);
+  }
   VectorMap get_mutable_numeric_parameter(ParameterIndex index);
 
   template <class T>
@@ -112,6 +116,7 @@ class Context {
   bool is_leaf_root() const { return leaves_.empty(); }
   std::any& abstract_slot(AbstractStateIndex index) const;
   [[noreturn]] void ThrowUnconnectedInput(InputPortIndex index) const;
+  [[noreturn]] void ThrowBadParameter(ParameterIndex index) const;
 
   const System* system_;
   Context* root_{nullptr};
@@ -120,6 +125,7 @@ class Context {
   double* time_{nullptr};
   double* xc_{nullptr};
   double* xd_{nullptr};
+  double* params_{nullptr};  // start of the whole parameter storage
   int xc_offset_{0}, xc_size_{0};
   int xd_offset_{0}, xd_size_{0};
   int abstract_offset_{0};
@@ -129,6 +135,24 @@ class Context {
   std::vector<double*> outputs_;
   std::vector<int> output_sizes_;
   std::vector<std::unique_ptr<Context>> leaves_;  // root of a diagram only
+
+  // Evaluation plans of a diagram's root context, made once by
+  // Diagram::CreateDefaultContext: the diagram's schedule resolved to this
+  // context's buffers, so evaluating is one flat loop with one call per
+  // output port (no lookups through leaf contexts per call).
+  struct OutputStep {
+    const OutputCalc* calc;
+    const Context* context;  // the leaf's context
+    double* buffer;
+    int size;
+  };
+  struct DerivativeStep {
+    const LeafSystem* leaf;
+    const Context* context;
+    int offset, size;  // the leaf's segment of the derivative vector
+  };
+  std::vector<OutputStep> output_plan_;
+  std::vector<DerivativeStep> derivative_plan_;
 };
 
 }  // namespace blockwork

@@ -48,7 +48,20 @@ Diagram::Diagram(std::string name, Blueprint blueprint) : System(std::move(name)
 
 Diagram::~Diagram() = default;
 
-std::unique_ptr<Context> Diagram::CreateDefaultContext() const { return Context::CreateFor(*this); }
+std::unique_ptr<Context> Diagram::CreateDefaultContext() const {
+  std::unique_ptr<Context> ctx = Context::CreateFor(*this);
+  // Resolve the schedule to this context's buffers once (see Context::OutputStep).
+  ctx->output_plan_.reserve(schedule_calcs_.size());
+  for (const ScheduledCalc& e : schedule_calcs_) {
+    const Context& c = *ctx->leaves_[e.leaf];
+    ctx->output_plan_.push_back({e.calc, &c, c.outputs_[e.port], c.output_sizes_[e.port]});
+  }
+  ctx->derivative_plan_.reserve(stateful_leaves_.size());
+  for (int k : stateful_leaves_)
+    ctx->derivative_plan_.push_back(
+        {leaves_[k], ctx->leaves_[k].get(), xc_offsets_[k], leaves_[k]->num_continuous_states()});
+  return ctx;
+}
 
 void Diagram::Flatten() {
   // Leaves of every child, in child order; remember each child's first leaf.
@@ -218,10 +231,7 @@ void Diagram::ComputeSchedule() {
 }
 
 void Diagram::DoEvalAllOutputs(const Context& context) const {
-  for (const ScheduledCalc& e : schedule_calcs_) {
-    const Context& c = *context.leaves_[e.leaf];
-    (*e.calc)(c, c.mutable_output_buffer(OutputPortIndex(e.port)));
-  }
+  for (const Context::OutputStep& s : context.output_plan_) (*s.calc)(*s.context, VectorMap(s.buffer, s.size));
 }
 
 void Diagram::DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const {
@@ -231,11 +241,8 @@ void Diagram::DoCalcOutput(const Context& context, OutputPortIndex index, Vector
 
 void Diagram::DoCalcAllTimeDerivatives(const Context& context, VectorRef derivatives) const {
   DoEvalAllOutputs(context);
-  for (int k : stateful_leaves_) {
-    const LeafSystem& leaf = *leaves_[k];
-    leaf.DoCalcTimeDerivatives(*context.leaves_[k],
-                               derivatives.segment(xc_offsets_[k], leaf.num_continuous_states()));
-  }
+  for (const Context::DerivativeStep& s : context.derivative_plan_)
+    s.leaf->DoCalcTimeDerivatives(*s.context, VectorMap(derivatives.data() + s.offset, s.size));
 }
 
 int Diagram::leaf_index(const System& leaf) const {

@@ -23,8 +23,8 @@ void DiagramBuilder::ThrowIfBuilt(const char* what) const {
 }
 
 void DiagramBuilder::ThrowIfNotOwned(const System& system, const char* what) const {
-  for (const auto& s : systems_)
-    if (s.get() == &system) return;
+  const auto it = by_name_.find(system.name());
+  if (it != by_name_.end() && it->second == &system) return;
   throw Error(std::string(what) + ": system '" + system.name() + "' was not added to the builder of diagram '" +
               name_ + "'");
 }
@@ -44,18 +44,15 @@ void DiagramBuilder::AddSystemImpl(std::unique_ptr<System> system) {
   if (HasSystem(system->name()))
     throw Error("AddSystem: diagram '" + name_ + "' already has a system named '" + system->name() +
                 "'; names must be unique (existing: " + QuoteList(SystemNames()) + ")");
+  by_name_.emplace(system->name(), system.get());
   systems_.push_back(std::move(system));
 }
 
-bool DiagramBuilder::HasSystem(const std::string& name) const {
-  for (const auto& s : systems_)
-    if (s->name() == name) return true;
-  return false;
-}
+bool DiagramBuilder::HasSystem(const std::string& name) const { return by_name_.count(name) != 0; }
 
 System& DiagramBuilder::GetSystemByName(const std::string& name) const {
-  for (const auto& s : systems_)
-    if (s->name() == name) return *s;
+  const auto it = by_name_.find(name);
+  if (it != by_name_.end()) return *it->second;
   throw Error("diagram '" + name_ + "' has no system named '" + name + "'; valid systems: " +
               QuoteList(SystemNames()));
 }
@@ -80,9 +77,8 @@ const InputPort& DiagramBuilder::GetInputPortByName(const std::string& qualified
 }
 
 const OutputPort* DiagramBuilder::GetConnectedSource(const InputPort& to) const {
-  for (const auto& c : connections_)
-    if (c.to == &to) return c.from;
-  return nullptr;
+  const auto it = source_of_.find(&to);
+  return it == source_of_.end() ? nullptr : it->second;
 }
 
 void DiagramBuilder::Connect(const OutputPort& from, const InputPort& to) {
@@ -95,11 +91,11 @@ void DiagramBuilder::Connect(const OutputPort& from, const InputPort& to) {
   if (const OutputPort* prev = GetConnectedSource(to))
     throw Error("Connect: " + Describe(to) + " is already connected to " + Describe(*prev) +
                 "; an input reads exactly one output (Disconnect it first)");
-  for (const auto& e : exported_inputs_)
-    for (const InputPort* t : e.targets)
-      if (t == &to)
-        throw Error("Connect: " + Describe(to) + " is already exported as diagram input '" + e.name + "'");
+  if (const auto e = exported_input_of_.find(&to); e != exported_input_of_.end())
+    throw Error("Connect: " + Describe(to) + " is already exported as diagram input '" +
+                exported_inputs_[e->second].name + "'");
   connections_.push_back({&from, &to});
+  source_of_[&to] = &from;
 }
 
 void DiagramBuilder::Connect(const std::string& from, const std::string& to) {
@@ -114,6 +110,7 @@ void DiagramBuilder::Disconnect(const OutputPort& from, const InputPort& to) {
   if (it == connections_.end())
     throw Error("Disconnect: " + Describe(from) + " is not connected to " + Describe(to));
   connections_.erase(it);
+  source_of_.erase(&to);
 }
 
 void DiagramBuilder::Disconnect(const std::string& from, const std::string& to) {
@@ -139,7 +136,17 @@ void DiagramBuilder::RemoveSystem(const System& system) {
   exported_outputs_.erase(std::remove_if(exported_outputs_.begin(), exported_outputs_.end(),
                                          [&](const Diagram::ExportedOutput& e) { return &e.source->system() == &system; }),
                           exported_outputs_.end());
+  by_name_.erase(system.name());  // before the system is destroyed
   systems_.erase(std::find_if(systems_.begin(), systems_.end(), [&](const auto& s) { return s.get() == &system; }));
+  RebuildPortIndexes();
+}
+
+void DiagramBuilder::RebuildPortIndexes() {
+  source_of_.clear();
+  for (const auto& c : connections_) source_of_[c.to] = c.from;
+  exported_input_of_.clear();
+  for (size_t k = 0; k < exported_inputs_.size(); ++k)
+    for (const InputPort* t : exported_inputs_[k].targets) exported_input_of_[t] = static_cast<int>(k);
 }
 
 void DiagramBuilder::RemoveSystem(const std::string& name) { RemoveSystem(GetSystemByName(name)); }
@@ -150,18 +157,21 @@ InputPortIndex DiagramBuilder::ExportInput(const InputPort& input, std::string n
   if (name.empty()) name = input.name();
   if (const OutputPort* prev = GetConnectedSource(input))
     throw Error("ExportInput: " + Describe(input) + " is already connected to " + Describe(*prev));
+  if (const auto it = exported_input_of_.find(&input); it != exported_input_of_.end())
+    throw Error("ExportInput: " + Describe(input) + " is already exported as '" + exported_inputs_[it->second].name +
+                "'");
   for (size_t k = 0; k < exported_inputs_.size(); ++k) {
     auto& e = exported_inputs_[k];
-    for (const InputPort* t : e.targets)
-      if (t == &input) throw Error("ExportInput: " + Describe(input) + " is already exported as '" + e.name + "'");
     if (e.name == name) {
       if (e.targets.front()->size() != input.size())
         throw Error("ExportInput: diagram input '" + name + "' has size " + std::to_string(e.targets.front()->size()) +
                     ", but " + Describe(input) + " has size " + std::to_string(input.size()));
       e.targets.push_back(&input);
+      exported_input_of_[&input] = static_cast<int>(k);
       return InputPortIndex(static_cast<int>(k));
     }
   }
+  exported_input_of_[&input] = static_cast<int>(exported_inputs_.size());
   exported_inputs_.push_back({name, {&input}});
   return InputPortIndex(static_cast<int>(exported_inputs_.size()) - 1);
 }
@@ -186,11 +196,8 @@ std::unique_ptr<Diagram> DiagramBuilder::Build() {
   for (const auto& s : systems_)
     for (int i = 0; i < s->num_input_ports(); ++i) {
       const InputPort& port = s->get_input_port(InputPortIndex(i));
-      if (GetConnectedSource(port)) continue;
-      bool exported = false;
-      for (const auto& e : exported_inputs_)
-        for (const InputPort* t : e.targets) exported = exported || t == &port;
-      if (!exported) unconnected.push_back(port.qualified_name());
+      if (GetConnectedSource(port) == nullptr && exported_input_of_.count(&port) == 0)
+        unconnected.push_back(port.qualified_name());
     }
   if (!unconnected.empty())
     throw Error("Build: diagram '" + name_ + "' has " + std::to_string(unconnected.size()) +

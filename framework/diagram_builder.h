@@ -18,6 +18,7 @@
 
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace blockwork {
@@ -72,6 +73,7 @@ class DiagramBuilder {
   void ThrowIfBuilt(const char* what) const;
   void ThrowIfNotOwned(const System& system, const char* what) const;
   std::vector<std::string> SystemNames() const;
+  void RebuildPortIndexes();  // after RemoveSystem
 
   std::string name_;
   bool built_{false};
@@ -79,6 +81,11 @@ class DiagramBuilder {
   std::vector<Diagram::Connection> connections_;
   std::vector<Diagram::ExportedInput> exported_inputs_;
   std::vector<Diagram::ExportedOutput> exported_outputs_;
+  // Indexes that keep AddSystem, Connect and Build O(1) per call (a builder
+  // of 100,000 blocks would be quadratic with linear searches).
+  std::unordered_map<std::string, System*> by_name_;
+  std::unordered_map<const InputPort*, const OutputPort*> source_of_;
+  std::unordered_map<const InputPort*, int> exported_input_of_;  // index in exported_inputs_
 };
 
 }  // namespace blockwork

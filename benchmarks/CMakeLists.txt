@@ -1,0 +1,22 @@
+# Google Benchmark programs: one program per benchmarks/*_bench.cc
+# (bench_<name>). Built by the normal build (warning-free), never run by CI;
+# docs/performance.md lists the command that reproduces every figure.
+find_package(benchmark 1.5 REQUIRED)
+
+set(BLOCKWORK_BENCH_LIBS blockwork::framework blockwork::blocks blockwork::robot benchmark::benchmark)
+if(TARGET blockwork_diagrams)
+  list(APPEND BLOCKWORK_BENCH_LIBS blockwork::diagrams)
+endif()
+
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+foreach(src IN LISTS bench_sources)
+  get_filename_component(stem ${src} NAME_WE)
+  string(REGEX REPLACE "_bench$" "" stem ${stem})
+  # The closed-loop benchmark needs the paper's diagram (diagrams/).
+  if(stem STREQUAL "closed_loop" AND NOT TARGET blockwork_diagrams)
+    continue()
+  endif()
+  add_executable(bench_${stem} ${src})
+  target_link_libraries(bench_${stem} PRIVATE ${BLOCKWORK_BENCH_LIBS})
+  target_compile_options(bench_${stem} PRIVATE ${BLOCKWORK_WARNINGS})
+endforeach()
