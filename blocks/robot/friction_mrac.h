@@ -1,0 +1,69 @@
+// FrictionMRAC: model-reference adaptive estimator of the friction
+// coefficient μ and of the parameters (λ, ρ, k) of its differential form.
+// Spec §8, paper eq. (14) made consistent with spec §3 and with the
+// Lyapunov function V = ½ s'ᵀ H_r s' + ½ p̃ᵀ Γ_r⁻¹ p̃ + ½ μ̃² + ½ ρ_f (k̃² + λ̃² + ρ̃²).
+//
+//   ν = ẋ_x,  s = |ν|,  ν̇ = ẍ_x,  ṡ = sgn(ν) ν̇ (exact sign)
+//   f_n = F_s,y,  w = |f_n|,  f_t = F_s,x,  μ_m = |f_t| / w
+//   active while w > f_min and s > v_min; otherwise all derivatives are 0
+//   μ̃ = μ̂ − μ_m
+//   dμ̂/dt = ṡ (λ̂ + ρ̂ s − k̂ μ̂) − (η + |k̂ ṡ|) μ̃ − w sgn(ν) s'_r,x
+//   dλ̂/dt = −ṡ μ̃ / ρ_f
+//   dρ̂/dt = −ṡ s μ̃ / ρ_f
+//   dk̂/dt = +ṡ μ_m μ̃ / ρ_f
+//   F̂_t = [μ̂ w sgn(ν), 0]   (sgn as the plant's friction: exact or tanh)
+//
+// Inputs:  xd (2, ẋ), xdd (2, ẍ), F_s (2, measured sensor force F_n + F_t),
+//          s_r_prime (2, s'_r from RigidSubsystemController).
+// Outputs: mu_hat (1, state only), Ft_hat (2, reads xd and F_s).
+// State:   [μ̂, λ̂, ρ̂, k̂], initially [0.1, 1.0, 0.5, 5].
+#pragma once
+
+#include "blocks/robot/stribeck_friction.h"
+#include "framework/leaf_system.h"
+
+#include <string>
+
+namespace blockwork::robot {
+
+struct FrictionMracParams {
+  double rho_f{50.0};      // ρ_f, inverse adaptation gain of (λ, ρ, k)
+  double eta{100.0};       // η, gain of the μ̃ feedback [1/s]
+  double f_min{0.05};      // minimum normal load for adaptation [N]
+  double v_min{5e-3};      // minimum sliding speed for adaptation [m/s]
+  double mu_hat0{0.1};
+  double lambda_hat0{1.0};
+  double rho_hat0{0.5};
+  double k_hat0{5.0};
+  SignMode sign_mode{SignMode::kTanh};  // same as the plant's StribeckFriction
+  double eps_v{1e-3};                   // same as the plant's StribeckFriction [m/s]
+  /// Throws blockwork::Error naming `who` and the offending parameter.
+  void Validate(const std::string& who) const;
+};
+
+class FrictionMRAC final : public LeafSystem {
+ public:
+  explicit FrictionMRAC(FrictionMracParams params = {}, std::string name = "friction_mrac");
+
+  const FrictionMracParams& params() const { return params_; }
+  InputPortIndex xd_port() const { return xd_; }
+  InputPortIndex xdd_port() const { return xdd_; }
+  InputPortIndex f_s_port() const { return f_s_; }
+  InputPortIndex s_r_prime_port() const { return s_r_prime_; }
+  OutputPortIndex mu_hat_port() const { return mu_hat_out_; }
+  OutputPortIndex ft_hat_port() const { return ft_hat_out_; }
+
+  /// True when the context's inputs allow adaptation (w > f_min, s > v_min).
+  bool IsAdapting(const Context& context) const;
+
+ private:
+  void CalcMuHat(const Context& context, VectorRef out) const;
+  void CalcFtHat(const Context& context, VectorRef out) const;
+  void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;
+
+  FrictionMracParams params_;
+  InputPortIndex xd_, xdd_, f_s_, s_r_prime_;
+  OutputPortIndex mu_hat_out_, ft_hat_out_;
+};
+
+}  // namespace blockwork::robot
