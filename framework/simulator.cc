@@ -80,6 +80,17 @@ std::string to_string(IntegratorKind kind) {
   return "unknown";
 }
 
+std::string to_string(const SimulatorStats& s) {
+  std::ostringstream os;
+  os << "steps=" << s.steps << " rhs_evals=" << s.rhs_evals << " jacobian_evals=" << s.jacobian_evals
+     << " nonlinear_iterations=" << s.nonlinear_iterations
+     << " nonlinear_convergence_failures=" << s.nonlinear_convergence_failures
+     << " error_test_failures=" << s.error_test_failures << " root_function_evals=" << s.root_function_evals
+     << " discrete_updates=" << s.discrete_updates << " witness_events=" << s.witness_events
+     << " breakpoints=" << s.breakpoints << " reinitializations=" << s.reinitializations;
+  return os.str();
+}
+
 IntegratorKind IntegratorKindFromString(const std::string& name) {
   if (name == "bdf" || name == "cvode_bdf") return IntegratorKind::kCvodeBdf;
   if (name == "adams" || name == "cvode_adams") return IntegratorKind::kCvodeAdams;

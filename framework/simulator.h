@@ -80,6 +80,8 @@ struct SimulatorStats {
   long reinitializations{0};
   long events() const { return discrete_updates + witness_events + breakpoints; }
 };
+/// One line, "steps=.. rhs_evals=.. ...", for logs and reports.
+std::string to_string(const SimulatorStats& stats);
 
 /// What a monitor returns after each step.
 struct MonitorStatus {

@@ -142,6 +142,8 @@ TEST(SimulatorDiagrams, RhsEvaluationCountMatchesTheBlockAcrossRestarts) {
       EXPECT_GE(s.jacobian_evals, 10) << to_string(kind);  // at least one per restart
       EXPECT_GE(s.nonlinear_iterations, s.steps) << to_string(kind);
     }
+    EXPECT_THAT(to_string(s), testing::HasSubstr("reinitializations=9"));
+    EXPECT_THAT(to_string(s), testing::HasSubstr("rhs_evals=" + std::to_string(s.rhs_evals) + " "));
     if (kind == IntegratorKind::kCvodeAdams) {
       EXPECT_GE(s.nonlinear_iterations, s.steps);
     }
