@@ -1,8 +1,9 @@
 // Rigid-body model of the 2-DOF planar arm with point masses (spec §1), as
 // free functions that the plant block and the controllers share.
 //
-//   M(q) q̈ + C(q,q̇) q̇ + G(q) = τ_j − Jᵀ(q) F_s
-//   M(q) b + C(q,q̇) a + G(q) = Y(q, q̇, a, b) p,   p ∈ R⁵ (spec §1)
+//   M(q) q̈ + C(q,q̇) q̇ + G(q) = τ_j − Jᵀ(q) F_s       (paper eq. 1, joint space)
+//   M(q) b + C(q,q̇) a + G(q) = Y(q, q̇, a, b) p,   p ∈ R⁵ (paper eq. 12, joint space)
+// docs/model.md §1 lists every formula. Nothing here allocates.
 #pragma once
 
 #include <Eigen/Core>
