@@ -25,6 +25,7 @@ std::string to_string(Ablation ablation) {
     case Ablation::kTorqueSensorNoise: return "torque_sensor_noise";
     case Ablation::kTorqueSensorNoiseCapped: return "torque_sensor_noise_capped";
     case Ablation::kTorqueSensorNoiseNoObserver: return "torque_sensor_noise_no_observer";
+    case Ablation::kExactLinkParameters: return "exact_link_parameters";
   }
   return "?";
 }
@@ -34,7 +35,8 @@ std::vector<Ablation> AllAblations() {
           Ablation::kMeasuredFriction,  Ablation::kNoObserver,
           Ablation::kNoObserverSlowFilter, Ablation::kRigidControlOnly,
           Ablation::kNoAdaptation,      Ablation::kTorqueSensorNoise,
-          Ablation::kTorqueSensorNoiseCapped, Ablation::kTorqueSensorNoiseNoObserver};
+          Ablation::kTorqueSensorNoiseCapped, Ablation::kTorqueSensorNoiseNoObserver,
+          Ablation::kExactLinkParameters};
 }
 
 // ---- options ------------------------------------------------------------------
@@ -261,6 +263,10 @@ VariantRegistry VariantRegistry::BuiltIn() {
                 ReplaceObserverByDerivativeFilter(a);
               },
               false});
+  // A diagnostic beyond spec §11: how much of the error is the 20 % link-parameter error.
+  r.Register({to_string(Ablation::kExactLinkParameters),
+              "diagnostic (not in spec §11): p̂(0) = p, the rigid controller's model exact",
+              [](ClosedLoopOptions& o) { o.rigid.p_hat0_scale = 1.0; }, {}, false});
   return r;
 }
 

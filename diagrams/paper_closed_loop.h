@@ -69,7 +69,8 @@ enum class Ablation {
   kNoAdaptation,                // "no_adaptation": Γ_r = 0
   kTorqueSensorNoise,           // "torque_sensor_noise": noise, observer uncapped (c_u = ∞)
   kTorqueSensorNoiseCapped,     // "torque_sensor_noise_capped": noise, c_u = T_m
-  kTorqueSensorNoiseNoObserver  // "torque_sensor_noise_no_observer": noise + no_observer
+  kTorqueSensorNoiseNoObserver, // "torque_sensor_noise_no_observer": noise + no_observer
+  kExactLinkParameters          // "exact_link_parameters": diagnostic, p̂(0) = p (not in spec §11)
 };
 std::string to_string(Ablation ablation);
 std::vector<Ablation> AllAblations();

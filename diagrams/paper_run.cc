@@ -177,8 +177,10 @@ RunResult RunClosedLoop(const ClosedLoopOptions& options, const RunOptions& run,
   const double t_final = run.t_final;
   const std::string label = run.label.empty() ? loop.options.variant : run.label;
 
+  long steps = 0;  // the simulator's statistics are final only after AdvanceTo
   sim.set_monitor([&](const Context& context) {
     const double t = context.time();
+    ++steps;
     if (rigid) {
       p_t.push_back(t);
       p_v.push_back(context.GetSubsystemContext(*rigid).continuous_state());
@@ -199,7 +201,7 @@ RunResult RunClosedLoop(const ClosedLoopOptions& options, const RunOptions& run,
         last_print = now;
         printed = true;
         *run.progress << "\r[" << label << "] t = " << std::fixed << std::setprecision(3) << t << " / "
-                      << t_final << " s, " << sim.stats().steps << " steps, "
+                      << t_final << " s, " << steps << " steps, "
                       << std::chrono::duration<double>(now - wall0).count() << " s wall" << std::flush;
         run.progress->unsetf(std::ios::fixed);
       }

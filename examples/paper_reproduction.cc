@@ -1,0 +1,383 @@
+// paper_reproduction: the paper's closed loop (spec closed-loop.md), 10 s,
+// with its trace, metrics, figures and diagram views; or every ablation of
+// spec §11 with a comparison table and overlay figures.
+//
+//   paper_reproduction [--out DIR] [--variant NAME | --all-variants]
+//                      [--t-final T] [--rtol R] [--atol A] [--integrator bdf|adams|erk|esdirk]
+//
+// Output (one variant, in DIR): trace.csv (1 kHz, SI units), metrics.json,
+// metrics.md, diagram.dot (+ diagram.svg when `dot` is installed), figures/
+// (PNG + SVG, made by gnuplot from scripts/plot_paper.gp when installed).
+// --all-variants: DIR/<variant>/ for each, plus DIR/ablations.{md,csv} and
+// DIR/figures/ablation_*.{png,svg}. Every file is written atomically; a run
+// that diverges says so in its metrics ("status"), never "completed".
+#include "diagrams/paper_closed_loop.h"
+#include "diagrams/paper_run.h"
+#include "framework/graphviz.h"
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace blockwork;
+using namespace blockwork::diagrams;
+
+namespace {
+
+struct Args {
+  std::string out{"results/paper"};
+  std::string variant{"nominal"};
+  bool all_variants{false};
+  double t_final{10.0};
+  double rtol{-1}, atol{-1};
+  std::string integrator;
+  std::string scripts{std::string(BLOCKWORK_SOURCE_DIR) + "/scripts"};
+  bool figures{true};
+};
+
+void PrintHelp(const VariantRegistry& registry) {
+  std::cout <<
+      "paper_reproduction: the paper's hybrid force/position closed loop (spec closed-loop.md)\n"
+      "\n"
+      "  --out DIR          output folder (default results/paper)\n"
+      "  --variant NAME     one variant (default nominal)\n"
+      "  --all-variants     every variant into DIR/<name>/, plus DIR/ablations.{md,csv}\n"
+      "                     and overlay figures DIR/figures/ablation_*.{png,svg}\n"
+      "  --t-final T        simulated time [s] (default 10)\n"
+      "  --rtol R, --atol A integrator tolerances (default 1e-7, 1e-9)\n"
+      "  --integrator K     bdf (default), adams, erk, esdirk\n"
+      "  --scripts DIR      where plot_paper.gp / plot_ablations.gp are (default: the source tree)\n"
+      "  --no-figures       skip gnuplot\n"
+      "  --help             this text\n"
+      "\n"
+      "Writes trace.csv (1 kHz, SI units), metrics.json, metrics.md, diagram.dot, diagram.svg\n"
+      "(when `dot` is installed) and figures/ (PNG + SVG via gnuplot, when installed).\n"
+      "\nVariants:\n";
+  for (const auto& name : registry.names())
+    std::cout << "  " << std::left << std::setw(34) << name << registry.Get(name).description << "\n";
+}
+
+double ParseDouble(const std::string& flag, const char* text) {
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !std::isfinite(v))
+    throw Error("paper_reproduction: " + flag + " expects a number, got '" + text + "'");
+  return v;
+}
+
+Args Parse(int argc, char** argv, const VariantRegistry& registry, bool* help) {
+  Args a;
+  *help = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string f = argv[i];
+    auto value = [&]() -> const char* {
+      if (i + 1 >= argc) throw Error("paper_reproduction: " + f + " expects a value (see --help)");
+      return argv[++i];
+    };
+    if (f == "--help" || f == "-h") *help = true;
+    else if (f == "--out") a.out = value();
+    else if (f == "--variant") a.variant = value();
+    else if (f == "--all-variants") a.all_variants = true;
+    else if (f == "--t-final") a.t_final = ParseDouble(f, value());
+    else if (f == "--rtol") a.rtol = ParseDouble(f, value());
+    else if (f == "--atol") a.atol = ParseDouble(f, value());
+    else if (f == "--integrator") a.integrator = value();
+    else if (f == "--scripts") a.scripts = value();
+    else if (f == "--no-figures") a.figures = false;
+    else throw Error("paper_reproduction: unknown option '" + f + "' (see --help)");
+  }
+  if (!*help) {
+    registry.Get(a.variant);  // throws listing the known names
+    if (!(a.t_final > 0)) throw Error("paper_reproduction: --t-final must be > 0");
+    if (a.rtol != -1 && !(a.rtol > 0)) throw Error("paper_reproduction: --rtol must be > 0");
+    if (a.atol != -1 && !(a.atol > 0)) throw Error("paper_reproduction: --atol must be > 0");
+  }
+  return a;
+}
+
+void MakeDirs(const std::string& path) {
+  std::string p;
+  std::stringstream ss(path);
+  std::string part;
+  if (!path.empty() && path[0] == '/') p = "/";
+  while (std::getline(ss, part, '/')) {
+    if (part.empty()) continue;
+    p += part + "/";
+    if (mkdir(p.c_str(), 0755) != 0 && errno != EEXIST)
+      throw Error("paper_reproduction: cannot create folder '" + p + "'");
+  }
+}
+
+bool HaveProgram(const std::string& name) {
+  return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+/// Runs a shell command, returns its exit status (-1 if it did not exit normally).
+int Run(const std::string& command) {
+  const int rc = std::system(command.c_str());
+  if (rc == -1 || !WIFEXITED(rc)) return -1;
+  return WEXITSTATUS(rc);
+}
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string Num(double v, int precision = 6) {
+  if (std::isnan(v)) return "null";
+  std::ostringstream s;
+  s << std::setprecision(precision) << v;
+  return s.str();
+}
+
+std::string Md(double v, int precision = 4) { return std::isnan(v) ? "n/a" : Num(v, precision); }
+
+// ---- metrics files -----------------------------------------------------------------------
+
+// The paper's claims (paper §4), as this reproduction reads them (docs/results.md).
+constexpr double kStroke = 0.10;     // 2 A_x [m]: "errors of end-point motion under 0.5 %"
+constexpr double kForceScale = 2.0;  // |a_f| [N]: "the relevant error is less than 0.1 %"
+constexpr double kDelta = 0.1;       // δ [N m/s]: "less than the predefined accuracy"
+
+std::string StatsJson(const ErrorStats& s) {
+  return "{\"max_all\": " + Num(s.max_all) + ", \"rms_all\": " + Num(s.rms_all) + ", \"max_1_10\": " +
+         Num(s.max_1_10) + ", \"rms_1_10\": " + Num(s.rms_1_10) + "}";
+}
+
+std::string MetricsJson(const RunResult& r, const ClosedLoopOptions& o, double t_final_requested,
+                        const Metrics& m) {
+  std::ostringstream j;
+  j << "{\n"
+    << "  \"variant\": \"" << r.variant << "\",\n"
+    << "  \"status\": \"" << r.status << "\",\n"
+    << "  \"completed\": " << (r.completed ? "true" : "false") << ",\n"
+    << "  \"diverged\": " << (r.diverged ? "true" : "false") << ",\n"
+    << "  \"t_final_requested\": " << Num(t_final_requested) << ",\n"
+    << "  \"t_reached\": " << Num(r.t_reached, 9) << ",\n"
+    << "  \"x_err\": " << StatsJson(m.x_err) << ",\n"
+    << "  \"force_err\": " << StatsJson(m.force_err) << ",\n"
+    << "  \"tau_dot_err\": " << StatsJson(m.tau_dot_err) << ",\n"
+    << "  \"mu_err\": " << StatsJson(m.mu_err) << ",\n"
+    << "  \"max_abs_u\": " << Num(m.max_abs_u) << ",\n"
+    << "  \"max_abs_u_1_10\": " << Num(m.max_abs_u_1_10) << ",\n"
+    << "  \"solver\": {\"integrator\": \"" << to_string(o.simulator.integrator) << "\", \"rtol\": "
+    << Num(o.simulator.rtol) << ", \"atol\": " << Num(o.simulator.atol) << ", \"steps\": " << r.stats.steps
+    << ", \"rhs_evals\": " << r.stats.rhs_evals << ", \"jacobian_evals\": " << r.stats.jacobian_evals
+    << ", \"events\": " << r.stats.events() << ", \"error_test_failures\": " << r.stats.error_test_failures
+    << ", \"nonlinear_convergence_failures\": " << r.stats.nonlinear_convergence_failures
+    << ", \"reinitializations\": " << r.stats.reinitializations << ", \"wall_s\": " << Num(r.wall_s, 4) << "},\n"
+    << "  \"paper_claims\": {\"x_err_max_over_stroke\": 0.005, \"stroke_m\": " << kStroke
+    << ", \"force_err_max_over_amplitude\": 0.001, \"amplitude_N\": " << kForceScale
+    << ", \"tau_dot_err_below_delta_after_convergence\": " << kDelta << "},\n"
+    << "  \"relative\": {\"x_err_max_1_10_over_stroke\": " << Num(m.x_err.max_1_10 / kStroke)
+    << ", \"force_err_max_1_10_over_amplitude\": " << Num(m.force_err.max_1_10 / kForceScale) << "}\n"
+    << "}\n";
+  return j.str();
+}
+
+std::string Verdict(double value, double bound) {
+  if (std::isnan(value)) return "n/a";
+  return value < bound ? "meets the claim" : "does not meet the claim";
+}
+
+std::string MetricsMarkdown(const RunResult& r, const ClosedLoopOptions& o, const Metrics& m,
+                            const std::string& description) {
+  std::ostringstream s;
+  s << "# Metrics: " << r.variant << "\n\n" << description << "\n\n"
+    << "Status: **" << r.status << "** (t reached " << Num(r.t_reached, 6) << " s).\n\n"
+    << "| error | max, whole run | RMS, whole run | max, t ∈ [1, 10] s | RMS, t ∈ [1, 10] s |\n"
+    << "|---|---|---|---|---|\n";
+  auto row = [&](const char* name, const char* unit, const ErrorStats& e) {
+    s << "| " << name << " [" << unit << "] | " << Md(e.max_all) << " | " << Md(e.rms_all) << " | "
+      << Md(e.max_1_10) << " | " << Md(e.rms_1_10) << " |\n";
+  };
+  row("x_err = \\|x − x_d\\|", "m", m.x_err);
+  row("force_err = \\|f_n − F_d\\|", "N", m.force_err);
+  row("tau_dot_err = max_i \\|x̂₂ − τ̇_j\\|", "N m/s", m.tau_dot_err);
+  row("mu_err = \\|μ̂ − μ\\| (sliding, loaded)", "1", m.mu_err);
+  s << "\nmax |u|: " << Md(m.max_abs_u) << " N m over the run, " << Md(m.max_abs_u_1_10)
+    << " N m for t ≥ 1 s.\n\n"
+    << "## Beside the paper's claims (paper §4)\n\n"
+    << "| claim | this run (t ∈ [1, 10] s) | |\n|---|---|---|\n"
+    << "| tool position error < 0.5 % (read as of the 0.1 m stroke: < 0.5 mm) | max "
+    << Md(m.x_err.max_1_10 * 1e3) << " mm = " << Md(100 * m.x_err.max_1_10 / kStroke) << " % | "
+    << Verdict(m.x_err.max_1_10, 0.005 * kStroke) << " |\n"
+    << "| force error < 0.1 % (read as of \\|a_f\\| = 2 N: < 2 mN) | max " << Md(m.force_err.max_1_10 * 1e3)
+    << " mN = " << Md(100 * m.force_err.max_1_10 / kForceScale) << " % | "
+    << Verdict(m.force_err.max_1_10, 0.001 * kForceScale) << " |\n"
+    << "| torque-derivative error < δ = 0.1 N m/s after convergence | max " << Md(m.tau_dot_err.max_1_10)
+    << " N m/s, RMS " << Md(m.tau_dot_err.rms_1_10) << " | "
+    << Verdict(m.tau_dot_err.max_1_10, kDelta) << " |\n";
+  if (!r.completed) s << "\nThe run did not reach its final time; the metrics cover t ≤ " << Num(r.t_reached) << " s.\n";
+  s << "\n## Solver\n\n"
+    << "| integrator | rtol | atol | steps | rhs evals | Jacobian evals | events | wall time [s] |\n"
+    << "|---|---|---|---|---|---|---|---|\n"
+    << "| " << to_string(o.simulator.integrator) << " | " << Num(o.simulator.rtol) << " | "
+    << Num(o.simulator.atol) << " | " << r.stats.steps << " | " << r.stats.rhs_evals << " | "
+    << r.stats.jacobian_evals << " | " << r.stats.events() << " | " << Num(r.wall_s, 4) << " |\n";
+  return s.str();
+}
+
+// ---- one variant ---------------------------------------------------------------------------------
+
+struct VariantOutcome {
+  RunResult result;
+  Metrics metrics;
+  std::string description;
+};
+
+void Figures(const Args& a, const std::string& gp, const std::string& vars, const std::string& dir) {
+  if (!a.figures) return;
+  if (!HaveProgram("gnuplot")) {
+    std::cerr << "note: gnuplot not found; no figures (install gnuplot-nox)\n";
+    return;
+  }
+  MakeDirs(dir + "/figures");
+  // gnuplot writes into a temporary folder; each figure is then renamed into place.
+  const std::string tmp = dir + "/figures/.tmp";
+  MakeDirs(tmp);
+  const std::string cmd = "gnuplot -e " + Quote(vars + "outdir='" + tmp + "'") + " " + Quote(a.scripts + "/" + gp);
+  const int rc = Run(cmd);
+  if (rc != 0) {
+    std::cerr << "warning: gnuplot exited with status " << rc << " (" << cmd << ")\n";
+  }
+  // Move finished files (gnuplot closes each output before the next `set output`).
+  const int mv = Run("cd " + Quote(tmp) + " && for f in *.png *.svg; do [ -f \"$f\" ] && mv -f \"$f\" ../\"$f\"; done; "
+                     "cd .. && rmdir .tmp 2>/dev/null; true");
+  if (mv != 0) std::cerr << "warning: moving figures out of " << tmp << " failed\n";
+}
+
+VariantOutcome RunVariant(const Args& a, const VariantRegistry& registry, const std::string& variant,
+                          const std::string& dir) {
+  ClosedLoopOptions o = ClosedLoopOptions::Defaults();
+  o.variant = variant;
+  if (a.rtol > 0) o.simulator.rtol = a.rtol;
+  if (a.atol > 0) o.simulator.atol = a.atol;
+  if (!a.integrator.empty()) o.simulator.integrator = IntegratorKindFromString(a.integrator);
+  MakeDirs(dir);
+
+  // Diagram views first: they do not depend on the run.
+  {
+    ClosedLoop loop = BuildClosedLoop(o, registry);
+    GraphvizOptions g;
+    g.mark_feedthrough = true;
+    g.title = "paper_closed_loop (" + variant + ")";
+    WriteFileAtomically(dir + "/diagram.dot", GetGraphvizString(*loop.diagram, g));
+    if (HaveProgram("dot")) {
+      const int rc = Run("dot -Tsvg " + Quote(dir + "/diagram.dot") + " -o " + Quote(dir + "/diagram.svg.tmp"));
+      if (rc == 0) std::rename((dir + "/diagram.svg.tmp").c_str(), (dir + "/diagram.svg").c_str());
+      else {
+        std::remove((dir + "/diagram.svg.tmp").c_str());
+        std::cerr << "warning: dot exited with status " << rc << "; no diagram.svg\n";
+      }
+    }
+  }
+
+  RunOptions run;
+  run.t_final = a.t_final;
+  run.progress = &std::cerr;
+  run.label = variant;
+  VariantOutcome out;
+  out.description = registry.Get(variant).description;
+  out.result = RunClosedLoop(o, run, registry);
+  out.metrics = ComputeMetrics(out.result.trace);
+  // The effective options (after the variant's configure) for the solver table.
+  ClosedLoopOptions effective = o;
+  if (registry.Get(variant).configure) registry.Get(variant).configure(effective);
+
+  out.result.trace.WriteCsv(dir + "/trace.csv");
+  WriteFileAtomically(dir + "/metrics.json", MetricsJson(out.result, effective, a.t_final, out.metrics));
+  WriteFileAtomically(dir + "/metrics.md", MetricsMarkdown(out.result, effective, out.metrics, out.description));
+  Figures(a, "plot_paper.gp", "trace='" + dir + "/trace.csv'; variant='" + variant + "'; ", dir);
+  std::cerr << "[" << variant << "] " << out.result.status << "; wrote " << dir << "/\n";
+  return out;
+}
+
+// ---- all variants ---------------------------------------------------------------------------------
+
+void WriteComparison(const Args& a, const std::vector<VariantOutcome>& v) {
+  std::ostringstream md, csv;
+  md << "# Ablations (spec §11)\n\n"
+     << "Every variant is the same diagram rewired (diagrams/paper_closed_loop.cc). " << a.t_final
+     << " s each; errors over t ∈ [1, 10] s unless stated; x in mm, force in mN, τ̇ in N m/s.\n\n"
+     << "| variant | status | x_err max | x_err RMS | force_err max | force_err RMS | tau_dot_err max | "
+        "tau_dot_err RMS | max \\|u\\| (t ≥ 1 s) [N m] | x_err max, whole run | steps | wall [s] |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  csv << "variant,status,completed,t_reached,x_err_max_all,x_err_rms_all,x_err_max_1_10,x_err_rms_1_10,"
+         "force_err_max_all,force_err_rms_all,force_err_max_1_10,force_err_rms_1_10,tau_dot_err_max_all,"
+         "tau_dot_err_rms_all,tau_dot_err_max_1_10,tau_dot_err_rms_1_10,mu_err_rms_1_10,max_abs_u_1_10,steps,"
+         "rhs_evals,jacobian_evals,events,wall_s\n";
+  auto c = [](double x) { return std::isnan(x) ? std::string("nan") : Num(x, 9); };
+  for (const auto& o : v) {
+    const Metrics& m = o.metrics;
+    const RunResult& r = o.result;
+    md << "| " << r.variant << " | " << r.status << " | " << Md(m.x_err.max_1_10 * 1e3) << " | "
+       << Md(m.x_err.rms_1_10 * 1e3) << " | " << Md(m.force_err.max_1_10 * 1e3) << " | "
+       << Md(m.force_err.rms_1_10 * 1e3) << " | " << Md(m.tau_dot_err.max_1_10) << " | "
+       << Md(m.tau_dot_err.rms_1_10) << " | " << Md(m.max_abs_u_1_10) << " | " << Md(m.x_err.max_all * 1e3)
+       << " | " << r.stats.steps << " | " << Md(r.wall_s, 3) << " |\n";
+    std::string status = r.status;
+    for (char& ch : status)
+      if (ch == ',' || ch == '"') ch = ';';
+    csv << r.variant << ",\"" << status << "\"," << (r.completed ? 1 : 0) << "," << c(r.t_reached) << ","
+        << c(m.x_err.max_all) << "," << c(m.x_err.rms_all) << "," << c(m.x_err.max_1_10) << ","
+        << c(m.x_err.rms_1_10) << "," << c(m.force_err.max_all) << "," << c(m.force_err.rms_all) << ","
+        << c(m.force_err.max_1_10) << "," << c(m.force_err.rms_1_10) << "," << c(m.tau_dot_err.max_all) << ","
+        << c(m.tau_dot_err.rms_all) << "," << c(m.tau_dot_err.max_1_10) << "," << c(m.tau_dot_err.rms_1_10)
+        << "," << c(m.mu_err.rms_1_10) << "," << c(m.max_abs_u_1_10) << "," << r.stats.steps << ","
+        << r.stats.rhs_evals << "," << r.stats.jacobian_evals << "," << r.stats.events() << "," << c(r.wall_s)
+        << "\n";
+  }
+  md << "\nA variant that stopped early has its errors over the time it ran (see its status).\n";
+  WriteFileAtomically(a.out + "/ablations.md", md.str());
+  WriteFileAtomically(a.out + "/ablations.csv", csv.str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const VariantRegistry registry = VariantRegistry::BuiltIn();
+  try {
+    bool help = false;
+    const Args a = Parse(argc, argv, registry, &help);
+    if (help) {
+      PrintHelp(registry);
+      return 0;
+    }
+    MakeDirs(a.out);
+    if (!a.all_variants) {
+      const VariantOutcome o = RunVariant(a, registry, a.variant, a.out);
+      // Exit status: 0 when the run reached t_final, or when a variant
+      // expected to diverge did (its status says so); 1 otherwise.
+      const bool ok = o.result.completed || registry.Get(a.variant).expected_to_diverge;
+      return ok ? 0 : 1;
+    }
+    std::vector<VariantOutcome> outcomes;
+    std::string names;
+    bool ok = true;
+    for (const auto& name : registry.names()) {
+      outcomes.push_back(RunVariant(a, registry, name, a.out + "/" + name));
+      names += (names.empty() ? "" : " ") + name;
+      ok = ok && (outcomes.back().result.completed || registry.Get(name).expected_to_diverge);
+    }
+    WriteComparison(a, outcomes);
+    Figures(a, "plot_ablations.gp", "dir='" + a.out + "'; variants='" + names + "'; ", a.out);
+    std::cerr << "wrote " << a.out << "/ablations.md\n";
+    return ok ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "paper_reproduction: " << e.what() << "\n";
+    return 2;
+  }
+}
