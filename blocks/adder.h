@@ -7,6 +7,7 @@
 //   equation:     y = sum_i s_i u_i,  s_i = +1 for '+', -1 for '-'
 //   throws:       empty signs, a sign character other than '+'/'-', size <= 0,
 //                 num_inputs <= 0
+// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include "framework/leaf_system.h"

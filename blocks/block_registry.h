@@ -20,6 +20,8 @@
 // The default registry is a function-local static: a registry of factories
 // is static configuration, not simulation state. Register at start-up,
 // before any concurrent use (registration is not synchronized).
+// Spec: issue 2, "Primitive blocks" (constructible by name for text-file
+// diagrams and Python bindings).
 #pragma once
 
 #include "framework/system.h"

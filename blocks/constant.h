@@ -6,6 +6,7 @@
 //   parameters:   "value" (numeric, size n; a sweep may change it in the context)
 //   equation:     y = value
 //   throws:       value empty or not finite
+// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include "framework/leaf_system.h"

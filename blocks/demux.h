@@ -6,6 +6,7 @@
 //   state:        none
 //   equation:     y_i = u[o_i : o_i + output_sizes[i]],  o_i = sum_{j<i} output_sizes[j]
 //   throws:       empty list, a size <= 0, input_size != sum of output_sizes
+// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include "framework/leaf_system.h"

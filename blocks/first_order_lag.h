@@ -10,6 +10,7 @@
 //   equations:    dx/dt = (u - x) / tau  (entrywise),  y = x
 //   throws:       size <= 0, tau <= 0 or not finite, initial value of the
 //                 wrong size
+// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include "framework/leaf_system.h"

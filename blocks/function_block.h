@@ -13,6 +13,7 @@
 // empty u (size 0) so it cannot read a value that is not computed yet.
 //
 //   throws: m < 0, p <= 0, empty function
+// Spec: issue 2, "Primitive blocks"; issue 5 item 5 (Van der Pol from primitives).
 #pragma once
 
 #include "framework/leaf_system.h"

@@ -10,6 +10,7 @@
 //   equation:     y = K u   (scalar form: y = k u, m = p = size)
 //   throws:       empty matrix, size <= 0, non-finite gain, SetGain with the
 //                 wrong shape
+// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include "framework/leaf_system.h"

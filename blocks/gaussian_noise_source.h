@@ -19,6 +19,8 @@
 // sample period h has std sqrt(S / h): see FromPowerSpectralDensity.
 //
 //   throws: size <= 0, std < 0 or not finite, period <= 0, offset < 0
+// Spec: issue 2, "Primitive blocks"; used by closed-loop.md §11, ablation 6
+// (torque_sensor_noise: std 0.05 N m, 1 kHz, zero-order held, fixed seed).
 #pragma once
 
 #include "framework/leaf_system.h"

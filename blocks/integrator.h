@@ -7,6 +7,7 @@
 //                 context's continuous state to start elsewhere)
 //   equations:    dx/dt = u,  y = x
 //   throws:       size <= 0, non-finite initial value
+// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include "framework/leaf_system.h"

@@ -5,6 +5,7 @@
 //   state:        none
 //   equation:     y = [u0; u1; ...; u{k-1}]
 //   throws:       empty list, a size <= 0
+// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include "framework/leaf_system.h"

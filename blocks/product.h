@@ -5,6 +5,7 @@
 //   state:        none
 //   equation:     y_i = u0_i * u1_i
 //   throws:       size <= 0
+// Spec: issue 2, "Primitive blocks"; issue 5 item 5 (Van der Pol from primitives).
 #pragma once
 
 #include "framework/leaf_system.h"

@@ -7,6 +7,7 @@
 //                 -inf / +inf allowed for a one-sided limit)
 //   equation:     y_i = min(max(u_i, lower_i), upper_i)
 //   throws:       empty or mismatched limits, NaN, lower_i > upper_i
+// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include "framework/leaf_system.h"

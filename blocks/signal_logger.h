@@ -21,6 +21,7 @@
 // the log grows). WriteCsv writes "time,<names>" then one row per sample,
 // atomically (a temporary file in the same folder, then rename), and throws
 // blockwork::Error naming the path if the folder cannot be written.
+// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include "framework/leaf_system.h"

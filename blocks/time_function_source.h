@@ -16,6 +16,7 @@
 // simulator stops exactly there instead of integrating across them.
 //
 //   throws: size <= 0, empty function, non-finite breakpoints
+// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include "framework/leaf_system.h"

@@ -10,6 +10,7 @@
 //                 y = x
 //   throws:       size <= 0, period <= 0, offset < 0, initial value of the
 //                 wrong size
+// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include "framework/leaf_system.h"
