@@ -68,7 +68,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     std::ofstream tsv;
     if (!tsv_path.empty()) {
       tsv.open(tsv_path);
-      tsv << "family\tvariant\targs\tcpu_ns\tbaseline_ns\tratio\toverhead_ns_per_unit\tunits\n";
+      tsv << "family\tvariant\targs\tcpu_ns\tbaseline_ns\tratio\toverhead_ns_per_unit\tunits\tcounters\n";
     }
     std::printf("\n%-22s %-14s %-12s %14s %14s %8s %14s\n", "family", "variant", "args", "cpu [ns]",
                 "base [ns]", "ratio", "extra ns/unit");
@@ -86,11 +86,18 @@ class RatioReporter : public benchmark::ConsoleReporter {
                   e.args.c_str(), e.cpu_ns, base->cpu_ns, ratio, per_unit);
       if (tsv.is_open())
         tsv << e.family << '\t' << e.variant << '\t' << e.args << '\t' << e.cpu_ns << '\t' << base->cpu_ns << '\t'
-            << ratio << '\t' << per_unit << '\t' << units << '\n';
+            << ratio << '\t' << per_unit << '\t' << units << '\t' << Counters(e) << ';' << Counters(*base, "base_")
+            << '\n';
     }
   }
 
   const std::vector<Entry>& entries() const { return entries_; }
+  static std::string Counters(const Entry& e, const std::string& prefix = "") {
+    std::string out;
+    for (const auto& [name, value] : e.counters)
+      out += (out.empty() ? "" : ";") + prefix + name + "=" + std::to_string(value);
+    return out;
+  }
   static bool IsBaseline(const std::string& v) { return v == "flat" || v == "baseline" || v == "dense"; }
 
  private:
