@@ -1,6 +1,7 @@
 #include "blocks/block_checks.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 
@@ -16,7 +17,8 @@ std::string FormatDouble(double x) {
     std::ostringstream t;
     t.precision(p);
     t << x;
-    if (std::stod(t.str()) == x || !std::isfinite(x)) return t.str();
+    // strtod, not stod: stod throws on subnormals (ERANGE).
+    if (!std::isfinite(x) || std::strtod(t.str().c_str(), nullptr) == x) return t.str();
   }
   return s.str();
 }

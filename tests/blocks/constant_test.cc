@@ -53,6 +53,9 @@ TEST(Constant, RejectsBadValues) {
               HasSubstr("Constant 'c': parameter 'value' is empty; expected at least one entry"));
   EXPECT_THAT(ErrorOf([] { Constant(Vec({1.0, std::numeric_limits<double>::quiet_NaN()}), "c"); }),
               HasSubstr("Constant 'c': parameter 'value' is [1, nan]; expected every entry finite (entry 1"));
+  // Values print in their shortest round-trip form, subnormals included.
+  EXPECT_THAT(ErrorOf([] { Constant(Vec({0.1, 5e-324, -std::numeric_limits<double>::infinity()}), "c"); }),
+              HasSubstr("parameter 'value' is [0.1, 5e-324, -inf]; expected every entry finite (entry 2"));
 }
 
 }  // namespace
