@@ -43,6 +43,16 @@ FrictionMRAC::FrictionMRAC(FrictionMracParams params, std::string name)
   Vector x0(4);
   x0 << params_.mu_hat0, params_.lambda_hat0, params_.rho_hat0, params_.k_hat0;
   DeclareContinuousState(x0, {"mu_hat", "lambda_hat", "rho_hat", "k_hat"});
+  if (params_.locate_guard_switches) {
+    // The handlers do nothing: stopping there restarts the integrator on the
+    // other side of the switch.
+    DeclareWitnessFunction(
+        "adaptation_speed", CrossingDirection::kBoth,
+        [this](const Context& c) { return std::abs(c.input(xd_)(0)) - params_.v_min; }, [](Context&) {});
+    DeclareWitnessFunction(
+        "adaptation_load", CrossingDirection::kBoth,
+        [this](const Context& c) { return std::abs(c.input(f_s_)(1)) - params_.f_min; }, [](Context&) {});
+  }
 }
 
 bool FrictionMRAC::IsAdapting(const Context& c) const {

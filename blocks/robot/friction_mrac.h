@@ -17,6 +17,11 @@
 //          s_r_prime (2, s'_r from RigidSubsystemController).
 // Outputs: mu_hat (1, state only), Ft_hat (2, reads xd and F_s).
 // State:   [μ̂, λ̂, ρ̂, k̂], initially [0.1, 1.0, 0.5, 5].
+// Events:  witnesses "adaptation_speed" = s − v_min and "adaptation_load" =
+//          w − f_min (both directions, no-op handlers), unless
+//          locate_guard_switches is false: the guard is a jump of the
+//          right-hand side, and a multistep integrator that steps across it
+//          lets the frozen estimates drift (~1e-6 per reversal).
 #pragma once
 
 #include "blocks/robot/stribeck_friction.h"
@@ -37,6 +42,7 @@ struct FrictionMracParams {
   double k_hat0{5.0};
   SignMode sign_mode{SignMode::kTanh};  // same as the plant's StribeckFriction
   double eps_v{1e-3};                   // same as the plant's StribeckFriction [m/s]
+  bool locate_guard_switches{true};     // declare the guard boundaries as witnesses
   /// Throws blockwork::Error naming `who` and the offending parameter.
   void Validate(const std::string& who) const;
 };

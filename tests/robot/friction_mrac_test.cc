@@ -188,7 +188,7 @@ TEST(FrictionMRAC, EstimateConvergesToTrueFrictionWithinLyapunovBound) {
   const double reg_max = std::sqrt(1.0 + 0.18 * 0.18 + 0.2 * 0.2);  // s ≤ 0.18, μ ≤ μ_s = 0.2
   const double mu_bound = 0.24 * big_b * reg_max / p.eta;
 
-  double v_prev = v0, max_increase = 0, max_err_late = 0, v_end = v0, max_err_end = 0;
+  double v_prev = v0, max_increase = 0, max_err_late = 0, v_end = v0, max_qs = 0, max_qs_dev = 0;
   const double t_late = 0.2, t_final = 20.0;  // e^(−η t_late) |μ̃(0)| = 2e-10
   sim.set_monitor([&](const Context& root) {
     const double t = root.time();
@@ -196,19 +196,96 @@ TEST(FrictionMRAC, EstimateConvergesToTrueFrictionWithinLyapunovBound) {
     const double v = lyap(x, t);
     max_increase = std::max(max_increase, v - v_prev);
     v_prev = v_end = v;
-    const double err = std::abs(x(0) - FrictionCoefficient(fp, nu_of(t)));
-    if (t >= t_late) max_err_late = std::max(max_err_late, err);
-    if (t >= t_final - 2.0) max_err_end = std::max(max_err_end, err);
+    const double s = nu_of(t), mu = FrictionCoefficient(fp, s);
+    const double err = x(0) - mu;
+    // Quasi-static μ̃ for the current estimates: the drive over the decay rate.
+    const double s_dot = 0.24 * std::cos(3.0 * t);
+    const double drive = s_dot * ((x(1) - lambda) + (x(2) - fp.rho) * s - (x(3) - fp.k) * mu);
+    const double qs = drive / (p.eta + std::abs(x(3) * s_dot) + x(3) * s_dot);
+    if (t >= t_late) {
+      max_err_late = std::max(max_err_late, std::abs(err));
+      max_qs = std::max(max_qs, std::abs(qs));
+      max_qs_dev = std::max(max_qs_dev, std::abs(err - qs));
+    }
     return MonitorStatus::Continue();
   });
   const SimulationResult r = sim.AdvanceTo(t_final);
   ASSERT_FALSE(r.stopped_early) << r.stop_reason;
   EXPECT_LE(max_increase, 1e-9 * v0);  // V_fr non-increasing (integration noise only)
   EXPECT_LT(v_end, v0);
-  EXPECT_LE(max_err_late, mu_bound) << "bound " << mu_bound;
-  // The bound is ~7 % of μ ≈ 0.17; the estimate does better as θ̂ adapts:
-  // over the last 2 s the error is below a tenth of it.
-  EXPECT_LE(max_err_end, 0.1 * mu_bound) << max_err_end;
+  EXPECT_LE(max_err_late, mu_bound) << "bound " << mu_bound;  // 0.0126, ~7 % of μ ≈ 0.17
+  // Sharper: μ̃ follows its quasi-static value ṡ (λ̃ + ρ̃ s − k̃ μ)/(η + …) up
+  // to the lag of a first-order filter of rate η = 100 on a drive of 3 rad/s
+  // (≈ 3 %). The terms of λ̃ + ρ̃ s − k̃ μ partly cancel (−0.6 − 0.05 + 0.85),
+  // so |μ̃| ≈ 6e-4, 0.4 % of μ. (λ̂, ρ̂, k̂ hardly move: their rates are
+  // ṡ μ̃ (…)/ρ_f ~ 3e-6 /s. With η = 100 the estimator learns μ, not θ.)
+  EXPECT_LE(max_qs_dev, 0.1 * max_qs) << max_qs_dev << " vs " << max_qs;
+  EXPECT_GT(max_qs, 1e-4);
+  EXPECT_LT(max_err_late, 1e-3);
+}
+
+}  // namespace
+}  // namespace blockwork::robot
+
+namespace blockwork::robot {
+namespace {
+
+// Velocity reversals: ν(t) = 0.2 sin(2t) crosses zero every π/2 s. Around each
+// crossing (s ≤ v_min) the estimates are frozen exactly; elsewhere μ̂ tracks μ
+// within the Lyapunov bound of the test above with max|ṡ| = 0.4 m/s².
+TEST(FrictionMRAC, FreezesThroughVelocityReversals) {
+  const StribeckFrictionParams fp;
+  FrictionMracParams p;
+  DiagramBuilder b("mrac_reversal");
+  using WF = TimeFunctionSource::WritingFunction;
+  auto* xd = b.AddSystem<TimeFunctionSource>(2, WF([](double t, VectorRef y) { y = Vec2(0.2 * std::sin(2.0 * t), 0.0); }), "xd");
+  auto* xdd = b.AddSystem<TimeFunctionSource>(2, WF([](double t, VectorRef y) { y = Vec2(0.4 * std::cos(2.0 * t), 0.0); }), "xdd");
+  auto* fs = b.AddSystem<TimeFunctionSource>(2, WF([fp](double t, VectorRef y) {
+    const double nu = 0.2 * std::sin(2.0 * t), w = 1.5;
+    y = Vec2(FrictionCoefficient(fp, std::abs(nu)) * w * SignFunction(fp.sign_mode, nu, fp.eps_v), -w);
+  }), "F_s");
+  auto* sr = b.AddSystem<TimeFunctionSource>(2, WF([](double, VectorRef y) { y.setZero(); }), "s_r");
+  auto* m = b.AddSystem<FrictionMRAC>(p, "mrac");
+  b.Connect(xd->get_output_port(), m->get_input_port("xd"));
+  b.Connect(xdd->get_output_port(), m->get_input_port("xdd"));
+  b.Connect(fs->get_output_port(), m->get_input_port("F_s"));
+  b.Connect(sr->get_output_port(), m->get_input_port("s_r_prime"));
+  auto d = b.Build();
+  SimulatorConfig config;
+  config.max_step = 2e-3;
+  Simulator sim(*d, config);
+  const double mu_bound = 0.4 * 5.07 * 1.04 / p.eta;  // B ≈ 5.07 as above (w only scales F_t)
+  int frozen_steps = 0;
+  double max_err = 0, max_frozen_drift = 0;
+  bool prev_frozen = false;
+  double prev_mu_hat = 0;
+  sim.set_monitor([&](const Context& root) {
+    d->EvalAllOutputs(root);
+    const Context& mc = root.GetSubsystemContext(*m);
+    const ConstVectorMap x = mc.continuous_state();
+    EXPECT_TRUE(x.allFinite());
+    const bool frozen = !m->IsAdapting(mc);
+    if (frozen) {
+      ++frozen_steps;
+      if (prev_frozen) max_frozen_drift = std::max(max_frozen_drift, std::abs(x(0) - prev_mu_hat));
+    }
+    const double s = std::abs(0.2 * std::sin(2.0 * root.time()));
+    if (root.time() > 0.2 && s > 0.05) max_err = std::max(max_err, std::abs(x(0) - FrictionCoefficient(fp, s)));
+    prev_frozen = frozen;
+    prev_mu_hat = x(0);
+    return MonitorStatus::Continue();
+  });
+  const SimulationResult r = sim.AdvanceTo(5.0);  // three reversals
+  ASSERT_FALSE(r.stopped_early) << r.stop_reason;
+  EXPECT_GT(frozen_steps, 3);
+  // While frozen the derivative is exactly 0, and the witnesses restart the
+  // integrator at the band's edges, so μ̂ stays put; what is left (~3e-8) is
+  // the first step after the restart, taken from the edge point where the
+  // guard is still (by rounding) open. Without the witnesses BDF history
+  // carries ~2e-6 of drift into the band.
+  EXPECT_LE(max_frozen_drift, 1e-7);
+  EXPECT_GE(sim.stats().witness_events, 6);  // entering and leaving at 3 reversals
+  EXPECT_LE(max_err, mu_bound) << "bound " << mu_bound;
 }
 
 }  // namespace

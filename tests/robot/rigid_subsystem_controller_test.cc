@@ -177,14 +177,14 @@ TEST(RigidSubsystemController, AdaptiveLawIsMinusGammaYTransposeVelocityError) {
 // Test-local rigid arm driven by ideal torque: M q̈ + C q̇ + G = τ (no contact).
 class IdealTorqueArm final : public LeafSystem {
  public:
-  IdealTorqueArm(const Vec2& q0) : LeafSystem("arm") {
+  explicit IdealTorqueArm(const Vec2& q0) : LeafSystem("arm") {
     tau_ = DeclareInputPort("tau", 2);
     DeclareVectorOutputPort("q", 2, Feedthrough::None(),
                             [](const Context& c, VectorRef y) { y = c.continuous_state().head(2); });
     DeclareVectorOutputPort("qd", 2, Feedthrough::None(),
                             [](const Context& c, VectorRef y) { y = c.continuous_state().tail(2); });
-    Vector x0 = Vector::Zero(4);
-    x0.head(2) = q0;
+    Vector x0(4);
+    x0 << q0(0), q0(1), 0.0, 0.0;  // (element-wise: GCC 12 warns falsely on a Vec2 segment copy)
     DeclareContinuousState(x0);
   }
 
