@@ -64,4 +64,7 @@ class GaussianNoiseSource final : public LeafSystem {
   OutputPortIndex y_;
 };
 
+/// The name used by Simulink and issue 2 for the same block.
+using BandLimitedNoise = GaussianNoiseSource;
+
 }  // namespace blockwork

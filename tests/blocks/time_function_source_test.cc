@@ -48,6 +48,15 @@ TEST(TimeFunctionSource, WritingFunctionDoesNotAllocate) {
   EXPECT_EQ(y, Vec({2.0, 4.0, 6.0}));
 }
 
+TEST(TimeFunctionSource, ReturningFunctionAllocatesItsResult) {
+  // The documented cost of the convenient form (and a check that the
+  // allocation counter used by the no-allocation tests does count).
+  TimeFunctionSource src(3, [](double t) { return Vec({t, t, t}); }, "src");
+  auto ctx = src.CreateDefaultContext();
+  Vector y(3);
+  EXPECT_GE(test::CountAllocations([&] { src.CalcOutput(*ctx, src.y(), y); }), 1);
+}
+
 TEST(TimeFunctionSource, DeclaresBreakpoints) {
   TimeFunctionSource src(1, [](double t) { return Vec({t < 1.0 ? 0.0 : 1.0}); }, "step", {1.0, 2.5});
   EXPECT_EQ(src.time_breakpoints(), (std::vector<double>{1.0, 2.5}));

@@ -11,6 +11,7 @@
 #include "framework/simulator.h"
 
 #include "block_test_util.h"
+#include "support/allocation_counter.h"
 
 #include <gtest/gtest.h>
 
@@ -53,6 +54,21 @@ TEST(VanDerPolFromPrimitives, DerivativesMatchTheEquations) {
   d->CalcTimeDerivatives(*ctx, xdot);
   EXPECT_DOUBLE_EQ(xdot[0], -2.0);
   EXPECT_DOUBLE_EQ(xdot[1], 1.5 * (1.0 - 0.25) * -2.0 - 0.5);
+}
+
+TEST(VanDerPolFromPrimitives, DerivativesDoNotAllocate) {
+  auto d = VanDerPol(1.0);
+  auto ctx = d->CreateDefaultContext();
+  Vector xdot(2);
+  d->CalcTimeDerivatives(*ctx, xdot);  // warm-up
+  const long n = test::CountAllocations([&] {
+    for (int i = 0; i < 1000; ++i) {
+      ctx->all_continuous_state()[0] = 1e-3 * i;
+      d->CalcTimeDerivatives(*ctx, xdot);
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_DOUBLE_EQ(xdot[1], (1.0 - 0.999 * 0.999) * 0.0 - 0.999);  // x2 = 0
 }
 
 TEST(VanDerPolFromPrimitives, MuOneMatchesReferenceAtT20) {
