@@ -6,6 +6,8 @@
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
 
+#include "support/allocation_counter.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -147,6 +149,31 @@ TEST(DerivativeFilter, StartsAtRestOnItsInputInADiagram) {
   EXPECT_NEAR(fc2.continuous_state()(1), 1.0, 1e-6);
   // y lags the ramp by 2/ω_f in steady state.
   EXPECT_NEAR(fc2.continuous_state()(0), 2.5 + 0.05 - 2.0 / 1000.0, 1e-6);
+}
+
+
+// Every output and the derivatives of a block, evaluated on its own context,
+// without touching the heap (design card: no allocation in evaluation).
+long CountEvaluationAllocations(const LeafSystem& b, const Context& c) {
+  Vector outs[8];
+  for (int i = 0; i < b.num_output_ports(); ++i) outs[i].resize(b.get_output_port(OutputPortIndex(i)).size());
+  Vector d(b.num_continuous_states());
+  double g = 0;
+  const long n = test::CountAllocations([&] {
+    for (int i = 0; i < b.num_output_ports(); ++i) b.CalcOutput(c, OutputPortIndex(i), outs[i]);
+    if (d.size() > 0) b.CalcLeafTimeDerivatives(c, d);
+    for (const auto& w : b.witness_functions()) g += w.guard(c);
+  });
+  EXPECT_TRUE(d.allFinite());
+  EXPECT_TRUE(std::isfinite(g));
+  return n;
+}
+
+TEST(DerivativeFilter, EvaluationDoesNotAllocate) {
+  DerivativeFilter f;
+  auto c = f.CreateDefaultContext();
+  c->FixInputPortValue(f.u_port(), Vector::Ones(2));
+  EXPECT_EQ(CountEvaluationAllocations(f, *c), 0);
 }
 
 }  // namespace

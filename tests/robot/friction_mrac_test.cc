@@ -7,6 +7,8 @@
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
 
+#include "support/allocation_counter.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -286,6 +288,32 @@ TEST(FrictionMRAC, FreezesThroughVelocityReversals) {
   EXPECT_LE(max_frozen_drift, 1e-7);
   EXPECT_GE(sim.stats().witness_events, 6);  // entering and leaving at 3 reversals
   EXPECT_LE(max_err, mu_bound) << "bound " << mu_bound;
+}
+
+
+// Every output and the derivatives of a block, evaluated on its own context,
+// without touching the heap (design card: no allocation in evaluation).
+long CountEvaluationAllocations(const LeafSystem& b, const Context& c) {
+  Vector outs[8];
+  for (int i = 0; i < b.num_output_ports(); ++i) outs[i].resize(b.get_output_port(OutputPortIndex(i)).size());
+  Vector d(b.num_continuous_states());
+  double g = 0;
+  const long n = test::CountAllocations([&] {
+    for (int i = 0; i < b.num_output_ports(); ++i) b.CalcOutput(c, OutputPortIndex(i), outs[i]);
+    if (d.size() > 0) b.CalcLeafTimeDerivatives(c, d);
+    for (const auto& w : b.witness_functions()) g += w.guard(c);
+  });
+  EXPECT_TRUE(d.allFinite());
+  EXPECT_TRUE(std::isfinite(g));
+  return n;
+}
+
+TEST(FrictionMRAC, EvaluationDoesNotAllocate) {
+  FrictionMRAC m;
+  auto c = FixedContext(m, 0.1, 0.5, 0.3, -2.0, 0.01);
+  ASSERT_TRUE(m.IsAdapting(*c));
+  EXPECT_EQ(m.witness_functions().size(), 2u);
+  EXPECT_EQ(CountEvaluationAllocations(m, *c), 0);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
 
+#include "support/allocation_counter.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -202,6 +204,37 @@ TEST(JointTorqueController, TracksSmoothTorqueWithSlidingVariableInBoundaryLayer
   EXPECT_GT(max_d, 0.1);  // the uncertainty is really exercised
   // e_τ(t_track) ≤ e0 e^(−Λ_J (t_track − t_reach)) + |s|/Λ_J; the first term is 1e-9.
   EXPECT_LE(max_e_after, 1.1 * max_s_after / 200.0 + 1e-8) << max_e_after;
+}
+
+
+// Every output and the derivatives of a block, evaluated on its own context,
+// without touching the heap (design card: no allocation in evaluation).
+long CountEvaluationAllocations(const LeafSystem& b, const Context& c) {
+  Vector outs[8];
+  for (int i = 0; i < b.num_output_ports(); ++i) outs[i].resize(b.get_output_port(OutputPortIndex(i)).size());
+  Vector d(b.num_continuous_states());
+  double g = 0;
+  const long n = test::CountAllocations([&] {
+    for (int i = 0; i < b.num_output_ports(); ++i) b.CalcOutput(c, OutputPortIndex(i), outs[i]);
+    if (d.size() > 0) b.CalcLeafTimeDerivatives(c, d);
+    for (const auto& w : b.witness_functions()) g += w.guard(c);
+  });
+  EXPECT_TRUE(d.allFinite());
+  EXPECT_TRUE(std::isfinite(g));
+  return n;
+}
+
+TEST(JointTorqueController, EvaluationDoesNotAllocate) {
+  JointTorqueController ctrl;
+  const Inputs in;
+  auto c = ctrl.CreateDefaultContext();
+  c->FixInputPortValue(ctrl.tau_j_port(), in.tau_j);
+  c->FixInputPortValue(ctrl.tau_j_dot_port(), in.tau_j_dot);
+  c->FixInputPortValue(ctrl.tau_md_port(), in.tau_md);
+  c->FixInputPortValue(ctrl.tau_md_dot_port(), in.tau_md_dot);
+  c->FixInputPortValue(ctrl.tau_md_ddot_port(), in.tau_md_ddot);
+  c->FixInputPortValue(ctrl.qdd_port(), in.qdd);
+  EXPECT_EQ(CountEvaluationAllocations(ctrl, *c), 0);
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include "support/allocation_counter.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -329,6 +331,32 @@ TEST(RigidSubsystemController, IdealTorqueAdaptiveLyapunovDecreasesAndTrackingCo
   // (|e| ≈ |s'|/Λ_r ≈ 2.4 mm). Regression bounds with ~25 % margin:
   EXPECT_LT(r.s_end, 0.22 * r.s0) << r.s_end << " vs " << r.s0;
   EXPECT_LT(r.e_end, 3e-3);
+}
+
+
+// Every output and the derivatives of a block, evaluated on its own context,
+// without touching the heap (design card: no allocation in evaluation).
+long CountEvaluationAllocations(const LeafSystem& b, const Context& c) {
+  Vector outs[8];
+  for (int i = 0; i < b.num_output_ports(); ++i) outs[i].resize(b.get_output_port(OutputPortIndex(i)).size());
+  Vector d(b.num_continuous_states());
+  double g = 0;
+  const long n = test::CountAllocations([&] {
+    for (int i = 0; i < b.num_output_ports(); ++i) b.CalcOutput(c, OutputPortIndex(i), outs[i]);
+    if (d.size() > 0) b.CalcLeafTimeDerivatives(c, d);
+    for (const auto& w : b.witness_functions()) g += w.guard(c);
+  });
+  EXPECT_TRUE(d.allFinite());
+  EXPECT_TRUE(std::isfinite(g));
+  return n;
+}
+
+TEST(RigidSubsystemController, EvaluationDoesNotAllocate) {
+  RigidSubsystemController ctrl;
+  auto c = ctrl.CreateDefaultContext();
+  const Sample s = At(0.5);
+  FixInputs(ctrl, *c, s.q, s.qd, s.xd, s.xd_d, s.xdd_d, Vec2(0.0, -1.0), Vec2(0.1, 0.0));
+  EXPECT_EQ(CountEvaluationAllocations(ctrl, *c), 0);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
 
+#include "support/allocation_counter.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -187,6 +189,34 @@ TEST(SlidingObserver, ConvergesBelowDeltaWithSpecModelError) {
   EXPECT_GT(r.d_over_bound_max, 0.2);  // and the model error is substantial
   EXPECT_LT(r.x1_err_max, p.eps_o);
   EXPECT_LT(r.x2_err_max, p.delta) << "max |x̂_2 − τ̇_j| = " << r.x2_err_max;
+}
+
+
+// Every output and the derivatives of a block, evaluated on its own context,
+// without touching the heap (design card: no allocation in evaluation).
+long CountEvaluationAllocations(const LeafSystem& b, const Context& c) {
+  Vector outs[8];
+  for (int i = 0; i < b.num_output_ports(); ++i) outs[i].resize(b.get_output_port(OutputPortIndex(i)).size());
+  Vector d(b.num_continuous_states());
+  double g = 0;
+  const long n = test::CountAllocations([&] {
+    for (int i = 0; i < b.num_output_ports(); ++i) b.CalcOutput(c, OutputPortIndex(i), outs[i]);
+    if (d.size() > 0) b.CalcLeafTimeDerivatives(c, d);
+    for (const auto& w : b.witness_functions()) g += w.guard(c);
+  });
+  EXPECT_TRUE(d.allFinite());
+  EXPECT_TRUE(std::isfinite(g));
+  return n;
+}
+
+TEST(SlidingObserver, EvaluationDoesNotAllocate) {
+  SlidingObserver o;
+  auto c = o.CreateDefaultContext();
+  c->FixInputPortValue(o.tau_j_port(), Vec2(3.0, 4.0));
+  c->FixInputPortValue(o.u_port(), Vec2(5.0, 1.0));
+  c->FixInputPortValue(o.qdd_port(), Vec2(0.5, -0.5));
+  c->SetTime(0.4);
+  EXPECT_EQ(CountEvaluationAllocations(o, *c), 0);
 }
 
 }  // namespace
