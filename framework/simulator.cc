@@ -25,6 +25,7 @@
 #include <cstdlib>
 #include <exception>
 #include <limits>
+#include <ostream>
 #include <sstream>
 
 namespace blockwork {
@@ -35,6 +36,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 std::string Num(double v) {
+  if (std::isnan(v)) return "nan";  // the sign of a NaN means nothing
   std::ostringstream os;
   os.precision(12);
   os << v;
@@ -155,6 +157,10 @@ struct Simulator::Impl {
   void RethrowPending();
   [[noreturn]] void ThrowFlag(int flag, double t_from, double t_stop);
   std::string NonFiniteDerivativeMessage(double t, ConstVectorMap xdot) const;
+  /// True if an output buffer holds a NaN/Inf; describes the first one
+  /// (evaluation order) into *os when given.
+  bool ScanOutputs(std::ostream* os) const;
+  void CheckOutputsFinite(double t, bool evaluated);
   Counters ReadCounters() const;
   void SyncStats();
 
@@ -791,6 +797,46 @@ void Simulator::Impl::ThrowFlag(int flag, double t_from, double t_stop) {
   throw Error(msg);
 }
 
+bool Simulator::Impl::ScanOutputs(std::ostream* os) const {
+  const auto& leaves = system.leaves();
+  auto check_port = [&](int leaf, int port) -> bool {
+    ConstVectorMap v = context.leaf_context(leaf).output_buffer(OutputPortIndex(port));
+    if (v.allFinite()) return false;
+    if (os != nullptr) {
+      int i = 0;
+      while (std::isfinite(v[i])) ++i;
+      const LeafSystem& l = *leaves[leaf];
+      *os << "block '" << l.path_name() << "', output port '" << l.get_output_port(OutputPortIndex(port)).name()
+          << "' element " << i << " = " << Num(v[i]) << " (the first non-finite output in evaluation order)";
+    }
+    return true;
+  };
+  if (diagram) {
+    for (const Diagram::FlatPort& p : diagram->schedule())
+      if (check_port(p.leaf, p.port)) return true;
+  } else {
+    for (int p = 0; p < system.num_output_ports(); ++p)
+      if (check_port(0, p)) return true;
+  }
+  return false;
+}
+
+void Simulator::Impl::CheckOutputsFinite(double t, bool evaluated) {
+  // The buffers hold the outputs of the last evaluation (for a diagram, the
+  // last RHS at the step's end time): scanning them costs no evaluation.
+  if (!ScanOutputs(nullptr)) return;
+  if (!evaluated) {  // confirm at the step's end state, not a trial state
+    system.EvalAllOutputs(context);
+    if (!ScanOutputs(nullptr)) return;
+  }
+  std::ostringstream os;
+  os.precision(12);
+  os << "Simulator: non-finite output at t = " << t << ": ";
+  ScanOutputs(&os);
+  SyncStats();
+  throw Error(os.str());
+}
+
 std::string Simulator::Impl::NonFiniteDerivativeMessage(double t, ConstVectorMap xdot) const {
   std::ostringstream os;
   os.precision(12);
@@ -805,28 +851,7 @@ std::string Simulator::Impl::NonFiniteDerivativeMessage(double t, ConstVectorMap
   } catch (...) {
     outputs_ok = false;
   }
-  if (outputs_ok) {
-    auto check_port = [&](int leaf, int port) -> bool {
-      ConstVectorMap v = context.leaf_context(leaf).output_buffer(OutputPortIndex(port));
-      for (int i = 0; i < v.size(); ++i) {
-        if (!std::isfinite(v[i])) {
-          const LeafSystem& l = *leaves[leaf];
-          os << "block '" << l.path_name() << "', output port '"
-             << l.get_output_port(OutputPortIndex(port)).name() << "' element " << i << " = " << v[i]
-             << " (the first non-finite output in evaluation order)";
-          return true;
-        }
-      }
-      return false;
-    };
-    if (diagram) {
-      for (const Diagram::FlatPort& p : diagram->schedule())
-        if (check_port(p.leaf, p.port)) return os.str();
-    } else {
-      for (int p = 0; p < system.num_output_ports(); ++p)
-        if (check_port(0, p)) return os.str();
-    }
-  }
+  if (outputs_ok && ScanOutputs(&os)) return os.str();
   ConstVectorMap x = static_cast<const Context&>(context).all_continuous_state();
   for (int i = 0; i < xdot.size(); ++i) {
     if (std::isfinite(xdot[i])) continue;
@@ -835,7 +860,7 @@ std::string Simulator::Impl::NonFiniteDerivativeMessage(double t, ConstVectorMap
       if (leaves[j]->num_continuous_states() > 0 && xc_offset[j] <= i) k = j;
     const LeafSystem& l = *leaves[k];
     os << "block '" << l.path_name() << "', derivative of continuous state '"
-       << l.continuous_state_name(i - xc_offset[k]) << "' = " << xdot[i] << " (state value " << x[i]
+       << l.continuous_state_name(i - xc_offset[k]) << "' = " << Num(xdot[i]) << " (state value " << Num(x[i])
        << (outputs_ok ? "; all outputs are finite)" : ")");
     return os.str();
   }
@@ -1003,13 +1028,13 @@ bool Simulator::Impl::ProcessEventsAt(double t, bool root_found) {
 
   // 4. Publishes due at t (periodic ones at exactly t, per-step ones), on the
   //    state after the events above.
+  //    The monitor may read output buffers too. A NaN/Inf output stops the
+  //    run here, before it is published.
   bool any_publish = false;
   for (const Publish& p : publishes) any_publish = any_publish || p.per_step || p.next <= t;
-  if (any_publish) {
-    eval_outputs();
-    RunPublishesAt(t);
-  }
-  if (sim.monitor_) eval_outputs();  // the monitor may read output buffers
+  if (any_publish || sim.monitor_) eval_outputs();
+  if (config.check_finite && outputs_valid) CheckOutputsFinite(t, true);
+  if (any_publish) RunPublishesAt(t);
   return event;
 }
 
@@ -1057,6 +1082,7 @@ SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
       if (at_stop) t_ret = t_stop;  // exactly, so events at t_stop are due
       if (nx > 0) context.all_continuous_state() = ConstVectorMap(N_VGetArrayPointer(y), nx);
       context.SetTime(t_ret);
+      if (config.check_finite) CheckOutputsFinite(t_ret, false);
       if (has_periodic_publishes) DensePublishes(t, t_ret);
       if (++steps_since_event > config.max_steps) {
         SyncStats();

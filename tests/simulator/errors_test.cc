@@ -108,6 +108,36 @@ TEST(SimulatorErrors, NanInBlockOutputNamesBlockPortAndTime) {
   }
 }
 
+TEST(SimulatorErrors, NanInAnOutputThatFeedsNoStateIsReportedBeforeItIsPublished) {
+  // sqrt(1 - t) turns NaN after t = 1 and reaches only a recorder; the
+  // integrated state does not read it. The check after each step finds it.
+  DiagramBuilder builder("open");
+  auto* src = builder.AddSystem<TimeSource>("f", [](double t) { return std::sqrt(1.0 - t); });
+  auto* rec = builder.AddSystem<Recorder>("rec", 1, 0.0);
+  builder.Connect(src->get_output_port(), rec->get_input_port());
+  builder.AddSystem<LinearOde>("x", Matrix::Constant(1, 1, -1.0), Vector::Ones(1));
+  auto diagram = builder.Build();
+  for (IntegratorKind kind : kAllIntegrators) {
+    SimulatorConfig config;
+    config.integrator = kind;
+    config.max_step = 0.01;
+    Simulator sim(*diagram, config);
+    const std::string msg = ErrorOf([&] { sim.AdvanceTo(2.0); });
+    EXPECT_THAT(msg, MatchesRegex("Simulator: non-finite output at t = 1\\.0[0-9]*: block 'open/f', output port 'y' "
+                                  "element 0 = nan \\(the first non-finite output in evaluation order\\)"))
+        << to_string(kind);
+    EXPECT_GT(sim.get_context().time(), 1.0);
+    EXPECT_LE(sim.get_context().time(), 1.0 + 0.01 + 1e-12);
+    for (const Vector& v : rec->values()) EXPECT_TRUE(v.allFinite());  // never published
+  }
+  // Without the check the NaN is recorded silently.
+  SimulatorConfig unchecked;
+  unchecked.check_finite = false;
+  Simulator sim(*diagram, unchecked);
+  sim.AdvanceTo(2.0);
+  EXPECT_TRUE(std::isnan(rec->values().back()[0]));
+}
+
 TEST(SimulatorErrors, InfInDerivativeNamesBlockAndState) {
   class Blowup : public LeafSystem {
    public:
