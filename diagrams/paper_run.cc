@@ -293,7 +293,7 @@ Metrics ComputeMetrics(const Trace& trace) {
     const double u = std::max(std::abs(r[u1]), std::abs(r[u2]));
     if (std::isnan(u)) continue;
     m.max_abs_u = std::max(m.max_abs_u, u);
-    if (r[ct] >= 1.0) m.max_abs_u_1_10 = std::max(m.max_abs_u_1_10, u);
+    if (r[ct] >= 1.0 && r[ct] < 10.0 - 1e-9) m.max_abs_u_1_10 = std::max(m.max_abs_u_1_10, u);
   }
   return m;
 }

@@ -71,6 +71,9 @@ struct Metrics {
   ErrorStats tau_dot_err;  // max over joints |x̂_2 − τ̇_j|
   ErrorStats mu_err;       // |μ̂ − μ| while sliding (s > v_min) and loaded (|f_n| > f_min)
   double max_abs_u{0};     // max over the run of |u_i| [N m]
+  /// max |u_i| for 1 ≤ t < 10 s: leaves out the start transient and the
+  /// sample at T_f = 10 s, where the Ḟ_d kink (spec §4) steps τ_md and the
+  /// filter's τ̈_md output jumps (|u| ~ 1e6 N m there; in max_abs_u).
   double max_abs_u_1_10{0};
 };
 Metrics ComputeMetrics(const Trace& trace);

@@ -6,7 +6,8 @@
 //                      [--t-final T] [--rtol R] [--atol A] [--integrator bdf|adams|erk|esdirk]
 //
 // Output (one variant, in DIR): trace.csv (1 kHz, SI units), metrics.json,
-// metrics.md, diagram.dot (+ diagram.svg when `dot` is installed), figures/
+// metrics.md, diagram.dot and diagram_overview.dot (+ .svg when `dot` is
+// installed), figures/
 // (PNG + SVG, made by gnuplot from scripts/plot_paper.gp when installed).
 // --all-variants: DIR/<variant>/ for each, plus DIR/ablations.{md,csv} and
 // DIR/figures/ablation_*.{png,svg}. Every file is written atomically; a run
@@ -208,7 +209,7 @@ std::string MetricsMarkdown(const RunResult& r, const ClosedLoopOptions& o, cons
   row("tau_dot_err = max_i \\|x̂₂ − τ̇_j\\|", "N m/s", m.tau_dot_err);
   row("mu_err = \\|μ̂ − μ\\| (sliding, loaded)", "1", m.mu_err);
   s << "\nmax |u|: " << Md(m.max_abs_u) << " N m over the run, " << Md(m.max_abs_u_1_10)
-    << " N m for t ≥ 1 s.\n\n"
+    << " N m for 1 ≤ t < 10 s (leaving out the start transient and the T_f = 10 s kink of Ḟ_d).\n\n"
     << "## Beside the paper's claims (paper §4)\n\n"
     << "| claim | this run (t ∈ [1, 10] s) | |\n|---|---|---|\n"
     << "| tool position error < 0.5 % (read as of the 0.1 m stroke: < 0.5 mm) | max "
@@ -268,20 +269,29 @@ VariantOutcome RunVariant(const Args& a, const VariantRegistry& registry, const 
   if (!a.integrator.empty()) o.simulator.integrator = IntegratorKindFromString(a.integrator);
   MakeDirs(dir);
 
-  // Diagram views first: they do not depend on the run.
+  // Diagram views first: they do not depend on the run. The views leave
+  // out the trace logger (o.log = false) so they show the loop itself:
+  // diagram.* fully expanded, diagram_overview.* the two clusters as blocks.
   {
-    ClosedLoop loop = BuildClosedLoop(o, registry);
+    ClosedLoopOptions view = o;
+    view.log = false;
+    ClosedLoop loop = BuildClosedLoop(view, registry);
     GraphvizOptions g;
     g.mark_feedthrough = true;
-    g.title = "paper_closed_loop (" + variant + ")";
+    g.title = "paper_closed_loop (" + variant + "); bold red: direct feedthrough";
     WriteFileAtomically(dir + "/diagram.dot", GetGraphvizString(*loop.diagram, g));
+    g.max_depth = 1;
+    WriteFileAtomically(dir + "/diagram_overview.dot", GetGraphvizString(*loop.diagram, g));
     if (HaveProgram("dot")) {
-      const int rc = Run("dot -Tsvg " + Quote(dir + "/diagram.dot") + " -o " + Quote(dir + "/diagram.svg.tmp"));
-      if (rc == 0) std::rename((dir + "/diagram.svg.tmp").c_str(), (dir + "/diagram.svg").c_str());
-      else {
-        std::remove((dir + "/diagram.svg.tmp").c_str());
-        std::cerr << "warning: dot exited with status " << rc << "; no diagram.svg\n";
+      for (const char* name : {"diagram", "diagram_overview"}) {
+        const std::string base = dir + "/" + name;
+        const int rc = Run("dot -Tsvg " + Quote(base + ".dot") + " -o " + Quote(base + ".svg.tmp"));
+        if (rc == 0 && std::rename((base + ".svg.tmp").c_str(), (base + ".svg").c_str()) == 0) continue;
+        std::remove((base + ".svg.tmp").c_str());
+        std::cerr << "warning: dot exited with status " << rc << "; no " << name << ".svg\n";
       }
+    } else {
+      std::cerr << "note: dot (graphviz) not found; no diagram.svg\n";
     }
   }
 
@@ -300,7 +310,11 @@ VariantOutcome RunVariant(const Args& a, const VariantRegistry& registry, const 
   out.result.trace.WriteCsv(dir + "/trace.csv");
   WriteFileAtomically(dir + "/metrics.json", MetricsJson(out.result, effective, a.t_final, out.metrics));
   WriteFileAtomically(dir + "/metrics.md", MetricsMarkdown(out.result, effective, out.metrics, out.description));
-  Figures(a, "plot_paper.gp", "trace='" + dir + "/trace.csv'; variant='" + variant + "'; ", dir);
+  if (out.result.trace.rows.size() >= 2)
+    Figures(a, "plot_paper.gp", "trace='" + dir + "/trace.csv'; variant='" + variant + "'; ", dir);
+  else
+    std::cerr << "[" << variant << "] fewer than two trace samples (stopped at t = " << out.result.t_reached
+              << " s): no figures\n";
   std::cerr << "[" << variant << "] " << out.result.status << "; wrote " << dir << "/\n";
   return out;
 }
@@ -313,7 +327,7 @@ void WriteComparison(const Args& a, const std::vector<VariantOutcome>& v) {
      << "Every variant is the same diagram rewired (diagrams/paper_closed_loop.cc). " << a.t_final
      << " s each; errors over t ∈ [1, 10] s unless stated; x in mm, force in mN, τ̇ in N m/s.\n\n"
      << "| variant | status | x_err max | x_err RMS | force_err max | force_err RMS | tau_dot_err max | "
-        "tau_dot_err RMS | max \\|u\\| (t ≥ 1 s) [N m] | x_err max, whole run | steps | wall [s] |\n"
+        "tau_dot_err RMS | max \\|u\\|, 1 ≤ t < 10 s [N m] | x_err max, whole run | steps | wall [s] |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   csv << "variant,status,completed,t_reached,x_err_max_all,x_err_rms_all,x_err_max_1_10,x_err_rms_1_10,"
          "force_err_max_all,force_err_rms_all,force_err_max_1_10,force_err_rms_1_10,tau_dot_err_max_all,"
@@ -369,7 +383,7 @@ int main(int argc, char** argv) {
     bool ok = true;
     for (const auto& name : registry.names()) {
       outcomes.push_back(RunVariant(a, registry, name, a.out + "/" + name));
-      names += (names.empty() ? "" : " ") + name;
+      if (outcomes.back().result.trace.rows.size() >= 2) names += (names.empty() ? "" : " ") + name;
       ok = ok && (outcomes.back().result.completed || registry.Get(name).expected_to_diverge);
     }
     WriteComparison(a, outcomes);

@@ -17,6 +17,7 @@ set format y '10^{%T}'
 array colors[10] = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#7f7f7f', '#bcbd22', '#17becf']
 file(v) = sprintf('%s/%s/trace.csv', dir, v)
 color(i) = colors[(i - 1) % 10 + 1]
+dash(i) = (i > 5) ? 2 : 1  # solid for the first five variants, dashed after
 
 png(n) = sprintf("set terminal pngcairo size 1200,600 enhanced font 'DejaVu Sans,11'; set output '%s/%s.png'", outdir, n)
 svg(n) = sprintf("set terminal svg size 1200,600 dynamic enhanced font 'DejaVu Sans,11'; set output '%s/%s.svg'", outdir, n)
@@ -24,10 +25,10 @@ draw(n) = sprintf("do for [fmt=1:2] { eval (fmt == 1 ? png('%s') : svg('%s')); e
 
 set title 'Ablations: tool x tracking error |x - x_d|'
 set ylabel '|x - x_d| [m]'
-P = "plot for [i=1:words(variants)] file(word(variants, i)) using 't':(abs(column('x') - column('x_d'))) with lines lw 1.2 lc rgb color(i) dt (i > 5 ? 2 : 1) title word(variants, i)"
+P = "plot for [i=1:words(variants)] file(word(variants, i)) using 't':(abs(column('x') - column('x_d'))) with lines lw 1.2 lc rgb color(i) dashtype dash(i) title word(variants, i) noenhanced"
 eval draw('ablation_x_error')
 
 set title 'Ablations: normal force error |f_n - F_d|'
 set ylabel '|f_n - F_d| [N]'
-P = "plot for [i=1:words(variants)] file(word(variants, i)) using 't':(abs(column('f_n') - column('F_d'))) with lines lw 1.2 lc rgb color(i) dt (i > 5 ? 2 : 1) title word(variants, i)"
+P = "plot for [i=1:words(variants)] file(word(variants, i)) using 't':(abs(column('f_n') - column('F_d'))) with lines lw 1.2 lc rgb color(i) dashtype dash(i) title word(variants, i) noenhanced"
 eval draw('ablation_force_error')
