@@ -4,8 +4,8 @@
 // the plots of docs/performance.md.
 //
 // Naming convention: a benchmark registered as "<family>/<variant>" with
-// arguments; the variant "flat" (or "baseline", or "dense" for linear
-// solvers) is the baseline of its family. For every other variant with the
+// arguments; the variant "flat" (or "baseline"; "dense" for linear
+// solvers, "bdf" for integration methods) is the baseline of its family. For every other variant with the
 // same arguments the summary gives
 //   ratio = cpu_time(variant) / cpu_time(baseline)
 // and, when the run has a counter "units" (leaves, blocks, states), the
@@ -21,6 +21,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -75,18 +76,22 @@ class RatioReporter : public benchmark::ConsoleReporter {
     for (const Entry& e : entries_) {
       if (IsBaseline(e.variant)) continue;
       const Entry* base = nullptr;
-      for (const char* b : {"flat", "baseline", "dense"})
+      for (const char* b : {"flat", "baseline", "dense", "bdf"})
         if (base == nullptr) base = Find(e.family, b, e.args);
-      if (base == nullptr) continue;
-      const double ratio = e.cpu_ns / base->cpu_ns;
+      // A size without a baseline run (e.g. a dense solve too slow to run)
+      // is still listed, with NaN for the ratio.
+      const Entry none{};
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      const double base_ns = base ? base->cpu_ns : nan;
+      const double ratio = e.cpu_ns / base_ns;
       const auto u = e.counters.find("units");
       const double units = u == e.counters.end() ? 0.0 : u->second;
-      const double per_unit = units > 0 ? (e.cpu_ns - base->cpu_ns) / units : 0.0;
+      const double per_unit = units > 0 ? (e.cpu_ns - base_ns) / units : 0.0;
       std::printf("%-22s %-14s %-12s %14.1f %14.1f %8.3f %14.2f\n", e.family.c_str(), e.variant.c_str(),
-                  e.args.c_str(), e.cpu_ns, base->cpu_ns, ratio, per_unit);
+                  e.args.c_str(), e.cpu_ns, base_ns, ratio, per_unit);
       if (tsv.is_open())
-        tsv << e.family << '\t' << e.variant << '\t' << e.args << '\t' << e.cpu_ns << '\t' << base->cpu_ns << '\t'
-            << ratio << '\t' << per_unit << '\t' << units << '\t' << Counters(e) << ';' << Counters(*base, "base_")
+        tsv << e.family << '\t' << e.variant << '\t' << e.args << '\t' << e.cpu_ns << '\t' << base_ns << '\t'
+            << ratio << '\t' << per_unit << '\t' << units << '\t' << Counters(e) << ';' << Counters(base ? *base : none, "base_")
             << '\n';
     }
   }
@@ -98,7 +103,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
       out += (out.empty() ? "" : ";") + prefix + name + "=" + std::to_string(value);
     return out;
   }
-  static bool IsBaseline(const std::string& v) { return v == "flat" || v == "baseline" || v == "dense"; }
+  static bool IsBaseline(const std::string& v) { return v == "flat" || v == "baseline" || v == "dense" || v == "bdf"; }
 
  private:
   const Entry* Find(const std::string& family, const std::string& variant, const std::string& args) const {

@@ -10,7 +10,8 @@
 //     constant 1, simulated over 1 s with CVODE BDF (rtol 1e-6, atol 1e-8);
 //     solver = dense (baseline), banded (bandwidth found from the sparsity
 //     pattern), klu (sparse). Reports steps, RHS and Jacobian evaluations
-//     and the cost per step; the states are checked to stay in [0, 1].
+//     (cost per step = CPU time / steps); the states are checked to stay
+//     in [0, 1].
 #include "benchmarks/bench_util.h"
 #include "blocks/constant.h"
 #include "blocks/first_order_lag.h"
@@ -166,22 +167,26 @@ void RunStiffChain(benchmark::State& state, LinearSolverKind solver) {
   state.counters["steps"] = static_cast<double>(stats.steps);
   state.counters["rhs"] = static_cast<double>(stats.rhs_evals);
   state.counters["jac"] = static_cast<double>(stats.jacobian_evals);
-  state.counters["us_per_step"] = benchmark::Counter(
-      static_cast<double>(stats.steps) * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void BM_StiffDense(benchmark::State& state) { RunStiffChain(state, LinearSolverKind::kDense); }
 void BM_StiffBanded(benchmark::State& state) { RunStiffChain(state, LinearSolverKind::kBanded); }
 void BM_StiffKlu(benchmark::State& state) { RunStiffChain(state, LinearSolverKind::kKlu); }
 
-void ChainSizes(benchmark::internal::Benchmark* b) {
-  b->Unit(benchmark::kMillisecond);
-  for (int n : {10, 30, 100, 300, 1000}) b->Arg(n);
-  b->Iterations(1);
+// The dense solve costs O(N^3) per Jacobian (4.5 s of CPU at N = 1000), so
+// its default run stops at 300; --benchmark_filter=StiffChain/dense with
+// the sizes below edited shows the rest.
+void DenseSizes(benchmark::internal::Benchmark* b) {
+  b->Unit(benchmark::kMillisecond)->Iterations(1);
+  for (int n : {10, 30, 100, 300}) b->Arg(n);
 }
-BENCHMARK(BM_StiffDense)->Name("StiffChain/dense")->Apply(ChainSizes);
-BENCHMARK(BM_StiffBanded)->Name("StiffChain/banded")->Apply(ChainSizes);
-BENCHMARK(BM_StiffKlu)->Name("StiffChain/klu")->Apply(ChainSizes);
+void SparseSizes(benchmark::internal::Benchmark* b) {
+  b->Unit(benchmark::kMillisecond)->Iterations(1);
+  for (int n : {10, 30, 100, 300, 1000, 3000}) b->Arg(n);
+}
+BENCHMARK(BM_StiffDense)->Name("StiffChain/dense")->Apply(DenseSizes);
+BENCHMARK(BM_StiffBanded)->Name("StiffChain/banded")->Apply(SparseSizes);
+BENCHMARK(BM_StiffKlu)->Name("StiffChain/klu")->Apply(SparseSizes);
 
 }  // namespace
 }  // namespace blockwork::bench
