@@ -152,6 +152,17 @@ constexpr double kStroke = 0.10;     // 2 A_x [m]: "errors of end-point motion u
 constexpr double kForceScale = 2.0;  // |a_f| [N]: "the relevant error is less than 0.1 %"
 constexpr double kDelta = 0.1;       // δ [N m/s]: "less than the predefined accuracy"
 
+std::string JsonString(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\', out += c;
+    else if (c == '\n') out += "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20) out += ' ';
+    else out += c;
+  }
+  return out + "\"";
+}
+
 std::string StatsJson(const ErrorStats& s) {
   return "{\"max_all\": " + Num(s.max_all) + ", \"rms_all\": " + Num(s.rms_all) + ", \"max_1_10\": " +
          Num(s.max_1_10) + ", \"rms_1_10\": " + Num(s.rms_1_10) + "}";
@@ -161,8 +172,8 @@ std::string MetricsJson(const RunResult& r, const ClosedLoopOptions& o, double t
                         const Metrics& m) {
   std::ostringstream j;
   j << "{\n"
-    << "  \"variant\": \"" << r.variant << "\",\n"
-    << "  \"status\": \"" << r.status << "\",\n"
+    << "  \"variant\": " << JsonString(r.variant) << ",\n"
+    << "  \"status\": " << JsonString(r.status) << ",\n"
     << "  \"completed\": " << (r.completed ? "true" : "false") << ",\n"
     << "  \"diverged\": " << (r.diverged ? "true" : "false") << ",\n"
     << "  \"t_final_requested\": " << Num(t_final_requested) << ",\n"
@@ -252,9 +263,12 @@ void Figures(const Args& a, const std::string& gp, const std::string& vars, cons
   const std::string cmd = "gnuplot -e " + Quote(vars + "outdir='" + tmp + "'") + " " + Quote(a.scripts + "/" + gp);
   const int rc = Run(cmd);
   if (rc != 0) {
-    std::cerr << "warning: gnuplot exited with status " << rc << " (" << cmd << ")\n";
+    // A failed script may leave half-written files: keep none of them.
+    std::cerr << "warning: gnuplot exited with status " << rc << " (" << cmd << "); no figures kept\n";
+    Run("rm -rf " + Quote(tmp));
+    return;
   }
-  // Move finished files (gnuplot closes each output before the next `set output`).
+  // Move the finished files into place (rename within one folder tree).
   const int mv = Run("cd " + Quote(tmp) + " && for f in *.png *.svg; do [ -f \"$f\" ] && mv -f \"$f\" ../\"$f\"; done; "
                      "cd .. && rmdir .tmp 2>/dev/null; true");
   if (mv != 0) std::cerr << "warning: moving figures out of " << tmp << " failed\n";
