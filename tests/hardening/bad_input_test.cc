@@ -21,10 +21,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <regex>
 
 namespace blockwork {
 namespace {
@@ -48,9 +48,12 @@ std::string ErrorOf(F&& f) {
 
 // The number after "t = " in a message (NaN when there is none).
 double TimeIn(const std::string& msg) {
-  std::smatch m;
-  if (!std::regex_search(msg, m, std::regex("t = ([-+0-9.eE]+)"))) return kNaN;
-  return std::stod(m[1]);
+  const auto p = msg.find("t = ");
+  if (p == std::string::npos) return kNaN;
+  const char* start = msg.c_str() + p + 4;
+  char* end = nullptr;
+  const double t = std::strtod(start, &end);
+  return end == start ? kNaN : t;
 }
 
 // ---- periods and steps ---------------------------------------------------
@@ -361,7 +364,7 @@ TEST(BadInput, CsvUnderAFileOrAMissingFolderIsAnErrorNotACrash) {
   const std::string under_file = (blocker / "log.csv").string();
   std::string msg = ErrorOf([&] { log.WriteCsv(under_file); });
   EXPECT_THAT(msg, HasSubstr("SignalLog::WriteCsv: cannot write '" + under_file + "'"));
-  EXPECT_THAT(msg, HasSubstr("cannot create a file in folder '" + blocker.string() + "'"));
+  EXPECT_THAT(msg, HasSubstr("cannot create a file in folder '" + blocker.string() + "' (Not a directory)"));
   const std::string missing = (dir.path() / "no" / "such" / "dir" / "log.csv").string();
   msg = ErrorOf([&] { log.WriteCsv(missing); });
   EXPECT_THAT(msg, HasSubstr("cannot write '" + missing + "'"));

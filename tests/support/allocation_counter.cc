@@ -13,13 +13,32 @@ std::atomic<bool> g_allocation_counting{false};
 namespace blockwork::test {
 const bool kCountsMalloc = false;
 }
-void* operator new(std::size_t n) {
+// Every plain, array and nothrow form is replaced, so that memory from any
+// of them is released by a matching replaced delete (the standard library
+// mixes them, e.g. std::stable_sort's nothrow buffer and sized delete), and
+// ASan sees malloc/free pairs only. Aligned forms stay ASan's own, in pairs.
+namespace {
+void* CountedNew(std::size_t n) noexcept {
   if (blockwork::test::g_allocation_counting) ++blockwork::test::g_allocation_count;
-  if (void* p = std::malloc(n ? n : 1)) return p;
+  return std::malloc(n ? n : 1);
+}
+}  // namespace
+void* operator new(std::size_t n) {
+  if (void* p = CountedNew(n)) return p;
   throw std::bad_alloc();
 }
+void* operator new[](std::size_t n) {
+  if (void* p = CountedNew(n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return CountedNew(n); }
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return CountedNew(n); }
 void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 #else
 // glibc lets a program replace malloc; forward to its own implementation.
 // operator new calls malloc, so this counts both.
