@@ -10,7 +10,8 @@
 //                real-time factor (10 s / wall time).
 //   Method/<m>/<rtol exponent>: the diagram with BDF (baseline), Adams,
 //                explicit RK (ERK) and ESDIRK, atol = rtol / 100, over the
-//                first second (BLOCKWORK_METHOD_HORIZON=10: the whole run);
+//                first second (BLOCKWORK_METHOD_HORIZON=10: the whole run;
+//                ESDIRK only in MethodShort, the first 50 ms, rtol 1e-5);
 //                the error of the tool position (max over ten sample
 //                times) and of the final state against a tight run (BDF,
 //                rtol 1e-10, atol 1e-12).
@@ -176,13 +177,12 @@ void Accuracy(benchmark::State& state, const RunResult& r, double t_final = kFin
   state.counters["err_state_rel"] = rel;
 }
 
-void RunMethod(benchmark::State& state, IntegratorKind kind) {
+void RunMethod(benchmark::State& state, IntegratorKind kind, double horizon) {
   const diagrams::ClosedLoop loop = NominalLoop();
   SimulatorConfig c = loop.options.simulator;
   c.integrator = kind;
   c.rtol = std::pow(10.0, -static_cast<double>(state.range(0)));
   c.atol = c.rtol * 1e-2;
-  const double horizon = MethodHorizon();
   RunResult r;
   for (auto _ : state) {
     try {
@@ -197,10 +197,17 @@ void RunMethod(benchmark::State& state, IntegratorKind kind) {
   state.counters["horizon_s"] = horizon;
 }
 
-void BM_Bdf(benchmark::State& s) { RunMethod(s, IntegratorKind::kCvodeBdf); }
-void BM_Adams(benchmark::State& s) { RunMethod(s, IntegratorKind::kCvodeAdams); }
-void BM_Erk(benchmark::State& s) { RunMethod(s, IntegratorKind::kArkodeErk); }
-void BM_Esdirk(benchmark::State& s) { RunMethod(s, IntegratorKind::kArkodeEsdirk); }
+void BM_Bdf(benchmark::State& s) { RunMethod(s, IntegratorKind::kCvodeBdf, MethodHorizon()); }
+void BM_Adams(benchmark::State& s) { RunMethod(s, IntegratorKind::kCvodeAdams, MethodHorizon()); }
+void BM_Erk(benchmark::State& s) { RunMethod(s, IntegratorKind::kArkodeErk, MethodHorizon()); }
+// ESDIRK fails its Newton iteration on almost every step here (see
+// docs/performance.md), so in the default run all four methods are also
+// compared over the first 50 ms only (MethodShort).
+constexpr double kShortHorizon = 0.05;
+void BM_BdfShort(benchmark::State& s) { RunMethod(s, IntegratorKind::kCvodeBdf, kShortHorizon); }
+void BM_AdamsShort(benchmark::State& s) { RunMethod(s, IntegratorKind::kCvodeAdams, kShortHorizon); }
+void BM_ErkShort(benchmark::State& s) { RunMethod(s, IntegratorKind::kArkodeErk, kShortHorizon); }
+void BM_EsdirkShort(benchmark::State& s) { RunMethod(s, IntegratorKind::kArkodeEsdirk, kShortHorizon); }
 
 void Tolerances(benchmark::internal::Benchmark* b) {
   b->Unit(benchmark::kMillisecond)->Iterations(1);
@@ -209,7 +216,10 @@ void Tolerances(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_Bdf)->Name("Method/bdf")->Apply(Tolerances);
 BENCHMARK(BM_Adams)->Name("Method/adams")->Apply(Tolerances);
 BENCHMARK(BM_Erk)->Name("Method/erk")->Apply(Tolerances);
-BENCHMARK(BM_Esdirk)->Name("Method/esdirk")->Apply(Tolerances);
+BENCHMARK(BM_BdfShort)->Name("MethodShort/bdf")->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_AdamsShort)->Name("MethodShort/adams")->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ErkShort)->Name("MethodShort/erk")->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_EsdirkShort)->Name("MethodShort/esdirk")->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // ---- what limits the step ---------------------------------------------------------
 
