@@ -185,7 +185,8 @@ class FlatClosedLoop {
 /// The flat function as a 25-state LeafSystem, so that the same Simulator
 /// runs it: the same initial state as the loop after its initialization
 /// events, the same time breakpoints (the reference's t1, t2, T_f) and the
-/// same witness function (contact penetration), hence the same events.
+/// same witness functions (contact penetration; FrictionMRAC's guard
+/// switches when it locates them), hence the same events.
 class FlatClosedLoopSystem final : public LeafSystem {
  public:
   FlatClosedLoopSystem(const diagrams::ClosedLoop& loop, const Vector& initial_state)
@@ -196,16 +197,35 @@ class FlatClosedLoopSystem final : public LeafSystem {
     DeclareTimeBreakpoints({r.t1, r.t2, r.T_f});
     DeclareWitnessFunction(
         "penetration", CrossingDirection::kBoth,
-        [this](const Context& c) {
-          const auto x = c.continuous_state();
-          const int a = f_.arm_offset();
-          return y_s_ - robot::ForwardKinematics(geometry_, robot::Vec2(x[a], x[a + 1]))(1);
-        },
+        [this](const Context& c) { return y_s_ - ToolPosition(c)(1); },
         [](Context&) {});
+    if (loop.options.mrac.locate_guard_switches) {  // FrictionMRAC's two guard switches, in its order
+      DeclareWitnessFunction(
+          "adaptation_speed", CrossingDirection::kBoth,
+          [this, v_min = loop.options.mrac.v_min](const Context& c) { return std::abs(ToolVelocity(c)(0)) - v_min; },
+          [](Context&) {});
+      DeclareWitnessFunction(
+          "adaptation_load", CrossingDirection::kBoth,
+          [this, f_min = loop.options.mrac.f_min, K_s = loop.options.contact.K_s](const Context& c) {
+            const double delta = y_s_ - ToolPosition(c)(1);
+            return std::abs(delta > 0.0 ? -K_s * delta : 0.0) - f_min;  // |F_s,y| = |f_n|
+          },
+          [](Context&) {});
+    }
   }
   const FlatClosedLoop& function() const { return f_; }
 
  private:
+  robot::Vec2 ToolPosition(const Context& c) const {
+    const auto x = c.continuous_state();
+    const int a = f_.arm_offset();
+    return robot::ForwardKinematics(geometry_, robot::Vec2(x[a], x[a + 1]));
+  }
+  robot::Vec2 ToolVelocity(const Context& c) const {
+    const auto x = c.continuous_state();
+    const int a = f_.arm_offset();
+    return robot::Jacobian(geometry_, robot::Vec2(x[a], x[a + 1])) * robot::Vec2(x[a + 2], x[a + 3]);
+  }
   void CalcX(const Context& c, VectorRef y) const { y = c.continuous_state(); }
   void DoCalcTimeDerivatives(const Context& c, VectorRef xdot) const override {
     f_.Derivatives(c.time(), c.continuous_state().data(), xdot.data());

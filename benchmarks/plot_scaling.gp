@@ -22,7 +22,7 @@ g = dir."/scale.tsv"
 plot g using ((strcol(1) eq "Build" && strcol(2) eq "diagram") ? $3 : NaN):($4/1e6) w lp t "flat diagram", \
      g using ((strcol(1) eq "Build" && strcol(2) eq "nested3") ? $3 : NaN):($4/1e6) w lp t "nested 3 levels", \
      g using ((strcol(1) eq "Build" && strcol(2) eq "diagram") ? $3 : NaN):($5/1e6) w lp t "constructing the blocks only", \
-     g using ((strcol(1) eq "Build" && strcol(2) eq "diagram") ? $3 : NaN):($3*2e-5) w l dt 2 lc rgb "gray" t "2 s at 100,000 (linear)"
+     g using ((strcol(1) eq "Build" && strcol(2) eq "diagram") ? $3 : NaN):($3*2e-2) w l dt 2 lc rgb "gray" t "goal: 2 s at 100,000, linear"
 
 set title "Stiff chain of N lags, CVODE BDF to t = 1 s"
 set xlabel "N (states)"
