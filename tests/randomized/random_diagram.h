@@ -12,6 +12,7 @@
 #include "framework/diagram_builder.h"
 #include "framework/leaf_system.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -198,6 +199,27 @@ class PortGraphOracle {
   int OutVertex(int b, int j) const { return base_[b] + static_cast<int>(d_.blocks[b].in_sizes.size()) + j; }
   bool HasEdge(int from, int to) const { return adj_[from].count(to) > 0; }
 
+  /// Whether `to` is reachable from `from` through vertices of blocks for
+  /// which `inside(block)` holds.
+  template <class Inside>
+  bool Reaches(int from, int to, Inside&& inside) const {
+    std::vector<char> seen(adj_.size(), 0);
+    std::vector<int> stack{from};
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      if (v == to) return true;
+      if (seen[v]) continue;
+      seen[v] = 1;
+      for (int w : adj_[v])
+        if (inside(BlockOf(w))) stack.push_back(w);
+    }
+    return false;
+  }
+  int BlockOf(int v) const {
+    return static_cast<int>(std::upper_bound(base_.begin(), base_.end(), v) - base_.begin()) - 1;
+  }
+
   /// Kahn's algorithm: the graph has a cycle iff some vertex is never freed.
   bool HasCycle() const {
     const int n = static_cast<int>(adj_.size());
@@ -253,8 +275,16 @@ class RandomDiagramBuilder {
     children_.resize(d.groups.size());
     for (int g = 1; g < static_cast<int>(d.groups.size()); ++g) children_[d.groups[g].parent].push_back(g);
   }
-  std::unique_ptr<Diagram> Build() { return BuildGroup(0); }
+  std::unique_ptr<Diagram> Build() {
+    groups_.assign(d_.groups.size(), nullptr);
+    return BuildGroup(0);
+  }
   const std::vector<const LeafSystem*>& leaves() const { return leaves_; }
+  /// The built sub-diagram of group g (g >= 1), or nullptr if it holds no
+  /// blocks. Owned by the root diagram.
+  const Diagram* group(int g) const { return groups_.at(g); }
+  /// Whether block b lies in group g's subtree.
+  bool InGroup(int g, int b) const { return ChildOf(g, b) != -2; }
 
  private:
   // The direct child group of `g` that holds block b; -1 if b sits directly
@@ -281,7 +311,7 @@ class RandomDiagramBuilder {
         leaf_here[b] = leaves_[b];
       }
     for (int c : children_[g])
-      if (SubtreeHasBlocks(c)) child_here[c] = builder.AddSystem(BuildGroup(c));
+      if (SubtreeHasBlocks(c)) child_here[c] = groups_[c] = builder.AddSystem(BuildGroup(c));
 
     auto out_port = [&](int a, int j) -> const OutputPort& {
       const int c = ChildOf(g, a);
@@ -314,6 +344,7 @@ class RandomDiagramBuilder {
   const RandomDiagramSpec& d_;
   std::vector<std::vector<int>> children_;
   std::vector<const LeafSystem*> leaves_;
+  std::vector<const Diagram*> groups_;
 };
 
 // ---- reference evaluation, independent of the framework's schedule -------

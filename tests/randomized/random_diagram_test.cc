@@ -12,7 +12,9 @@
 //    evaluation, for the nested diagram and for its flat twin;
 //  - evaluation allocates nothing;
 //  - a second Build of the same description gives the same schedule and the
-//    same bits.
+//    same bits;
+//  - every sub-diagram's exported output declares feedthrough from exactly
+//    the exported inputs that reach it inside the sub-diagram.
 #include "random_diagram.h"
 #include "support/allocation_counter.h"
 
@@ -45,7 +47,38 @@ struct Attempt {
   std::string error;  // empty when Build succeeded
 };
 
-Attempt TryBuild(const RandomDiagramSpec& spec) {
+// Feedthrough of every exported output of every sub-diagram: exactly the
+// exported inputs from which a path inside the sub-diagram reaches it.
+void ExpectExportedFeedthroughMatchesReachability(const RandomDiagramSpec& spec, const PortGraphOracle& oracle,
+                                                  const RandomDiagramBuilder& builder, int* checked, int* direct) {
+  auto block_port = [](const std::string& name, int* b, int* k) {  // "b3_y1" -> 3, 1
+    const auto us = name.find('_');
+    *b = std::stoi(name.substr(1, us - 1));
+    *k = std::stoi(name.substr(us + 2));
+  };
+  for (int g = 1; g < static_cast<int>(spec.groups.size()); ++g) {
+    const Diagram* d = builder.group(g);
+    if (d == nullptr) continue;
+    auto inside = [&](int b) { return builder.InGroup(g, b); };
+    for (int j = 0; j < d->num_output_ports(); ++j) {
+      const OutputPort& out = d->get_output_port(OutputPortIndex(j));
+      int a = 0, port = 0;
+      block_port(out.name(), &a, &port);
+      for (int i = 0; i < d->num_input_ports(); ++i) {
+        int b = 0, k = 0;
+        block_port(d->get_input_port(InputPortIndex(i)).name(), &b, &k);
+        const bool expected = oracle.Reaches(oracle.InVertex(b, k), oracle.OutVertex(a, port), inside);
+        EXPECT_EQ(out.HasDirectFeedthrough(InputPortIndex(i)), expected)
+            << "g" << g << "." << out.name() << " from g" << g << "." << d->get_input_port(InputPortIndex(i)).name();
+        ++*checked;
+        *direct += expected ? 1 : 0;
+      }
+    }
+  }
+}
+
+Attempt TryBuild(const RandomDiagramSpec& spec, const PortGraphOracle* oracle = nullptr, int* checked = nullptr,
+                 int* direct = nullptr) {
   Attempt a;
   RandomDiagramBuilder builder(spec);
   try {
@@ -54,6 +87,7 @@ Attempt TryBuild(const RandomDiagramSpec& spec) {
     a.error = e.what();
   }
   a.leaves = builder.leaves();
+  if (a.diagram && oracle != nullptr) ExpectExportedFeedthroughMatchesReachability(spec, *oracle, builder, checked, direct);
   return a;
 }
 
@@ -236,7 +270,8 @@ TEST(RandomizedDiagrams, OracleFindsKnownCyclesOnly) {
 }
 
 TEST(RandomizedDiagrams, BuildScheduleAndEvaluationAgreeWithIndependentOracle) {
-  int cyclic = 0, acyclic = 0, nested_deep = 0, loops_inside_subdiagram = 0;
+  int cyclic = 0, acyclic = 0, nested_deep = 0, loops_inside_subdiagram = 0, feedthrough_pairs = 0,
+      direct_pairs = 0;
   for (int seed = 0; seed < kCases; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     std::mt19937_64 rng(0x5eed0000u + static_cast<uint64_t>(seed));
@@ -248,7 +283,7 @@ TEST(RandomizedDiagrams, BuildScheduleAndEvaluationAgreeWithIndependentOracle) {
     for (const auto& b : spec.blocks) max_depth = std::max(max_depth, spec.groups[b.group].depth);
     if (max_depth >= 2) ++nested_deep;
 
-    const Attempt nested = TryBuild(spec);
+    const Attempt nested = TryBuild(spec, &oracle, &feedthrough_pairs, &direct_pairs);
     const Attempt flat = TryBuild(flat_spec);
     if (has_cycle) {
       ++cyclic;
@@ -289,9 +324,12 @@ TEST(RandomizedDiagrams, BuildScheduleAndEvaluationAgreeWithIndependentOracle) {
   EXPECT_GT(acyclic, kCases / 5);
   EXPECT_GT(nested_deep, kCases / 5);
   EXPECT_GT(loops_inside_subdiagram, 10);
+  EXPECT_GT(feedthrough_pairs, 500);
+  EXPECT_GT(direct_pairs, feedthrough_pairs / 10);  // both answers occur often
+  EXPECT_LT(direct_pairs, feedthrough_pairs - feedthrough_pairs / 10);
   std::printf("[randomized] %d cases: %d with an algebraic loop (%d found inside a sub-diagram), %d acyclic, "
-              "%d nested 2+ levels deep\n",
-              kCases, cyclic, loops_inside_subdiagram, acyclic, nested_deep);
+              "%d nested 2+ levels deep; %d exported (input, output) pairs checked, %d with feedthrough\n",
+              kCases, cyclic, loops_inside_subdiagram, acyclic, nested_deep, feedthrough_pairs, direct_pairs);
 }
 
 }  // namespace
