@@ -40,6 +40,7 @@ struct Args {
   std::string variant{"nominal"};
   bool all_variants{false};
   double t_final{10.0};
+  int force_repeats{1};
   double rtol{-1}, atol{-1};
   std::string integrator;
   std::string scripts{std::string(BLOCKWORK_SOURCE_DIR) + "/scripts"};
@@ -55,6 +56,8 @@ void PrintHelp(const VariantRegistry& registry) {
       "  --all-variants     every variant into DIR/<name>/, plus DIR/ablations.{md,csv}\n"
       "                     and overlay figures DIR/figures/ablation_*.{png,svg}\n"
       "  --t-final T        simulated time [s] (default 10)\n"
+      "  --force-repeats N  run the force profile N times back to back (long-horizon runs;\n"
+      "                     default 1: the paper's scenario, F_d = 0 after T_f)\n"
       "  --rtol R, --atol A integrator tolerances (default 1e-7, 1e-9)\n"
       "  --integrator K     bdf (default), adams, erk, esdirk\n"
       "  --scripts DIR      where plot_paper.gp / plot_ablations.gp are (default: the source tree)\n"
@@ -90,6 +93,12 @@ Args Parse(int argc, char** argv, const VariantRegistry& registry, bool* help) {
     else if (f == "--variant") a.variant = value();
     else if (f == "--all-variants") a.all_variants = true;
     else if (f == "--t-final") a.t_final = ParseDouble(f, value());
+    else if (f == "--force-repeats") {
+      const double n = ParseDouble(f, value());
+      if (!(n >= 1 && n == std::floor(n) && n < 1e6))
+        throw Error("paper_reproduction: --force-repeats expects an integer >= 1");
+      a.force_repeats = static_cast<int>(n);
+    }
     else if (f == "--rtol") a.rtol = ParseDouble(f, value());
     else if (f == "--atol") a.atol = ParseDouble(f, value());
     else if (f == "--integrator") a.integrator = value();
@@ -278,6 +287,7 @@ VariantOutcome RunVariant(const Args& a, const VariantRegistry& registry, const 
                           const std::string& dir) {
   ClosedLoopOptions o = ClosedLoopOptions::Defaults();
   o.variant = variant;
+  o.reference.force_repeats = a.force_repeats;
   if (a.rtol > 0) o.simulator.rtol = a.rtol;
   if (a.atol > 0) o.simulator.atol = a.atol;
   if (!a.integrator.empty()) o.simulator.integrator = IntegratorKindFromString(a.integrator);

@@ -3,6 +3,7 @@
 #include "blocks/block_checks.h"
 
 #include <cmath>
+#include <vector>
 
 namespace blockwork::robot {
 
@@ -19,6 +20,8 @@ void HybridReferenceParams::Validate(const std::string& name) const {
   block_checks::CheckFinite(kKind, name, "a_f", Vector::Constant(1, a_f));
   block_checks::CheckPositive(kKind, name, "T_f", T_f);
   block_checks::CheckNonNegative(kKind, name, "t1", t1);
+  if (force_repeats < 1)
+    block_checks::Throw(kKind, name, "force_repeats", std::to_string(force_repeats), "an integer >= 1");
   if (!(t2 >= t1 && t2 <= T_f)) {
     block_checks::Throw(kKind, name, "t2", FormatDouble(t2),
                         "t1 <= t2 <= T_f (t1 = " + FormatDouble(t1) + ", T_f = " +
@@ -50,13 +53,16 @@ HybridReferenceValue EvaluateHybridReference(const HybridReferenceParams& p, dou
     Fd = p.a_f * wf * std::cos(phase);
     Fdd = -p.a_f * wf * wf * std::sin(phase);
   };
-  if (t < p.t1) {
-    sine(wf * t);
-  } else if (t < p.t2) {
+  // Time within the current repeat of the force profile.
+  double tf = t;
+  if (p.force_repeats > 1 && t >= p.T_f && t < p.force_repeats * p.T_f) tf = t - std::floor(t / p.T_f) * p.T_f;
+  if (tf < p.t1) {
+    sine(wf * tf);
+  } else if (tf < p.t2) {
     F = p.a_f;
-  } else if (t < p.T_f) {
-    sine(wf * (t - p.t2 + p.t1));
-  }  // else: no force after T_f
+  } else if (tf < p.T_f) {
+    sine(wf * (tf - p.t2 + p.t1));
+  }  // else: no force after the last repeat
   HybridReferenceValue v;
   v.F = F;
   v.Fd = Fd;
@@ -75,7 +81,10 @@ HybridReference::HybridReference(HybridReferenceParams params, std::string name)
   DeclareVectorOutputPort("xdd_d", 2, Feedthrough::None(), &HybridReference::CalcXdd);
   DeclareVectorOutputPort("F_d", 1, Feedthrough::None(), &HybridReference::CalcF);
   DeclareVectorOutputPort("Fd_d", 1, Feedthrough::None(), &HybridReference::CalcFd);
-  DeclareTimeBreakpoints({params_.t1, params_.t2, params_.T_f});
+  std::vector<double> breakpoints;
+  for (int k = 0; k < params_.force_repeats; ++k)
+    for (double t : {params_.t1, params_.t2, params_.T_f}) breakpoints.push_back(k * params_.T_f + t);
+  DeclareTimeBreakpoints(breakpoints);
 }
 
 void HybridReference::CalcX(const Context& c, VectorRef y) const {

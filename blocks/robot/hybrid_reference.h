@@ -17,7 +17,8 @@
 // Inputs:  none.
 // Outputs: x_d (2), xd_d (2), xdd_d (2), F_d (1), Fd_d (1); functions of time only.
 // State:   none.
-// Events:  time breakpoints t_1, t_2, T_f (F̈_d jumps at t_1, t_2; Ḟ_d at T_f).
+// Events:  time breakpoints t_1, t_2, T_f (F̈_d jumps at t_1, t_2; Ḟ_d at T_f),
+//          shifted by k·T_f for each repeat of the force profile.
 // Params:  HybridReferenceParams (spec §4 defaults; y_s, K_s as in §2).
 #pragma once
 
@@ -38,6 +39,10 @@ struct HybridReferenceParams {
   double t2{7.5};    // end of the plateau [s]
   double y_s{-0.40}; // surface height [m]
   double K_s{100.0}; // sensor stiffness [N/m]
+  /// How many times the force profile runs back to back (1 = the spec: once,
+  /// then F_d = 0). Long-horizon runs repeat it: F_d(t) = F_d(t mod T_f) for
+  /// t < force_repeats·T_f, with breakpoints in every period.
+  int force_repeats{1};
   void Validate(const std::string& name) const;
 };
 

@@ -129,6 +129,32 @@ TEST(HybridReferenceTest, DeclaresTheKinksAsBreakpoints) {
   EXPECT_EQ(b[2], 10.0);
 }
 
+TEST(HybridReferenceTest, RepeatedForceProfileIsPeriodicWithBreakpointsInEachPeriod) {
+  HybridReferenceParams p;
+  p.force_repeats = 3;
+  for (double t : {0.3, 2.5, 4.0, 7.5, 9.9}) {
+    for (int k = 1; k < 3; ++k) {
+      const HybridReferenceValue a = EvaluateHybridReference(kSpec, t);
+      const HybridReferenceValue b = EvaluateHybridReference(p, t + k * p.T_f);
+      EXPECT_NEAR(b.F, a.F, 1e-12) << "t = " << t << ", repeat " << k;
+      EXPECT_NEAR(b.Fd, a.Fd, 1e-12);
+      EXPECT_NEAR(b.Fdd, a.Fdd, 1e-12);
+    }
+  }
+  EXPECT_EQ(EvaluateHybridReference(p, 30.5).F, 0.0);  // after the last repeat
+  EXPECT_EQ(EvaluateHybridReference(p, 9.0).F, F(9.0));  // first period unchanged
+  HybridReference ref(p);
+  const std::vector<double> expected{2.5, 7.5, 10.0, 12.5, 17.5, 20.0, 22.5, 27.5, 30.0};
+  EXPECT_EQ(ref.time_breakpoints(), expected);
+  p.force_repeats = 0;
+  try {
+    HybridReference bad(p);
+    ADD_FAILURE() << "force_repeats = 0 accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("force_repeats"), std::string::npos) << e.what();
+  }
+}
+
 TEST(HybridReferenceTest, ScaledProfileIsAlsoContinuous) {
   HybridReferenceParams p;
   p.T_f = 20.0;
