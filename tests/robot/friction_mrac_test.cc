@@ -8,6 +8,7 @@
 #include "framework/simulator.h"
 
 #include "support/allocation_counter.h"
+#include "support/evaluation_allocations.h"
 
 #include <gtest/gtest.h>
 
@@ -291,22 +292,7 @@ TEST(FrictionMRAC, FreezesThroughVelocityReversals) {
 }
 
 
-// Every output and the derivatives of a block, evaluated on its own context,
-// without touching the heap (design card: no allocation in evaluation).
-long CountEvaluationAllocations(const LeafSystem& b, const Context& c) {
-  Vector outs[8];
-  for (int i = 0; i < b.num_output_ports(); ++i) outs[i].resize(b.get_output_port(OutputPortIndex(i)).size());
-  Vector d(b.num_continuous_states());
-  double g = 0;
-  const long n = test::CountAllocations([&] {
-    for (int i = 0; i < b.num_output_ports(); ++i) b.CalcOutput(c, OutputPortIndex(i), outs[i]);
-    if (d.size() > 0) b.CalcLeafTimeDerivatives(c, d);
-    for (const auto& w : b.witness_functions()) g += w.guard(c);
-  });
-  EXPECT_TRUE(d.allFinite());
-  EXPECT_TRUE(std::isfinite(g));
-  return n;
-}
+using test::CountEvaluationAllocations;
 
 TEST(FrictionMRAC, EvaluationDoesNotAllocate) {
   FrictionMRAC m;
