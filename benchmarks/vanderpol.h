@@ -3,7 +3,7 @@
 // flat LeafSystem (the baseline). Both evaluate the same expression in the
 // same order, mu * ((1 - x1*x1) * x2) - x1, so their results agree to the
 // last bit and a simulation takes the same steps through either.
-// Used by benchmarks/vanderpol_bench.cc and tests/perf_checks/.
+// Used by benchmarks/vanderpol_bench.cc, tests/perf_checks/ and tests/blocks/van_der_pol_test.cc.
 #pragma once
 
 #include "blocks/adder.h"
@@ -52,6 +52,8 @@ inline std::unique_ptr<Diagram> BuildVanDerPolDiagram(double mu) {
   b.Connect(k->get_output_port(), sum->get_input_port(sum->u(0)));
   b.Connect(x1->get_output_port(), sum->get_input_port(sum->u(1)));
   b.Connect(sum->get_output_port(), x2->get_input_port());
+  b.ExportOutput(x1->get_output_port(), "x1");
+  b.ExportOutput(x2->get_output_port(), "x2");
   return b.Build();
 }
 

@@ -2,11 +2,7 @@
 //   x1' = x2,  x2' = mu (1 - x1^2) x2 - x1,  x(0) = [2, 0],
 // built from two integrators, a constant, products, adders and a gain, and
 // checked against reference values of x(20) for mu = 1.
-#include "blocks/adder.h"
-#include "blocks/constant.h"
-#include "blocks/gain.h"
-#include "blocks/integrator.h"
-#include "blocks/product.h"
+#include "benchmarks/vanderpol.h"
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
 
@@ -20,31 +16,9 @@ namespace {
 
 using block_test::Vec;
 
-std::unique_ptr<Diagram> VanDerPol(double mu) {
-  DiagramBuilder b("vdp");
-  auto* x1 = b.AddSystem<Integrator>(Vec({2.0}), "x1");
-  auto* x2 = b.AddSystem<Integrator>(Vec({0.0}), "x2");
-  auto* one = b.AddSystem<Constant>(1.0, "one");
-  auto* sq = b.AddSystem<Product>(1, "x1_squared");
-  auto* damp = b.AddSystem<Adder>("+-", 1, "one_minus_x1_squared");
-  auto* prod = b.AddSystem<Product>(1, "times_x2");
-  auto* k = b.AddSystem<Gain>(mu, 1, "mu");
-  auto* sum = b.AddSystem<Adder>("+-", 1, "x2_dot");
-  b.Connect(x2->get_output_port(), x1->get_input_port());
-  b.Connect(x1->get_output_port(), sq->get_input_port(sq->u0()));
-  b.Connect(x1->get_output_port(), sq->get_input_port(sq->u1()));
-  b.Connect(one->get_output_port(), damp->get_input_port(damp->u(0)));
-  b.Connect(sq->get_output_port(), damp->get_input_port(damp->u(1)));
-  b.Connect(damp->get_output_port(), prod->get_input_port(prod->u0()));
-  b.Connect(x2->get_output_port(), prod->get_input_port(prod->u1()));
-  b.Connect(prod->get_output_port(), k->get_input_port());
-  b.Connect(k->get_output_port(), sum->get_input_port(sum->u(0)));
-  b.Connect(x1->get_output_port(), sum->get_input_port(sum->u(1)));
-  b.Connect(sum->get_output_port(), x2->get_input_port());
-  b.ExportOutput(x1->get_output_port(), "x1");
-  b.ExportOutput(x2->get_output_port(), "x2");
-  return b.Build();
-}
+// The same diagram the benchmark times (benchmarks/vanderpol.h), so the
+// benchmarked model is the tested one.
+std::unique_ptr<Diagram> VanDerPol(double mu) { return bench::BuildVanDerPolDiagram(mu); }
 
 TEST(VanDerPolFromPrimitives, DerivativesMatchTheEquations) {
   auto d = VanDerPol(1.5);
