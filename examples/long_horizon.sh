@@ -19,11 +19,16 @@ grep -q '"completed": true' "$out/metrics.json" || { echo "long_horizon: the run
 awk -F, -v T=10 '
   NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
   {
-    k = int($col["t"] / T); if (k > last) last = k
-    for (j = 1; j <= 5; ++j) { v = $col["p_hat" j]; if (v > pmax[k, j] || !((k, j) in pmax)) pmax[k, j] = v; if (v < pmin[k, j] || !((k, j) in pmin)) pmin[k, j] = v }
+    t = $col["t"]; k = t > 0 ? int((t - 1e-9) / T) : 0; if (k > last) last = k   # period k covers (kT, (k+1)T]
+    for (j = 1; j <= 5; ++j) {
+      v = $col["p_hat" j]
+      if (!((k, j) in pmin)) { pmin[k, j] = v; pmax[k, j] = v }
+      if (v > pmax[k, j]) pmax[k, j] = v
+      if (v < pmin[k, j]) pmin[k, j] = v
+    }
     m = $col["mu_hat"]; if (!(k in mumax) || m > mumax[k]) mumax[k] = m; if (!(k in mumin) || m < mumin[k]) mumin[k] = m
     ex = $col["x"] - $col["x_d"]; if (ex < 0) ex = -ex; if (ex > xerr[k]) xerr[k] = ex
-    ef = $col["f_n"] - $col["F_d"]; if (ef < 0) ef = -ef; if ($col["t"] - k * T > 1 && ef > ferr[k]) ferr[k] = ef
+    ef = $col["f_n"] - $col["F_d"]; if (ef < 0) ef = -ef; if (t - k * T > 1 && ef > ferr[k]) ferr[k] = ef
   }
   END {
     printf "| period | p_hat1 | p_hat2 | p_hat3 | p_hat4 | p_hat5 | mu_hat range | max x err [mm] | max force err, t>1 s into the period [N] |\n"
