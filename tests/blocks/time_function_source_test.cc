@@ -54,7 +54,8 @@ TEST(TimeFunctionSource, ReturningFunctionAllocatesItsResult) {
   TimeFunctionSource src(3, [](double t) { return Vec({t, t, t}); }, "src");
   auto ctx = src.CreateDefaultContext();
   Vector y(3);
-  EXPECT_GE(test::CountAllocations([&] { src.CalcOutput(*ctx, src.y(), y); }), 1);
+  // Eigen allocates with malloc, which the counter sees only outside ASan.
+  if (test::kCountsMalloc) EXPECT_GE(test::CountAllocations([&] { src.CalcOutput(*ctx, src.y(), y); }), 1);
 }
 
 TEST(TimeFunctionSource, DeclaresBreakpoints) {
