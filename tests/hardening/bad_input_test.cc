@@ -232,11 +232,10 @@ TEST(BadInput, NanInADiscreteUpdateNamesBlockAndTime) {
                            "element 0 = -?nan after its periodic update"));
 }
 
-// KNOWN GAP (reported to the lead): SimulatorConfig::check_finite checks
-// derivatives, discrete states and witnesses, not the outputs evaluated at
-// the end of each step, so a NaN that reaches only a logger is recorded
-// silently. Enable this test when the simulator checks outputs too.
-TEST(BadInput, DISABLED_NanInAnOutputThatOnlyReachesALoggerIsStillReported) {
+// SimulatorConfig::check_finite also checks the outputs evaluated after each
+// step, before any publish, so a NaN that reaches only a logger never becomes
+// a logged (plotted) value.
+TEST(BadInput, NanInAnOutputThatOnlyReachesALoggerIsStillReported) {
   // No state reads f: only the checks on outputs can see the NaN before it
   // becomes a logged (plotted) value.
   DiagramBuilder b("open");
