@@ -195,8 +195,9 @@ TEST(SimulatorErrors, ExceptionFromABlockPropagates) {
     Thrower() : LeafSystem("thrower") { DeclareContinuousState(Vector::Ones(1)); }
 
    private:
-    void DoCalcTimeDerivatives(const Context& c, VectorRef) const override {
+    void DoCalcTimeDerivatives(const Context& c, VectorRef xdot) const override {
       if (c.time() > 0.1) throw Error("thrower: model left its valid range");
+      xdot.setZero();
     }
   } thrower;
   Simulator sim(thrower);
