@@ -1,6 +1,7 @@
 // Helpers shared by the primitive-block tests.
 #pragma once
 
+#include "support/error_of.h"
 #include "framework/context.h"
 #include "framework/system.h"
 #include "framework/types.h"
@@ -11,15 +12,7 @@ namespace blockwork {
 namespace block_test {
 
 /// The message of the blockwork::Error thrown by f, or "(no error)".
-template <class F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::ErrorOf;
 
 inline Vector Vec(std::initializer_list<double> values) {
   Vector v(static_cast<Eigen::Index>(values.size()));

@@ -1,5 +1,6 @@
 // Contexts: fixed inputs, state segments, parameters, mix-up errors, nested
 // diagrams evaluate like flat ones, and evaluation does not allocate.
+#include "support/error_of.h"
 #include "framework/context.h"
 #include "framework/diagram_builder.h"
 #include "test_blocks.h"
@@ -20,15 +21,7 @@ using test::TestGain;
 using test::TestLag;
 using ::testing::HasSubstr;
 
-template <class F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::ErrorOf;
 
 class Scaled : public LeafSystem {
  public:

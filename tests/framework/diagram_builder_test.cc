@@ -1,5 +1,6 @@
 // Builder and Build errors, each with its message checked; structure of a
 // built diagram.
+#include "support/error_of.h"
 #include "framework/diagram_builder.h"
 #include "test_blocks.h"
 
@@ -14,15 +15,7 @@ using test::TestLag;
 using test::TestSplit;
 using ::testing::HasSubstr;
 
-template <class F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::ErrorOf;
 
 TEST(DiagramBuilder, SizeMismatchNamesBothEnds) {
   DiagramBuilder b("d");

@@ -1,6 +1,7 @@
 // Bad inputs through the whole stack (framework, primitive blocks, robot
 // blocks, simulator, CSV output): each one is rejected with a message that
 // names the culprit and says what was expected. Nothing crashes or hangs.
+#include "support/error_of.h"
 #include "blocks/function_block.h"
 #include "blocks/integrator.h"
 #include "blocks/signal_logger.h"
@@ -36,15 +37,7 @@ using ::testing::Not;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-template <class F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::ErrorOf;
 
 // The number after "t = " in a message (NaN when there is none).
 double TimeIn(const std::string& msg) {

@@ -1,5 +1,6 @@
 // Simulator failures: bad configuration, NaN/Inf with the culprit named,
 // integrator failures with the flag's meaning.
+#include "support/error_of.h"
 #include "simulator/test_systems.h"
 
 #include <gmock/gmock.h>
@@ -14,15 +15,7 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::MatchesRegex;
 
-template <class F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::ErrorOf;
 
 std::string ConfigError(const SimulatorConfig& config) {
   LinearOde ode("decay", Matrix::Constant(2, 2, -1.0), Vector::Ones(2));
