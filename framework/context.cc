@@ -11,6 +11,7 @@ struct Context::Storage {
   std::vector<Vector> fixed;        // values of the root's fixed inputs
   std::vector<bool> fixed_set;
   std::vector<std::any> abstract;
+  std::vector<std::any> caches;     // never resized after creation: values stay put
 };
 
 Context::Context(const System* system) : system_(system) {}
@@ -18,7 +19,7 @@ Context::~Context() = default;
 
 namespace {
 struct Totals {
-  int xc = 0, xd = 0, params = 0, outputs = 0, abstract = 0;
+  int xc = 0, xd = 0, params = 0, outputs = 0, abstract = 0, caches = 0;
 };
 
 Totals Count(const std::vector<const LeafSystem*>& leaves) {
@@ -27,8 +28,12 @@ Totals Count(const std::vector<const LeafSystem*>& leaves) {
     t.xc += leaf->num_continuous_states();
     t.xd += leaf->num_discrete_states();
     for (const auto& p : leaf->numeric_parameters()) t.params += static_cast<int>(p.default_value.size());
-    for (int j = 0; j < leaf->num_output_ports(); ++j) t.outputs += leaf->get_output_port(OutputPortIndex(j)).size();
+    for (int j = 0; j < leaf->num_output_ports(); ++j) {
+      const OutputPort& port = leaf->get_output_port(OutputPortIndex(j));
+      if (!port.is_state_view()) t.outputs += port.size();
+    }
     t.abstract += static_cast<int>(leaf->abstract_state_models().size());
+    t.caches += static_cast<int>(leaf->cache_entries().size());
   }
   return t;
 }
@@ -47,6 +52,7 @@ std::unique_ptr<Context> Context::CreateFor(const System& root) {
   s.params = Vector::Zero(totals.params);
   s.outputs = Vector::Zero(totals.outputs);
   s.abstract.reserve(totals.abstract);
+  s.caches.reserve(totals.caches);
   s.fixed.resize(root.num_input_ports());
   s.fixed_set.assign(root.num_input_ports(), false);
   for (int i = 0; i < root.num_input_ports(); ++i)
@@ -86,10 +92,19 @@ std::unique_ptr<Context> Context::CreateFor(const System& root) {
     c->abstract_offset_ = static_cast<int>(s.abstract.size());
     for (const auto& model : leaf->abstract_state_models()) s.abstract.push_back(model);
     for (int j = 0; j < leaf->num_output_ports(); ++j) {
-      const int n = leaf->get_output_port(OutputPortIndex(j)).size();
-      c->outputs_.push_back(s.outputs.data() + out);
+      const OutputPort& port = leaf->get_output_port(OutputPortIndex(j));
+      const int n = port.size();
       c->output_sizes_.push_back(n);
+      if (port.is_state_view()) {  // the port is a view of the state
+        c->outputs_.push_back(c->xc_ + port.state_offset());
+        continue;
+      }
+      c->outputs_.push_back(s.outputs.data() + out);
       out += n;
+    }
+    for (const LeafSystem::CacheEntry& e : leaf->cache_entries()) {
+      s.caches.push_back(e.model);
+      c->caches_.push_back({e.value_in(s.caches.back()), e.type});
     }
     c->inputs_.assign(leaf->num_input_ports(), nullptr);
     for (int i = 0; i < leaf->num_input_ports(); ++i)
@@ -127,6 +142,15 @@ std::unique_ptr<Context> Context::CreateFor(const System& root) {
 void Context::ThrowBadParameter(ParameterIndex index) const {
   throw Error("numeric_parameter: system '" + system_->path_name() + "' has no parameter with index " +
               std::to_string(int(index)));
+}
+
+void Context::ThrowBadCache(CacheIndex index) const {
+  const int n = static_cast<int>(caches_.size());
+  if (index < 0 || index >= n)
+    throw Error("cache: system '" + system_->path_name() + "' has no cache entry with index " +
+                std::to_string(int(index)) + " (it has " + std::to_string(n) + ")");
+  throw Error("cache: cache entry '" + static_cast<const LeafSystem*>(system_)->cache_entries()[index].name +
+              "' of system '" + system_->path_name() + "' was read as a different type than it was declared with");
 }
 
 VectorMap Context::get_mutable_numeric_parameter(ParameterIndex index) {

@@ -13,6 +13,7 @@
 #include "framework/types.h"
 
 #include <any>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -66,6 +67,16 @@ class Context {
     return std::any_cast<T&>(abstract_slot(index));
   }
 
+  /// Cache entry `index` of this context's leaf, as computed by the last
+  /// evaluation (see LeafSystem::DeclareCacheEntry). T must be the type the
+  /// entry was declared with; a wrong index or type throws.
+  template <class T>
+  const T& cache(CacheIndex index) const {
+    if (static_cast<unsigned>(int(index)) >= caches_.size() || caches_[index].type != internal::TypeTag<T>())
+      ThrowBadCache(index);
+    return *static_cast<const T*>(caches_[index].value);
+  }
+
   /// The buffer of output port `index` of this context's system (a leaf's
   /// own buffer, or for a diagram the buffer of the exported source port).
   /// Valid after EvalAllOutputs.
@@ -117,6 +128,8 @@ class Context {
   std::any& abstract_slot(AbstractStateIndex index) const;
   [[noreturn]] void ThrowUnconnectedInput(InputPortIndex index) const;
   [[noreturn]] void ThrowBadParameter(ParameterIndex index) const;
+  [[noreturn]] void ThrowBadCache(CacheIndex index) const;
+  void* cache_value(CacheIndex index) const { return caches_[index].value; }
 
   const System* system_;
   Context* root_{nullptr};
@@ -134,17 +147,29 @@ class Context {
   std::vector<int> input_sizes_;
   std::vector<double*> outputs_;
   std::vector<int> output_sizes_;
+  struct CacheSlot {
+    void* value;  // inside the root's storage
+    const void* type;
+  };
+  std::vector<CacheSlot> caches_;  // a leaf's cache entries
   std::vector<std::unique_ptr<Context>> leaves_;  // root of a diagram only
 
   // Evaluation plans of a diagram's root context, made once by
   // Diagram::CreateDefaultContext: the diagram's schedule resolved to this
   // context's buffers, so evaluating is one flat loop with one call per
   // output port (no lookups through leaf contexts per call).
+  // One step computes one output port or one cache entry: a member-function
+  // port is called directly through `member`, other ports through `calc`,
+  // cache entries through `cache_calc`.
   struct OutputStep {
+    MemberOutputCalc member;
+    const LeafSystem* leaf;
     const OutputCalc* calc;
+    const std::function<void(const Context&, void*)>* cache_calc;
     const Context* context;  // the leaf's context
-    double* buffer;
+    double* buffer;          // the port's buffer
     int size;
+    void* value;             // the cache entry's value
   };
   struct DerivativeStep {
     const LeafSystem* leaf;

@@ -51,10 +51,18 @@ Diagram::~Diagram() = default;
 std::unique_ptr<Context> Diagram::CreateDefaultContext() const {
   std::unique_ptr<Context> ctx = Context::CreateFor(*this);
   // Resolve the schedule to this context's buffers once (see Context::OutputStep).
-  ctx->output_plan_.reserve(schedule_calcs_.size());
-  for (const ScheduledCalc& e : schedule_calcs_) {
+  ctx->output_plan_.reserve(evaluation_order_.size());
+  for (const EvalNode& e : evaluation_order_) {
+    const LeafSystem* leaf = leaves_[e.leaf];
     const Context& c = *ctx->leaves_[e.leaf];
-    ctx->output_plan_.push_back({e.calc, &c, c.outputs_[e.port], c.output_sizes_[e.port]});
+    if (e.cache >= 0) {
+      ctx->output_plan_.push_back(
+          {nullptr, leaf, nullptr, &leaf->cache_entries()[e.cache].calc, &c, nullptr, 0, c.caches_[e.cache].value});
+      continue;
+    }
+    const OutputPort& port = leaf->get_output_port(OutputPortIndex(e.port));
+    ctx->output_plan_.push_back(
+        {port.member_calc_, leaf, &port.calc_, nullptr, &c, c.outputs_[e.port], c.output_sizes_[e.port], nullptr});
   }
   ctx->derivative_plan_.reserve(stateful_leaves_.size());
   for (int k : stateful_leaves_)
@@ -131,15 +139,22 @@ void Diagram::Flatten() {
 }
 
 void Diagram::ComputeSchedule() {
-  // Port graph: one vertex per leaf input and output port. Edges run from an
-  // output to each input it feeds, and from an input to each output of the
-  // same leaf that reads it directly (declared feedthrough).
+  // Port graph: one vertex per leaf input port, output port and cache entry.
+  // Edges run from an output to each input it feeds, from an input to each
+  // output of the same leaf that reads it directly (declared feedthrough,
+  // which includes what its cache entries read), from an input to each cache
+  // entry that reads it, and from a cache entry to the cache entries and
+  // outputs that read it.
   const int n_leaves = static_cast<int>(leaves_.size());
   std::vector<int> base(n_leaves + 1, 0);
   for (int k = 0; k < n_leaves; ++k)
-    base[k + 1] = base[k] + leaves_[k]->num_input_ports() + leaves_[k]->num_output_ports();
+    base[k + 1] = base[k] + leaves_[k]->num_input_ports() + leaves_[k]->num_output_ports() +
+                  static_cast<int>(leaves_[k]->cache_entries().size());
   auto in_v = [&](int k, int i) { return static_cast<Vertex>(base[k] + i); };
   auto out_v = [&](int k, int j) { return static_cast<Vertex>(base[k] + leaves_[k]->num_input_ports() + j); };
+  auto cache_v = [&](int k, int c) {
+    return static_cast<Vertex>(base[k] + leaves_[k]->num_input_ports() + leaves_[k]->num_output_ports() + c);
+  };
   PortGraph g(base[n_leaves]);
   for (int k = 0; k < n_leaves; ++k) {
     const LeafSystem& leaf = *leaves_[k];
@@ -147,9 +162,16 @@ void Diagram::ComputeSchedule() {
       const FlatPort& s = flat_input_source(k, i);
       if (s.leaf >= 0) boost::add_edge(out_v(s.leaf, s.port), in_v(k, i), g);
     }
-    for (int j = 0; j < leaf.num_output_ports(); ++j)
-      for (InputPortIndex i : leaf.get_output_port(OutputPortIndex(j)).feedthrough())
-        boost::add_edge(in_v(k, i), out_v(k, j), g);
+    for (int j = 0; j < leaf.num_output_ports(); ++j) {
+      const OutputPort& port = leaf.get_output_port(OutputPortIndex(j));
+      for (InputPortIndex i : port.feedthrough()) boost::add_edge(in_v(k, i), out_v(k, j), g);
+      for (CacheIndex c : port.cache_prerequisites()) boost::add_edge(cache_v(k, c), out_v(k, j), g);
+    }
+    const auto& caches = leaf.cache_entries();
+    for (int c = 0; c < static_cast<int>(caches.size()); ++c) {
+      for (InputPortIndex i : caches[c].inputs) boost::add_edge(in_v(k, i), cache_v(k, c), g);
+      for (CacheIndex p : caches[c].caches) boost::add_edge(cache_v(k, p), cache_v(k, c), g);
+    }
   }
 
   // Names relative to this diagram: "ctrl.u0", "plant/arm.u".
@@ -162,8 +184,11 @@ void Diagram::ComputeSchedule() {
     const int k = static_cast<int>(std::upper_bound(base.begin(), base.end(), static_cast<int>(v)) - base.begin()) - 1;
     const int local = static_cast<int>(v) - base[k];
     const int nin = leaves_[k]->num_input_ports();
-    const std::string port = local < nin ? leaves_[k]->get_input_port(InputPortIndex(local)).name()
-                                         : leaves_[k]->get_output_port(OutputPortIndex(local - nin)).name();
+    const int nout = leaves_[k]->num_output_ports();
+    const std::string port =
+        local < nin          ? leaves_[k]->get_input_port(InputPortIndex(local)).name()
+        : local < nin + nout ? leaves_[k]->get_output_port(OutputPortIndex(local - nin)).name()
+                             : "(cache entry '" + leaves_[k]->cache_entries()[local - nin - nout].name + "')";
     return leaf_name(k) + "." + port;
   };
 
@@ -194,7 +219,14 @@ void Diagram::ComputeSchedule() {
     const int k = static_cast<int>(std::upper_bound(base.begin(), base.end(), static_cast<int>(v)) - base.begin()) - 1;
     const int local = static_cast<int>(v) - base[k];
     const int nin = leaves_[k]->num_input_ports();
-    if (local >= nin) schedule_.push_back({k, local - nin});
+    const int nout = leaves_[k]->num_output_ports();
+    if (local < nin) continue;
+    if (local >= nin + nout) {
+      evaluation_order_.push_back({k, -1, local - nin - nout});
+    } else if (!leaves_[k]->get_output_port(OutputPortIndex(local - nin)).is_state_view()) {
+      schedule_.push_back({k, local - nin});
+      evaluation_order_.push_back({k, local - nin, -1});
+    }
   }
 
   // Initialization order: a leaf after the ports it reads.
@@ -226,12 +258,14 @@ void Diagram::ComputeSchedule() {
   }
   for (size_t j = 0; j < exported_outputs_.size(); ++j)
     AddOutputPort(exported_outputs_[j].name, exported_outputs_[j].source->size(), ft[j], nullptr);
-
-  for (const FlatPort& s : schedule_) schedule_calcs_.push_back({s.leaf, s.port, &leaves_[s.leaf]->get_output_port(OutputPortIndex(s.port)).calc_});
 }
 
 void Diagram::DoEvalAllOutputs(const Context& context) const {
-  for (const Context::OutputStep& s : context.output_plan_) (*s.calc)(*s.context, VectorMap(s.buffer, s.size));
+  for (const Context::OutputStep& s : context.output_plan_) {
+    if (s.member != nullptr) (s.leaf->*s.member)(*s.context, VectorMap(s.buffer, s.size));
+    else if (s.calc != nullptr) (*s.calc)(*s.context, VectorMap(s.buffer, s.size));
+    else (*s.cache_calc)(*s.context, s.value);
+  }
 }
 
 void Diagram::DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const {

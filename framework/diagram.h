@@ -68,7 +68,8 @@ class Diagram final : public System {
   const FlatPort& flat_exported_output_source(OutputPortIndex i) const {
     return flat_exported_outputs_.at(i);
   }
-  /// Output ports of all leaves in evaluation order.
+  /// Output ports of all leaves in evaluation order (all but state views,
+  /// which nobody computes; cache entries are scheduled among them).
   const std::vector<FlatPort>& schedule() const { return schedule_; }
   /// Leaf indices in initialization order (a leaf after the leaves it reads
   /// directly, where the port graph allows).
@@ -107,12 +108,12 @@ class Diagram final : public System {
   std::vector<int> init_order_;
   std::vector<int> xc_offsets_, xd_offsets_;
   std::vector<int> stateful_leaves_;  // leaves with continuous state
-  struct ScheduledCalc {
+  struct EvalNode {
     int leaf;
-    int port;
-    const OutputCalc* calc;
+    int port;   // an output port, or -1
+    int cache;  // a cache entry, or -1
   };
-  std::vector<ScheduledCalc> schedule_calcs_;
+  std::vector<EvalNode> evaluation_order_;  // schedule_ with the cache entries
   std::map<const System*, int> leaf_index_;
 };
 

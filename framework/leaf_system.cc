@@ -1,5 +1,6 @@
 #include "framework/leaf_system.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace blockwork {
@@ -15,27 +16,93 @@ InputPortIndex LeafSystem::DeclareInputPort(std::string name, int size) {
   return AddInputPort(std::move(name), size);
 }
 
-OutputPortIndex LeafSystem::DeclareVectorOutputPort(std::string name, int size, Feedthrough feedthrough,
-                                                    OutputCalc calc) {
-  if (name.empty()) name = "y" + std::to_string(num_output_ports());
-  if (!calc) throw Error("DeclareVectorOutputPort: output port '" + name + "' of system '" + this->name() +
-                         "' needs a calc function");
+namespace {
+void AddUnique(std::vector<InputPortIndex>* v, InputPortIndex i) {
+  if (std::find(v->begin(), v->end(), i) == v->end()) v->push_back(i);
+}
+}  // namespace
+
+std::vector<InputPortIndex> LeafSystem::ResolveFeedthrough(const char* caller, const std::string& what,
+                                                           const Feedthrough& feedthrough) const {
   std::vector<InputPortIndex> inputs;
   if (feedthrough.all()) {
     for (int i = 0; i < num_input_ports(); ++i) inputs.emplace_back(i);
-  } else {
-    for (InputPortIndex i : feedthrough.inputs()) {
-      if (i < 0 || i >= num_input_ports())
-        throw Error("DeclareVectorOutputPort: output port '" + name + "' of system '" + this->name() +
-                    "' declares feedthrough from input index " + std::to_string(int(i)) +
-                    ", but the system has " + std::to_string(num_input_ports()) +
-                    " input ports (declare inputs before the outputs that read them)");
-      bool seen = false;
-      for (InputPortIndex j : inputs) seen = seen || j == i;
-      if (!seen) inputs.push_back(i);
-    }
+    return inputs;
   }
-  return AddOutputPort(std::move(name), size, std::move(inputs), std::move(calc));
+  for (InputPortIndex i : feedthrough.inputs()) {
+    if (i < 0 || i >= num_input_ports())
+      throw Error(std::string(caller) + ": " + what + " of system '" + name() + "' declares feedthrough from input index " +
+                  std::to_string(int(i)) + ", but the system has " + std::to_string(num_input_ports()) +
+                  " input ports (declare inputs before the outputs that read them)");
+    AddUnique(&inputs, i);
+  }
+  return inputs;
+}
+
+void LeafSystem::ResolveCaches(const char* caller, const std::string& what, const std::vector<CacheIndex>& caches,
+                               std::vector<InputPortIndex>* inputs, std::vector<CacheIndex>* closure) const {
+  for (CacheIndex c : caches) {
+    if (c < 0 || c >= static_cast<int>(caches_.size()))
+      throw Error(std::string(caller) + ": " + what + " of system '" + name() + "' reads cache entry index " +
+                  std::to_string(int(c)) + ", but the system has " + std::to_string(caches_.size()) +
+                  " cache entries (declare a cache entry before what reads it)");
+    closure->push_back(c);
+    for (CacheIndex p : caches_[c].caches) closure->push_back(p);
+    for (InputPortIndex i : caches_[c].inputs) AddUnique(inputs, i);
+  }
+  std::sort(closure->begin(), closure->end(), [](CacheIndex a, CacheIndex b) { return int(a) < int(b); });
+  closure->erase(std::unique(closure->begin(), closure->end()), closure->end());
+}
+
+OutputPortIndex LeafSystem::DeclareVectorOutputPort(std::string name, int size, Feedthrough feedthrough,
+                                                    OutputCalc calc, std::vector<CacheIndex> caches) {
+  if (name.empty()) name = "y" + std::to_string(num_output_ports());
+  if (!calc) throw Error("DeclareVectorOutputPort: output port '" + name + "' of system '" + this->name() +
+                         "' needs a calc function");
+  const std::string what = "output port '" + name + "'";
+  std::vector<InputPortIndex> inputs = ResolveFeedthrough("DeclareVectorOutputPort", what, feedthrough);
+  std::vector<CacheIndex> closure;
+  ResolveCaches("DeclareVectorOutputPort", what, caches, &inputs, &closure);
+  const OutputPortIndex index = AddOutputPort(std::move(name), size, std::move(inputs), std::move(calc));
+  mutable_output_port(index).caches_ = std::move(closure);
+  return index;
+}
+
+void LeafSystem::SetMemberCalc(OutputPortIndex index, MemberOutputCalc calc) {
+  mutable_output_port(index).member_calc_ = calc;
+}
+
+OutputPortIndex LeafSystem::DeclareStateOutputPort(std::string name, int start, int size) {
+  if (name.empty()) name = "y" + std::to_string(num_output_ports());
+  if (start < 0 || size <= 0 || start + size > num_continuous_states())
+    throw Error("DeclareStateOutputPort: output port '" + name + "' of system '" + this->name() +
+                "' shows continuous state [" + std::to_string(start) + ", " + std::to_string(start + size) +
+                "), but the system has " + std::to_string(num_continuous_states()) +
+                " continuous states (declare the state first)");
+  // The calc serves callers that want a copy (CalcOutput into their vector).
+  const OutputPortIndex index = AddOutputPort(
+      name, size, {}, [start, size](const Context& c, VectorRef y) { y = c.continuous_state().segment(start, size); });
+  mutable_output_port(index).state_offset_ = start;
+  return index;
+}
+
+CacheIndex LeafSystem::AddCacheEntry(std::string name, Feedthrough inputs, std::vector<CacheIndex> caches,
+                                     std::any model, std::function<void(const Context&, void*)> calc,
+                                     void* (*value_in)(std::any&), const void* type) {
+  for (const CacheEntry& e : caches_)
+    if (e.name == name)
+      throw Error("DeclareCacheEntry: system '" + this->name() + "' already has a cache entry '" + name + "'");
+  const std::string what = "cache entry '" + name + "'";
+  CacheEntry entry;
+  entry.inputs = ResolveFeedthrough("DeclareCacheEntry", what, inputs);
+  ResolveCaches("DeclareCacheEntry", what, caches, &entry.inputs, &entry.caches);
+  entry.name = std::move(name);
+  entry.model = std::move(model);
+  entry.calc = std::move(calc);
+  entry.value_in = value_in;
+  entry.type = type;
+  caches_.push_back(std::move(entry));
+  return CacheIndex(static_cast<int>(caches_.size()) - 1);
 }
 
 void LeafSystem::DeclareContinuousState(int size) {
@@ -137,19 +204,33 @@ void LeafSystem::DoCalcTimeDerivatives(const Context&, VectorRef) const {
               "' declares continuous state but does not override DoCalcTimeDerivatives");
 }
 
+void LeafSystem::CalcCaches(const Context& context, const std::vector<CacheIndex>& which) const {
+  for (CacheIndex c : which) caches_[c].calc(context, context.cache_value(c));
+}
+
+void LeafSystem::CalcAllCaches(const Context& context) const {
+  for (size_t c = 0; c < caches_.size(); ++c)
+    caches_[c].calc(context, context.cache_value(CacheIndex(static_cast<int>(c))));
+}
+
 void LeafSystem::DoEvalAllOutputs(const Context& context) const {
+  CalcAllCaches(context);
   for (int j = 0; j < num_output_ports(); ++j) {
     const OutputPort& port = get_output_port(OutputPortIndex(j));
-    port.calc_(context, context.mutable_output_buffer(OutputPortIndex(j)));
+    if (!port.is_state_view()) port.calc_(context, context.mutable_output_buffer(OutputPortIndex(j)));
   }
 }
 
 void LeafSystem::DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const {
-  get_output_port(index).calc_(context, out);
+  const OutputPort& port = get_output_port(index);
+  CalcCaches(context, port.caches_);
+  port.calc_(context, out);
 }
 
 void LeafSystem::DoCalcAllTimeDerivatives(const Context& context, VectorRef derivatives) const {
-  if (num_continuous_states() > 0) DoCalcTimeDerivatives(context, derivatives);
+  if (num_continuous_states() == 0) return;
+  CalcAllCaches(context);  // on its own context nobody has evaluated them
+  DoCalcTimeDerivatives(context, derivatives);
 }
 
 void LeafSystem::CalcLeafTimeDerivatives(const Context& context, VectorRef derivatives) const {

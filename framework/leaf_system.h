@@ -14,6 +14,19 @@
 //     void CalcY(const Context& c, VectorRef y) const { y = k_ * c.input(u_); }
 //   };
 //
+// Quantities that several ports (and the derivatives) share, such as the
+// kinematics of an arm, are declared once as a cache entry and read from the
+// context; the diagram's schedule computes each cache entry once per
+// evaluation, before the ports that use it:
+//
+//   kin_ = DeclareCacheEntry<Kinematics>("kinematics", Feedthrough::None(), &Arm::CalcKinematics);
+//   DeclareVectorOutputPort("x", 2, Feedthrough::None(), &Arm::CalcX, {kin_});
+//   ...
+//   void CalcX(const Context& c, VectorRef y) const { y = c.cache<Kinematics>(kin_).x; }
+//
+// Ports that only show part of the continuous state are declared with
+// DeclareStateOutputPort: they are views of the state, computed by nobody.
+//
 // Evaluation reads the context only; the block itself holds no changing data.
 #pragma once
 
@@ -24,6 +37,7 @@
 #include <any>
 #include <functional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace blockwork {
@@ -51,6 +65,16 @@ class LeafSystem : public System {
     double offset;
     ContextHandler publish;
   };
+  /// A value computed once per evaluation and read by ports and derivatives.
+  struct CacheEntry {
+    std::string name;
+    std::vector<InputPortIndex> inputs;  // inputs it reads, directly or through `caches`
+    std::vector<CacheIndex> caches;      // cache entries it reads, with theirs, ascending
+    std::any model;                      // copied into each context: the storage
+    std::function<void(const Context&, void* value)> calc;
+    void* (*value_in)(std::any&);        // the value inside a std::any made from `model`
+    const void* type;                    // internal::TypeTag<T>()
+  };
   struct WitnessFunction {
     std::string name;
     CrossingDirection direction;
@@ -75,6 +99,7 @@ class LeafSystem : public System {
   const std::vector<WitnessFunction>& witness_functions() const { return witnesses_; }
   const std::vector<ContextHandler>& initialization_events() const { return init_events_; }
   const std::vector<double>& time_breakpoints() const { return breakpoints_; }
+  const std::vector<CacheEntry>& cache_entries() const { return caches_; }
   /// Names of the continuous states, for messages ("x0", "x1", ... by default).
   std::string continuous_state_name(int i) const;
 
@@ -95,15 +120,44 @@ class LeafSystem : public System {
   /// An input port; an empty name becomes "u<k>".
   InputPortIndex DeclareInputPort(std::string name, int size);
   /// An output port; an empty name becomes "y<k>". `feedthrough` says which
-  /// inputs `calc` reads directly.
+  /// inputs `calc` reads directly; `caches`, which of this block's cache
+  /// entries it reads (their inputs count as its feedthrough too).
   OutputPortIndex DeclareVectorOutputPort(std::string name, int size, Feedthrough feedthrough,
-                                          OutputCalc calc);
+                                          OutputCalc calc, std::vector<CacheIndex> caches = {});
   template <class S>
   OutputPortIndex DeclareVectorOutputPort(std::string name, int size, Feedthrough feedthrough,
-                                          void (S::*calc)(const Context&, VectorRef) const) {
+                                          void (S::*calc)(const Context&, VectorRef) const,
+                                          std::vector<CacheIndex> caches = {}) {
+    static_assert(std::is_base_of_v<LeafSystem, S>);
     const S* self = static_cast<const S*>(this);
-    return DeclareVectorOutputPort(std::move(name), size, std::move(feedthrough),
-                                   [self, calc](const Context& c, VectorRef y) { (self->*calc)(c, y); });
+    const OutputPortIndex index =
+        DeclareVectorOutputPort(std::move(name), size, std::move(feedthrough),
+                                [self, calc](const Context& c, VectorRef y) { (self->*calc)(c, y); },
+                                std::move(caches));
+    // The diagram calls the member directly; the std::function serves the rest.
+    SetMemberCalc(index, static_cast<MemberOutputCalc>(calc));
+    return index;
+  }
+  /// An output port that shows continuous state [start, start + size): its
+  /// buffer is the state itself (no computation, no copy, no feedthrough).
+  /// Declare the continuous state first.
+  OutputPortIndex DeclareStateOutputPort(std::string name, int start, int size);
+
+  /// A cache entry of type T (default-constructible, copyable), computed by
+  /// `calc` from time, state, parameters, the inputs in `inputs` and the
+  /// cache entries in `caches` (declared before this one). Read it with
+  /// `context.cache<T>(index)` in output calcs (that list it), in
+  /// DoCalcTimeDerivatives, and wherever outputs are valid (the simulator
+  /// evaluates outputs before witnesses, events and publishes).
+  template <class T, class S>
+  CacheIndex DeclareCacheEntry(std::string name, Feedthrough inputs,
+                               void (S::*calc)(const Context&, T&) const,
+                               std::vector<CacheIndex> caches = {}, T model = T{}) {
+    const S* self = static_cast<const S*>(this);
+    return AddCacheEntry(
+        std::move(name), std::move(inputs), std::move(caches), std::any(std::move(model)),
+        [self, calc](const Context& c, void* value) { (self->*calc)(c, *static_cast<T*>(value)); },
+        [](std::any& a) -> void* { return std::any_cast<T>(&a); }, internal::TypeTag<T>());
   }
 
   void DeclareContinuousState(int size);
@@ -145,6 +199,19 @@ class LeafSystem : public System {
   /// Blocks with continuous state override this.
   virtual void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const;
 
+  CacheIndex AddCacheEntry(std::string name, Feedthrough inputs, std::vector<CacheIndex> caches, std::any model,
+                           std::function<void(const Context&, void*)> calc, void* (*value_in)(std::any&),
+                           const void* type);
+  void SetMemberCalc(OutputPortIndex index, MemberOutputCalc calc);
+  std::vector<InputPortIndex> ResolveFeedthrough(const char* caller, const std::string& what,
+                                                 const Feedthrough& feedthrough) const;
+  void ResolveCaches(const char* caller, const std::string& what, const std::vector<CacheIndex>& caches,
+                     std::vector<InputPortIndex>* inputs, std::vector<CacheIndex>* closure) const;
+  /// Cache entries `which` (ascending), then nothing else: for evaluation on
+  /// the block's own context (unit tests, a lone leaf in the simulator).
+  void CalcCaches(const Context& context, const std::vector<CacheIndex>& which) const;
+  void CalcAllCaches(const Context& context) const;
+
   void DoEvalAllOutputs(const Context& context) const final;
   void DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const final;
   void DoCalcAllTimeDerivatives(const Context& context, VectorRef derivatives) const final;
@@ -159,6 +226,7 @@ class LeafSystem : public System {
   std::vector<WitnessFunction> witnesses_;
   std::vector<ContextHandler> init_events_;
   std::vector<double> breakpoints_;
+  std::vector<CacheEntry> caches_;
 };
 
 }  // namespace blockwork

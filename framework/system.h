@@ -23,6 +23,10 @@ class System;
 /// Signature of an output port's computation: write the value into `out`
 /// (already sized to the port size).
 using OutputCalc = std::function<void(const Context&, VectorRef out)>;
+/// The same computation as a const member function of a leaf. Ports declared
+/// from a member function are called through this pointer directly (one
+/// indirect call, no std::function) in the diagram's evaluation loop.
+using MemberOutputCalc = void (LeafSystem::*)(const Context&, VectorRef out) const;
 
 /// An input port: a named slot of fixed size on a system.
 class InputPort {
@@ -61,6 +65,13 @@ class OutputPort {
   bool HasDirectFeedthrough(InputPortIndex input) const;
   /// Convenience for tests: evaluates this port in `context`. Allocates.
   Vector Eval(const Context& context) const;
+  /// A leaf port that is a view of its leaf's continuous state (declared with
+  /// DeclareStateOutputPort): it has no computation; its buffer is the state.
+  bool is_state_view() const { return state_offset_ >= 0; }
+  int state_offset() const { return state_offset_; }
+  /// Cache entries of the leaf that this port reads (with their own
+  /// prerequisites, in declaration order).
+  const std::vector<CacheIndex>& cache_prerequisites() const { return caches_; }
 
  private:
   friend class System;
@@ -76,6 +87,9 @@ class OutputPort {
   int size_;
   std::vector<InputPortIndex> feedthrough_;
   OutputCalc calc_;  // set for leaf ports only
+  MemberOutputCalc member_calc_{nullptr};  // fast path of calc_, when declared from a member
+  std::vector<CacheIndex> caches_;
+  int state_offset_{-1};  // >= 0: view of the continuous state from this index
 };
 
 class System {
@@ -132,6 +146,7 @@ class System {
   InputPortIndex AddInputPort(std::string name, int size);
   OutputPortIndex AddOutputPort(std::string name, int size, std::vector<InputPortIndex> feedthrough,
                                 OutputCalc calc);
+  OutputPort& mutable_output_port(OutputPortIndex index) { return *outputs_[index]; }
   void set_num_continuous_states(int n) { num_continuous_states_ = n; }
   void set_num_discrete_states(int n) { num_discrete_states_ = n; }
   std::vector<const LeafSystem*> leaves_;

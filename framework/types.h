@@ -49,6 +49,7 @@ using InputPortIndex = TypeSafeIndex<struct InputPortTag>;
 using OutputPortIndex = TypeSafeIndex<struct OutputPortTag>;
 using ParameterIndex = TypeSafeIndex<struct ParameterTag>;
 using AbstractStateIndex = TypeSafeIndex<struct AbstractStateTag>;
+using CacheIndex = TypeSafeIndex<struct CacheTag>;
 
 /// Which input ports an output port reads directly (in the same evaluation,
 /// not through the state). Required for every output port: nothing is assumed.
@@ -74,6 +75,15 @@ class Feedthrough {
   bool all_;
   std::vector<InputPortIndex> inputs_;
 };
+
+namespace internal {
+/// A unique address per type: a cheap run-time type check without RTTI.
+template <class T>
+const void* TypeTag() {
+  static const char tag = 0;
+  return &tag;
+}
+}  // namespace internal
 
 /// Direction of a zero crossing that triggers a witness function.
 enum class CrossingDirection { kRising, kFalling, kBoth };
