@@ -69,8 +69,8 @@ class FlatClosedLoop {
                        SignFunction(o_.friction.sign_mode, nu, o_.friction.eps_v),
                    0.0);
     const Vec2 F_s = F_n + F_t;
-    const Vec2 rhs = tau_j - J.transpose() * F_s - CoriolisMatrix(g, q, qd) * qd - Gravity(g, q);
-    const Vec2 qdd = MassMatrix(g, q).inverse() * rhs;
+    const Vec2 rhs_free = tau_j - CoriolisMatrix(g, q, qd) * qd - Gravity(g, q);
+    const Vec2 qdd = MassMatrix(g, q).inverse() * (rhs_free - J.transpose() * F_s);
     const Vec2 Xdd = J * qdd + JacobianDot(g, q, qd) * qd;
     const Vec2 tau_j_meas = tau_j + Vec2::Zero();  // torque sensor, noise 0
 

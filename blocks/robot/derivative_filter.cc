@@ -24,13 +24,13 @@ DerivativeFilter::DerivativeFilter(DerivativeFilterParams params, std::string na
   params_.Validate(name);
   const int n = params_.size;
   u_ = DeclareInputPort("u", n);
-  y_out_ = DeclareVectorOutputPort("y", n, Feedthrough::None(), &DerivativeFilter::CalcY);
-  yd_out_ = DeclareVectorOutputPort("yd", n, Feedthrough::None(), &DerivativeFilter::CalcYd);
-  ydd_out_ = DeclareVectorOutputPort("ydd", n, Feedthrough::On({u_}), &DerivativeFilter::CalcYdd);
   std::vector<std::string> names;
   for (int i = 0; i < n; ++i) names.push_back("z1_" + std::to_string(i));
   for (int i = 0; i < n; ++i) names.push_back("z2_" + std::to_string(i));
   DeclareContinuousState(Vector::Zero(2 * n), std::move(names));
+  y_out_ = DeclareStateOutputPort("y", 0, n);  // y = z1, ẏ = z2: views of the state
+  yd_out_ = DeclareStateOutputPort("yd", n, n);
+  ydd_out_ = DeclareVectorOutputPort("ydd", n, Feedthrough::On({u_}), &DerivativeFilter::CalcYdd);
   DeclareInitializationEvent([this](Context& c) { StartAtRest(c); });
 }
 
@@ -39,14 +39,6 @@ void DerivativeFilter::StartAtRest(Context& c) const {
   VectorMap z = c.get_mutable_continuous_state();
   z.head(n) = c.input(u_);
   z.tail(n).setZero();
-}
-
-void DerivativeFilter::CalcY(const Context& c, VectorRef out) const {
-  out = c.continuous_state().head(params_.size);
-}
-
-void DerivativeFilter::CalcYd(const Context& c, VectorRef out) const {
-  out = c.continuous_state().tail(params_.size);
 }
 
 void DerivativeFilter::CalcYdd(const Context& c, VectorRef out) const {

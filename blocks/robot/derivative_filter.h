@@ -41,8 +41,6 @@ class DerivativeFilter final : public LeafSystem {
   OutputPortIndex ydd_port() const { return ydd_out_; }
 
  private:
-  void CalcY(const Context& context, VectorRef out) const;
-  void CalcYd(const Context& context, VectorRef out) const;
   void CalcYdd(const Context& context, VectorRef out) const;
   void StartAtRest(Context& context) const;
   void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;

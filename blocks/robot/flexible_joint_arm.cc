@@ -46,15 +46,16 @@ FlexibleJointArm::FlexibleJointArm(FlexibleJointArmParams params, std::string na
   Vector x0(8);
   x0 << params_.q0, params_.qd0, params_.theta0, params_.thetad0;
   DeclareContinuousState(x0, {"q1", "q2", "qd1", "qd2", "theta1", "theta2", "thetad1", "thetad2"});
-  DeclareVectorOutputPort("q", 2, Feedthrough::None(), &FlexibleJointArm::CalcQ);
-  DeclareVectorOutputPort("qd", 2, Feedthrough::None(), &FlexibleJointArm::CalcQd);
-  DeclareVectorOutputPort("qdd", 2, Feedthrough::On({F_s_}), &FlexibleJointArm::CalcQdd);
-  DeclareVectorOutputPort("theta", 2, Feedthrough::None(), &FlexibleJointArm::CalcTheta);
-  DeclareVectorOutputPort("thetad", 2, Feedthrough::None(), &FlexibleJointArm::CalcThetad);
+  kinematics_ = DeclareCacheEntry<ArmKinematics>("kinematics", Feedthrough::None(), &FlexibleJointArm::CalcKinematics);
+  DeclareStateOutputPort("q", 0, 2);
+  DeclareStateOutputPort("qd", 2, 2);
+  DeclareVectorOutputPort("qdd", 2, Feedthrough::On({F_s_}), &FlexibleJointArm::CalcQdd, {kinematics_});
+  DeclareStateOutputPort("theta", 4, 2);
+  DeclareStateOutputPort("thetad", 6, 2);
   DeclareVectorOutputPort("tau_j", 2, Feedthrough::None(), &FlexibleJointArm::CalcTauJ);
-  DeclareVectorOutputPort("x", 2, Feedthrough::None(), &FlexibleJointArm::CalcX);
-  DeclareVectorOutputPort("xd", 2, Feedthrough::None(), &FlexibleJointArm::CalcXd);
-  DeclareVectorOutputPort("xdd", 2, Feedthrough::On({F_s_}), &FlexibleJointArm::CalcXdd);
+  DeclareVectorOutputPort("x", 2, Feedthrough::None(), &FlexibleJointArm::CalcX, {kinematics_});
+  DeclareVectorOutputPort("xd", 2, Feedthrough::None(), &FlexibleJointArm::CalcXd, {kinematics_});
+  DeclareVectorOutputPort("xdd", 2, Feedthrough::On({F_s_}), &FlexibleJointArm::CalcXdd, {kinematics_});
 }
 
 double FlexibleJointArm::Energy(const Eigen::Ref<const Vector>& x) const {
@@ -69,16 +70,22 @@ double FlexibleJointArm::Energy(const Eigen::Ref<const Vector>& x) const {
          0.5 * spring.dot(params_.Kj.cwiseProduct(spring)) + g.g0 * (g.m1 * y1 + g.m2 * y2);
 }
 
-Vec2 FlexibleJointArm::LinkAcceleration(const Context& c) const {
+void FlexibleJointArm::CalcKinematics(const Context& c, ArmKinematics& k) const {
   const ArmGeometry& g = params_.geometry;
   const Vec2 q = Q(c), qd = Qd(c);
-  const Vec2 tau_j = params_.Kj.cwiseProduct(Theta(c) - q);
-  const Vec2 F_s = c.input(F_s_);
-  const Vec2 rhs = tau_j - Jacobian(g, q).transpose() * F_s - CoriolisMatrix(g, q, qd) * qd -
-                   Gravity(g, q);
+  k.x = ForwardKinematics(g, q);
+  k.J = Jacobian(g, q);
+  k.xd = k.J * qd;
+  k.Jdot_qd = JacobianDot(g, q, qd) * qd;
   // M is symmetric positive definite for every q (det = m2 l1² l2² (m1 + m2 s2²) > 0);
   // Eigen's fixed-size 2×2 inverse is closed form and does not allocate.
-  return MassMatrix(g, q).inverse() * rhs;
+  k.M_inv = MassMatrix(g, q).inverse();
+  k.rhs_free = params_.Kj.cwiseProduct(Theta(c) - q) - CoriolisMatrix(g, q, qd) * qd - Gravity(g, q);
+}
+
+Vec2 FlexibleJointArm::LinkAcceleration(const Context& c) const {
+  const ArmKinematics& k = c.cache<ArmKinematics>(kinematics_);
+  return k.M_inv * (k.rhs_free - k.J.transpose() * Vec2(c.input(F_s_)));
 }
 
 void FlexibleJointArm::DoCalcTimeDerivatives(const Context& c, VectorRef xdot) const {
@@ -90,24 +97,15 @@ void FlexibleJointArm::DoCalcTimeDerivatives(const Context& c, VectorRef xdot) c
   xdot.segment<2>(6) = (u - tau_j).cwiseQuotient(params_.Hm);
 }
 
-void FlexibleJointArm::CalcQ(const Context& c, VectorRef y) const { y = Q(c); }
-void FlexibleJointArm::CalcQd(const Context& c, VectorRef y) const { y = Qd(c); }
 void FlexibleJointArm::CalcQdd(const Context& c, VectorRef y) const { y = LinkAcceleration(c); }
-void FlexibleJointArm::CalcTheta(const Context& c, VectorRef y) const { y = Theta(c); }
-void FlexibleJointArm::CalcThetad(const Context& c, VectorRef y) const { y = Thetad(c); }
 void FlexibleJointArm::CalcTauJ(const Context& c, VectorRef y) const {
   y = params_.Kj.cwiseProduct(Theta(c) - Q(c));
 }
-void FlexibleJointArm::CalcX(const Context& c, VectorRef y) const {
-  y = ForwardKinematics(params_.geometry, Q(c));
-}
-void FlexibleJointArm::CalcXd(const Context& c, VectorRef y) const {
-  y = Jacobian(params_.geometry, Q(c)) * Qd(c);
-}
+void FlexibleJointArm::CalcX(const Context& c, VectorRef y) const { y = c.cache<ArmKinematics>(kinematics_).x; }
+void FlexibleJointArm::CalcXd(const Context& c, VectorRef y) const { y = c.cache<ArmKinematics>(kinematics_).xd; }
 void FlexibleJointArm::CalcXdd(const Context& c, VectorRef y) const {
-  const Vec2 q = Q(c), qd = Qd(c);
-  y = Jacobian(params_.geometry, q) * LinkAcceleration(c) +
-      JacobianDot(params_.geometry, q, qd) * qd;
+  const ArmKinematics& k = c.cache<ArmKinematics>(kinematics_);
+  y = k.J * LinkAcceleration(c) + k.Jdot_qd;
 }
 
 }  // namespace blockwork::robot

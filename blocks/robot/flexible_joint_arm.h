@@ -10,7 +10,11 @@
 // Outputs: q, qd, qdd, theta, thetad, tau_j, x, xd, xdd (2 each).
 //          Only qdd and xdd read an input (F_s); all others are functions of
 //          the state. q̈ does not read u: u acts on θ̈, and q̈ sees the motors
-//          only through τ_j, which is state.
+//          only through τ_j, which is state. q, qd, theta, thetad are views
+//          of the state.
+// Cache:   "kinematics" (state only, once per evaluation): x, ẋ, J, J̇q̇, M⁻¹
+//          and τ_j − C q̇ − G, so q̈ = M⁻¹(τ_j − C q̇ − G − Jᵀ F_s) costs one
+//          2×2 product per reader.
 // State:   [q (2), q̇ (2), θ (2), θ̇ (2)].
 // Params:  FlexibleJointArmParams (geometry, H_m, K_j diagonals, initial state);
 //          SpecInitialCondition() gives the spec §9 start.
@@ -35,6 +39,15 @@ struct FlexibleJointArmParams {
   void Validate(const std::string& name) const;
 };
 
+/// What every port and the derivatives share, computed once per evaluation.
+struct ArmKinematics {
+  Vec2 x{Vec2::Zero()}, xd{Vec2::Zero()};  // tool position FK(q) and velocity J q̇
+  Mat2 J{Mat2::Zero()};                    // tool Jacobian
+  Vec2 Jdot_qd{Vec2::Zero()};              // J̇ q̇
+  Mat2 M_inv{Mat2::Zero()};                // M(q)⁻¹
+  Vec2 rhs_free{Vec2::Zero()};             // τ_j − C(q, q̇) q̇ − G(q): link torques without the contact force
+};
+
 class FlexibleJointArm final : public LeafSystem {
  public:
   explicit FlexibleJointArm(FlexibleJointArmParams params = {}, std::string name = "arm");
@@ -55,12 +68,9 @@ class FlexibleJointArm final : public LeafSystem {
 
  private:
   void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;
-  Vec2 LinkAcceleration(const Context& context) const;  // q̈, reads F_s
-  void CalcQ(const Context& c, VectorRef y) const;
-  void CalcQd(const Context& c, VectorRef y) const;
+  void CalcKinematics(const Context& c, ArmKinematics& k) const;
+  Vec2 LinkAcceleration(const Context& context) const;  // q̈, reads F_s and the cache
   void CalcQdd(const Context& c, VectorRef y) const;
-  void CalcTheta(const Context& c, VectorRef y) const;
-  void CalcThetad(const Context& c, VectorRef y) const;
   void CalcTauJ(const Context& c, VectorRef y) const;
   void CalcX(const Context& c, VectorRef y) const;
   void CalcXd(const Context& c, VectorRef y) const;
@@ -69,6 +79,7 @@ class FlexibleJointArm final : public LeafSystem {
   FlexibleJointArmParams params_;
   InputPortIndex u_;
   InputPortIndex F_s_;
+  CacheIndex kinematics_;
 };
 
 }  // namespace blockwork::robot

@@ -37,12 +37,12 @@ FrictionMRAC::FrictionMRAC(FrictionMracParams params, std::string name)
   xdd_ = DeclareInputPort("xdd", 2);
   f_s_ = DeclareInputPort("F_s", 2);
   s_r_prime_ = DeclareInputPort("s_r_prime", 2);
-  mu_hat_out_ = DeclareVectorOutputPort("mu_hat", 1, Feedthrough::None(), &FrictionMRAC::CalcMuHat);
-  ft_hat_out_ = DeclareVectorOutputPort("Ft_hat", 2, Feedthrough::On({xd_, f_s_}),
-                                        &FrictionMRAC::CalcFtHat);
   Vector x0(4);
   x0 << params_.mu_hat0, params_.lambda_hat0, params_.rho_hat0, params_.k_hat0;
   DeclareContinuousState(x0, {"mu_hat", "lambda_hat", "rho_hat", "k_hat"});
+  mu_hat_out_ = DeclareStateOutputPort("mu_hat", 0, 1);  // a view of the state
+  ft_hat_out_ = DeclareVectorOutputPort("Ft_hat", 2, Feedthrough::On({xd_, f_s_}),
+                                        &FrictionMRAC::CalcFtHat);
   if (params_.locate_guard_switches) {
     // The handlers do nothing: stopping there restarts the integrator on the
     // other side of the switch.
@@ -59,10 +59,6 @@ bool FrictionMRAC::IsAdapting(const Context& c) const {
   const double w = std::abs(c.input(f_s_)(1));
   const double s = std::abs(c.input(xd_)(0));
   return w > params_.f_min && s > params_.v_min;
-}
-
-void FrictionMRAC::CalcMuHat(const Context& c, VectorRef out) const {
-  out(0) = c.continuous_state()(0);
 }
 
 void FrictionMRAC::CalcFtHat(const Context& c, VectorRef out) const {

@@ -63,7 +63,6 @@ class FrictionMRAC final : public LeafSystem {
   bool IsAdapting(const Context& context) const;
 
  private:
-  void CalcMuHat(const Context& context, VectorRef out) const;
   void CalcFtHat(const Context& context, VectorRef out) const;
   void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;
 

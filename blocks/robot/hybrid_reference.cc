@@ -76,31 +76,25 @@ HybridReferenceValue EvaluateHybridReference(const HybridReferenceParams& p, dou
 HybridReference::HybridReference(HybridReferenceParams params, std::string name)
     : LeafSystem(name), params_(params) {
   params_.Validate(name);
-  DeclareVectorOutputPort("x_d", 2, Feedthrough::None(), &HybridReference::CalcX);
-  DeclareVectorOutputPort("xd_d", 2, Feedthrough::None(), &HybridReference::CalcXd);
-  DeclareVectorOutputPort("xdd_d", 2, Feedthrough::None(), &HybridReference::CalcXdd);
-  DeclareVectorOutputPort("F_d", 1, Feedthrough::None(), &HybridReference::CalcF);
-  DeclareVectorOutputPort("Fd_d", 1, Feedthrough::None(), &HybridReference::CalcFd);
+  value_ = DeclareCacheEntry<HybridReferenceValue>("value", Feedthrough::None(), &HybridReference::CalcValue);
+  DeclareVectorOutputPort("x_d", 2, Feedthrough::None(), &HybridReference::CalcX, {value_});
+  DeclareVectorOutputPort("xd_d", 2, Feedthrough::None(), &HybridReference::CalcXd, {value_});
+  DeclareVectorOutputPort("xdd_d", 2, Feedthrough::None(), &HybridReference::CalcXdd, {value_});
+  DeclareVectorOutputPort("F_d", 1, Feedthrough::None(), &HybridReference::CalcF, {value_});
+  DeclareVectorOutputPort("Fd_d", 1, Feedthrough::None(), &HybridReference::CalcFd, {value_});
   std::vector<double> breakpoints;
   for (int k = 0; k < params_.force_repeats; ++k)
     for (double t : {params_.t1, params_.t2, params_.T_f}) breakpoints.push_back(k * params_.T_f + t);
   DeclareTimeBreakpoints(breakpoints);
 }
 
-void HybridReference::CalcX(const Context& c, VectorRef y) const {
-  y = EvaluateHybridReference(params_, c.time()).x;
+void HybridReference::CalcValue(const Context& c, HybridReferenceValue& v) const {
+  v = EvaluateHybridReference(params_, c.time());
 }
-void HybridReference::CalcXd(const Context& c, VectorRef y) const {
-  y = EvaluateHybridReference(params_, c.time()).xd;
-}
-void HybridReference::CalcXdd(const Context& c, VectorRef y) const {
-  y = EvaluateHybridReference(params_, c.time()).xdd;
-}
-void HybridReference::CalcF(const Context& c, VectorRef y) const {
-  y(0) = EvaluateHybridReference(params_, c.time()).F;
-}
-void HybridReference::CalcFd(const Context& c, VectorRef y) const {
-  y(0) = EvaluateHybridReference(params_, c.time()).Fd;
-}
+void HybridReference::CalcX(const Context& c, VectorRef y) const { y = Value(c).x; }
+void HybridReference::CalcXd(const Context& c, VectorRef y) const { y = Value(c).xd; }
+void HybridReference::CalcXdd(const Context& c, VectorRef y) const { y = Value(c).xdd; }
+void HybridReference::CalcF(const Context& c, VectorRef y) const { y(0) = Value(c).F; }
+void HybridReference::CalcFd(const Context& c, VectorRef y) const { y(0) = Value(c).Fd; }
 
 }  // namespace blockwork::robot

@@ -16,6 +16,8 @@
 //
 // Inputs:  none.
 // Outputs: x_d (2), xd_d (2), xdd_d (2), F_d (1), Fd_d (1); functions of time only.
+// Cache:   "value", the whole HybridReferenceValue at the context's time, so the
+//          trigonometry runs once per evaluation, not once per port.
 // State:   none.
 // Events:  time breakpoints t_1, t_2, T_f (F̈_d jumps at t_1, t_2; Ḟ_d at T_f),
 //          shifted by k·T_f for each repeat of the force profile.
@@ -48,12 +50,12 @@ struct HybridReferenceParams {
 
 /// The reference and its derivatives at one time.
 struct HybridReferenceValue {
-  Vec2 x;    // x_dh
-  Vec2 xd;   // ẋ_dh
-  Vec2 xdd;  // ẍ_dh
-  double F;    // F_d
-  double Fd;   // Ḟ_d
-  double Fdd;  // F̈_d
+  Vec2 x{Vec2::Zero()};    // x_dh
+  Vec2 xd{Vec2::Zero()};   // ẋ_dh
+  Vec2 xdd{Vec2::Zero()};  // ẍ_dh
+  double F{0.0};           // F_d
+  double Fd{0.0};          // Ḟ_d
+  double Fdd{0.0};         // F̈_d
 };
 
 /// Closed-form evaluation of spec §4 at time t.
@@ -65,6 +67,8 @@ class HybridReference final : public LeafSystem {
   const HybridReferenceParams& params() const { return params_; }
 
  private:
+  void CalcValue(const Context& c, HybridReferenceValue& v) const;
+  const HybridReferenceValue& Value(const Context& c) const { return c.cache<HybridReferenceValue>(value_); }
   void CalcX(const Context& c, VectorRef y) const;
   void CalcXd(const Context& c, VectorRef y) const;
   void CalcXdd(const Context& c, VectorRef y) const;
@@ -72,6 +76,7 @@ class HybridReference final : public LeafSystem {
   void CalcFd(const Context& c, VectorRef y) const;
 
   HybridReferenceParams params_;
+  CacheIndex value_;
 };
 
 }  // namespace blockwork::robot

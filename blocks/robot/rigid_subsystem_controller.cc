@@ -65,78 +65,75 @@ RigidSubsystemController::RigidSubsystemController(RigidSubsystemControllerParam
   f_n_ = DeclareInputPort("F_n", 2);
   ft_hat_ = DeclareInputPort("Ft_hat", 2);
 
-  tau_md_out_ = DeclareVectorOutputPort(
-      "tau_md", 2, Feedthrough::On({q_, qd_, x_d_, xd_d_, xdd_d_, f_n_, ft_hat_}),
-      &RigidSubsystemController::CalcTauMd);
-  s_r_prime_out_ = DeclareVectorOutputPort("s_r_prime", 2, Feedthrough::On({q_, qd_, x_d_, xd_d_}),
-                                           &RigidSubsystemController::CalcSPrime);
-  s_r_out_ = DeclareVectorOutputPort("s_r", 2, Feedthrough::On({q_, qd_, x_d_, xd_d_}),
-                                     &RigidSubsystemController::CalcSHybrid);
+  errors_ = DeclareCacheEntry<Errors>("errors", Feedthrough::On({q_, qd_, x_d_, xd_d_}),
+                                      &RigidSubsystemController::CalcErrors);
+  regressor_ = DeclareCacheEntry<RegressorValue>("regressor", Feedthrough::On({xdd_d_}),
+                                                 &RigidSubsystemController::CalcRegressor, {errors_});
+  tau_md_out_ = DeclareVectorOutputPort("tau_md", 2, Feedthrough::On({f_n_, ft_hat_}),
+                                        &RigidSubsystemController::CalcTauMd, {errors_, regressor_});
+  s_r_prime_out_ = DeclareVectorOutputPort("s_r_prime", 2, Feedthrough::None(),
+                                           &RigidSubsystemController::CalcSPrime, {errors_});
+  s_r_out_ = DeclareVectorOutputPort("s_r", 2, Feedthrough::None(), &RigidSubsystemController::CalcSHybrid,
+                                     {errors_});
 
   DeclareContinuousState(Vector(p_hat0_), {"p_hat0", "p_hat1", "p_hat2", "p_hat3", "p_hat4"});
 }
 
-RigidSubsystemController::Errors RigidSubsystemController::CalcErrors(const Context& c) const {
+void RigidSubsystemController::CalcErrors(const Context& c, Errors& err) const {
   const Vec2 q = c.input(q_);
   const Vec2 qd = c.input(qd_);
   const ArmGeometry& g = params_.geometry;
-  Errors err;
+  err.J = Jacobian(g, q);
   err.e = ForwardKinematics(g, q) - Vec2(c.input(x_d_));
-  err.ed = Jacobian(g, q) * qd - Vec2(c.input(xd_d_));
+  err.ed = err.J * qd - Vec2(c.input(xd_d_));
   err.s_prime = err.ed + params_.lambda_r.cwiseProduct(err.e);
-  return err;
 }
 
-void RigidSubsystemController::CalcRegressor(const Context& c, const Errors& err, Mat25* Y,
-                                             Vec2* qd_r) const {
+void RigidSubsystemController::CalcRegressor(const Context& c, RegressorValue& r) const {
+  const Errors& err = c.cache<Errors>(errors_);
   const Vec2 q = c.input(q_);
   const Vec2 qd = c.input(qd_);
   const ArmGeometry& g = params_.geometry;
-  const Mat2 J_inv = Jacobian(g, q).inverse();  // closed-form 2×2 inverse, no allocation
+  const Mat2 J_inv = err.J.inverse();  // closed-form 2×2 inverse, no allocation
   const Vec2 v_r = Vec2(c.input(xd_d_)) - params_.lambda_r.cwiseProduct(err.e);
   const Vec2 vd_r = Vec2(c.input(xdd_d_)) - params_.lambda_r.cwiseProduct(err.ed);
-  *qd_r = J_inv * v_r;
-  const Vec2 qdd_r = J_inv * (vd_r - JacobianDot(g, q, qd) * (*qd_r));
-  *Y = Regressor(g, q, qd, *qd_r, qdd_r);
+  r.qd_r = J_inv * v_r;
+  const Vec2 qdd_r = J_inv * (vd_r - JacobianDot(g, q, qd) * r.qd_r);
+  r.Y = Regressor(g, q, qd, r.qd_r, qdd_r);
 }
 
 Vec2 RigidSubsystemController::CalcReferenceJointVelocity(const Context& c) const {
-  const Errors err = CalcErrors(c);
-  const Vec2 q = c.input(q_);
+  Errors err;  // computed here: callers need not have evaluated the outputs
+  CalcErrors(c, err);
   const Vec2 v_r = Vec2(c.input(xd_d_)) - params_.lambda_r.cwiseProduct(err.e);
-  return Jacobian(params_.geometry, q).inverse() * v_r;
+  return err.J.inverse() * v_r;
 }
 
 void RigidSubsystemController::CalcTauMd(const Context& c, VectorRef out) const {
-  const Errors err = CalcErrors(c);
-  Mat25 Y;
-  Vec2 qd_r;
-  CalcRegressor(c, err, &Y, &qd_r);
+  const Errors& err = c.cache<Errors>(errors_);
+  const RegressorValue& r = c.cache<RegressorValue>(regressor_);
   const Vec5 p_hat = c.continuous_state();
   const Vec2 f_task = -params_.r.cwiseProduct(err.s_prime) + Vec2(c.input(f_n_)) +
                       Vec2(c.input(ft_hat_));
-  out = Y * p_hat + Jacobian(params_.geometry, Vec2(c.input(q_))).transpose() * f_task;
+  out = r.Y * p_hat + err.J.transpose() * f_task;
 }
 
 void RigidSubsystemController::CalcSPrime(const Context& c, VectorRef out) const {
-  out = CalcErrors(c).s_prime;
+  out = c.cache<Errors>(errors_).s_prime;
 }
 
 void RigidSubsystemController::CalcSHybrid(const Context& c, VectorRef out) const {
-  const Vec2 s_prime = CalcErrors(c).s_prime;
+  const Vec2 s_prime = c.cache<Errors>(errors_).s_prime;
   // Σ + T K_s with T = I − Σ.
   const Vec2 w = params_.sigma + (Vec2::Ones() - params_.sigma) * params_.k_s;
   out = w.cwiseProduct(s_prime);
 }
 
 void RigidSubsystemController::DoCalcTimeDerivatives(const Context& c, VectorRef derivatives) const {
-  const Errors err = CalcErrors(c);
-  Mat25 Y;
-  Vec2 qd_r;
-  CalcRegressor(c, err, &Y, &qd_r);
+  const RegressorValue& r = c.cache<RegressorValue>(regressor_);
   // J⁻¹ s'_r = q̇ − q̇_r exactly (s'_r = J q̇ − v_r); use the difference directly.
-  const Vec2 sigma_q = Vec2(c.input(qd_)) - qd_r;
-  derivatives = -params_.gamma_r.cwiseProduct(Y.transpose() * sigma_q);
+  const Vec2 sigma_q = Vec2(c.input(qd_)) - r.qd_r;
+  derivatives = -params_.gamma_r.cwiseProduct(r.Y.transpose() * sigma_q);
 }
 
 }  // namespace blockwork::robot

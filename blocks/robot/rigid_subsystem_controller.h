@@ -17,6 +17,9 @@
 //   tau_md (2)     desired joint torque; reads every input.
 //   s_r_prime (2)  s'_r; reads q, qd, x_d, xd_d only (not xdd_d, F_n, Ft_hat).
 //   s_r (2)        hybrid s_r = (Σ + T K_s) s'_r, for plots; same feedthrough.
+// Caches: "errors" (e, ė, s'_r, J; reads q, qd, x_d, xd_d) and "regressor"
+//   (Y, q̇_r; also reads xdd_d), computed once per evaluation for the three
+//   ports and dp̂/dt.
 // State: p̂ (5), the link-parameter estimate; p̂(0) = p_hat0_scale · p (or
 //   p_hat0 if given), p = LinkParameters(geometry).
 // With Γ_r = 0 the controller is non-adaptive (the no_adaptation ablation).
@@ -68,14 +71,19 @@ class RigidSubsystemController final : public LeafSystem {
 
  private:
   struct Errors {
-    Vec2 e, ed, s_prime;
+    Vec2 e{Vec2::Zero()}, ed{Vec2::Zero()}, s_prime{Vec2::Zero()};
+    Mat2 J{Mat2::Zero()};
   };
-  Errors CalcErrors(const Context& context) const;
+  /// Y(q, q̇, q̇_r, q̈_r) and q̇_r, shared by τ_md and dp̂/dt.
+  struct RegressorValue {
+    Mat25 Y{Mat25::Zero()};
+    Vec2 qd_r{Vec2::Zero()};
+  };
+  void CalcErrors(const Context& context, Errors& err) const;
+  void CalcRegressor(const Context& context, RegressorValue& r) const;
   void CalcTauMd(const Context& context, VectorRef out) const;
   void CalcSPrime(const Context& context, VectorRef out) const;
   void CalcSHybrid(const Context& context, VectorRef out) const;
-  /// Y(q, q̇, q̇_r, q̈_r) and q̇ − q̇_r, shared by τ_md and dp̂/dt.
-  void CalcRegressor(const Context& context, const Errors& err, Mat25* Y, Vec2* qd_r) const;
   void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;
 
   RigidSubsystemControllerParams params_;
@@ -83,6 +91,7 @@ class RigidSubsystemController final : public LeafSystem {
   Vec5 p_hat0_;
   InputPortIndex q_, qd_, x_d_, xd_d_, xdd_d_, f_n_, ft_hat_;
   OutputPortIndex tau_md_out_, s_r_prime_out_, s_r_out_;
+  CacheIndex errors_, regressor_;
 };
 
 }  // namespace blockwork::robot

@@ -78,9 +78,9 @@ SlidingObserver::SlidingObserver(SlidingObserverParams params, std::string name)
   tau_j_ = DeclareInputPort("tau_j", 2);
   u_ = DeclareInputPort("u", 2);
   qdd_ = DeclareInputPort("qdd", 2);
-  x1_out_ = DeclareVectorOutputPort("x1_hat", 2, Feedthrough::None(), &SlidingObserver::CalcX1);
-  x2_out_ = DeclareVectorOutputPort("x2_hat", 2, Feedthrough::None(), &SlidingObserver::CalcX2);
   DeclareContinuousState(Vector::Zero(4), {"x1_hat0", "x1_hat1", "x2_hat0", "x2_hat1"});
+  x1_out_ = DeclareStateOutputPort("x1_hat", 0, 2);  // views of the state
+  x2_out_ = DeclareStateOutputPort("x2_hat", 2, 2);
   DeclareInitializationEvent([this](Context& c) { StartOnMeasurement(c); });
 }
 
@@ -104,14 +104,6 @@ void SlidingObserver::StartOnMeasurement(Context& c) const {
   VectorMap x = c.get_mutable_continuous_state();
   x.head(2) = c.input(tau_j_);
   x.tail(2).setZero();
-}
-
-void SlidingObserver::CalcX1(const Context& c, VectorRef out) const {
-  out = c.continuous_state().head(2);
-}
-
-void SlidingObserver::CalcX2(const Context& c, VectorRef out) const {
-  out = c.continuous_state().tail(2);
 }
 
 void SlidingObserver::DoCalcTimeDerivatives(const Context& c, VectorRef derivatives) const {

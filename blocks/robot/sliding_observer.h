@@ -75,8 +75,6 @@ class SlidingObserver final : public LeafSystem {
   OutputPortIndex x2_hat_port() const { return x2_out_; }
 
  private:
-  void CalcX1(const Context& context, VectorRef out) const;
-  void CalcX2(const Context& context, VectorRef out) const;
   void StartOnMeasurement(Context& context) const;
   void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;
 
