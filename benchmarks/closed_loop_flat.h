@@ -83,10 +83,11 @@ class FlatClosedLoop {
 
     const RigidSubsystemControllerParams& rp = o_.rigid;
     const ArmGeometry& gr = rp.geometry;
+    const Mat2 Jr = Jacobian(gr, q);  // the controller's model of J (its own geometry)
     const Vec2 e = ForwardKinematics(gr, q) - ref.x;
-    const Vec2 ed = Jacobian(gr, q) * qd - ref.xd;
+    const Vec2 ed = Jr * qd - ref.xd;
     const Vec2 s_prime = ed + rp.lambda_r.cwiseProduct(e);
-    const Mat2 J_inv = Jacobian(gr, q).inverse();
+    const Mat2 J_inv = Jr.inverse();
     const Vec2 v_r = ref.xd - rp.lambda_r.cwiseProduct(e);
     const Vec2 vd_r = ref.xdd - rp.lambda_r.cwiseProduct(ed);
     const Vec2 qd_r = J_inv * v_r;
@@ -95,7 +96,7 @@ class FlatClosedLoop {
     Vec5 p_hat;
     for (int i = 0; i < 5; ++i) p_hat(i) = x[rigid_ + i];
     const Vec2 f_task = -rp.r.cwiseProduct(s_prime) + F_n + Ft_hat;
-    const Vec2 tau_md = Y * p_hat + Jacobian(gr, q).transpose() * f_task;
+    const Vec2 tau_md = Y * p_hat + Jr.transpose() * f_task;
     const Vec5 p_hat_dot = -rp.gamma_r.cwiseProduct(Y.transpose() * (qd - qd_r));
 
     // ---- tau_md filter (§6) ------------------------------------------------

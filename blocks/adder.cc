@@ -36,9 +36,11 @@ Adder::Adder(int num_inputs, int size, std::string name)
     : Adder(AllPlus("Adder", name, num_inputs), size, name) {}
 
 void Adder::CalcY(const Context& context, VectorRef y) const {
-  y.setZero();
+  // The first term is assigned (not added to zero): one pass fewer.
+  if (negative_[0]) y = -context.input(InputPortIndex(0));
+  else y = context.input(InputPortIndex(0));
   const int n = static_cast<int>(negative_.size());
-  for (int i = 0; i < n; ++i) {
+  for (int i = 1; i < n; ++i) {
     if (negative_[i]) {
       y -= context.input(InputPortIndex(i));
     } else {

@@ -34,7 +34,7 @@ class Adder final : public LeafSystem {
 
   std::string signs_;
   int size_;
-  std::vector<bool> negative_;
+  std::vector<char> negative_;  // char, not bool: read per evaluation, no bit packing
   OutputPortIndex y_;
 };
 
