@@ -4,6 +4,7 @@
 #include "framework/simulator.h"
 
 #include "framework/diagram.h"
+#include "framework/eigen_dense_solver.h"
 #include "framework/leaf_system.h"
 
 #include <arkode/arkode_arkstep.h>
@@ -34,6 +35,23 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+// LinearSolverKind::kAuto: dense up to this many states (docs/performance.md
+// section 4: banded/KLU pay off from about 30 states on).
+constexpr int kAutoDenseMaxStates = 30;
+// ESDIRK's Newton settings when SimulatorConfig leaves them at 0 (ARKODE's own
+// are 3 and 0.1). docs/performance.md, "Methods": on the paper's loop the
+// Newton iteration then failed on 92 % of the steps, each failure costing a
+// fresh Jacobian and a smaller step; with 10 and 0.3, 43 failures in 2,137
+// steps and ~1/9 of the RHS evaluations.
+constexpr int kEsdirkMaxNonlinearIterations = 10;
+constexpr double kEsdirkNonlinearConvergenceCoefficient = 0.3;
+
+#ifdef BLOCKWORK_HAVE_KLU
+constexpr bool kHaveKlu = true;
+#else
+constexpr bool kHaveKlu = false;
+#endif
 
 std::string Num(double v) {
   if (std::isnan(v)) return "nan";  // the sign of a NaN means nothing
@@ -78,6 +96,16 @@ std::string to_string(IntegratorKind kind) {
     case IntegratorKind::kCvodeAdams: return "cvode_adams";
     case IntegratorKind::kArkodeErk: return "arkode_erk";
     case IntegratorKind::kArkodeEsdirk: return "arkode_esdirk";
+  }
+  return "unknown";
+}
+
+std::string to_string(LinearSolverKind kind) {
+  switch (kind) {
+    case LinearSolverKind::kDense: return "dense";
+    case LinearSolverKind::kBanded: return "banded";
+    case LinearSolverKind::kKlu: return "klu";
+    case LinearSolverKind::kAuto: return "auto";
   }
   return "unknown";
 }
@@ -142,6 +170,7 @@ struct Simulator::Impl {
   void CreateIntegrator();
   void FreeIntegrator();
   void DetectSparsity(std::vector<std::vector<int>>& rows_of_col);
+  static void Bandwidths(const std::vector<std::vector<int>>& rows_of_col, int* mu, int* ml);
   void Reinitialize();
 
   // stepping
@@ -215,6 +244,7 @@ struct Simulator::Impl {
   SUNMatrix A{nullptr};
   SUNLinearSolver LS{nullptr};
   SUNNonlinearSolver NLS{nullptr};
+  std::optional<LinearSolverKind> linear_solver_used;  // kAuto resolved; empty: none
   // sparse finite-difference Jacobian (KLU)
   std::vector<long> jac_colptr, jac_rowidx;
   std::vector<std::vector<int>> jac_groups;
@@ -270,6 +300,13 @@ void Simulator::Impl::Validate() const {
   if (c.max_steps <= 0) bad("max_steps", std::to_string(c.max_steps), "must be > 0");
   if (c.max_bdf_order < 1 || c.max_bdf_order > 5)
     bad("max_bdf_order", std::to_string(c.max_bdf_order), "must be in 1..5");
+  if (c.max_nonlinear_iterations < 0)
+    bad("max_nonlinear_iterations", std::to_string(c.max_nonlinear_iterations),
+        "must be >= 0 (0: the method's default)");
+  if (!(std::isfinite(c.nonlinear_convergence_coefficient) && c.nonlinear_convergence_coefficient >= 0 &&
+        c.nonlinear_convergence_coefficient <= 1))
+    bad("nonlinear_convergence_coefficient", Num(c.nonlinear_convergence_coefficient),
+        "must be 0 (the method's default) or in (0, 1] (a fraction of the local error tolerance)");
   if (c.linear_solver == LinearSolverKind::kBanded) {
     for (auto [name, w] : {std::pair<const char*, int>{"band_upper", c.band_upper},
                            std::pair<const char*, int>{"band_lower", c.band_lower}}) {
@@ -280,7 +317,7 @@ void Simulator::Impl::Validate() const {
   }
 #ifndef BLOCKWORK_HAVE_KLU
   if (c.linear_solver == LinearSolverKind::kKlu)
-    bad("linear_solver", "kKlu", "SUNDIALS was built without KLU; use kDense or kBanded");
+    bad("linear_solver", "kKlu", "SUNDIALS was built without KLU; use kDense, kBanded or kAuto");
 #endif
 }
 
@@ -511,6 +548,15 @@ void Simulator::Impl::DetectSparsity(std::vector<std::vector<int>>& rows_of_col)
   context.SetTime(t);
 }
 
+void Simulator::Impl::Bandwidths(const std::vector<std::vector<int>>& rows_of_col, int* mu, int* ml) {
+  *mu = *ml = 0;
+  for (int j = 0; j < static_cast<int>(rows_of_col.size()); ++j)
+    for (int i : rows_of_col[j]) {
+      *mu = std::max(*mu, j - i);
+      *ml = std::max(*ml, i - j);
+    }
+}
+
 void Simulator::Impl::CreateIntegrator() {
   FreeIntegrator();
   nint = nx > 0 ? nx : (witnesses.empty() ? 0 : 1);
@@ -538,22 +584,41 @@ void Simulator::Impl::CreateIntegrator() {
   // Linear solver for the Newton iteration (BDF, ESDIRK).
   bool sparse_jacobian = false;
   if (uses_linear_solver()) {
-    switch (config.linear_solver) {
+    // The sparsity pattern, found by perturbation when needed (kAuto above
+    // kAutoDenseMaxStates, kBanded without explicit bandwidths, kKlu), once.
+    std::vector<std::vector<int>> rows;
+    bool probed = false;
+    auto probe = [&] {
+      if (!probed) DetectSparsity(rows);
+      probed = true;
+    };
+    LinearSolverKind kind = config.linear_solver;
+    if (kind == LinearSolverKind::kAuto) {
+      kind = LinearSolverKind::kDense;
+      if (nint > kAutoDenseMaxStates) {
+        probe();
+        int dmu = 0, dml = 0;
+        Bandwidths(rows, &dmu, &dml);
+        // A narrow band: at most n/10 diagonals (= RHS evaluations per
+        // banded difference-quotient Jacobian, against n for dense).
+        if (10 * (dmu + dml + 1) <= nint) kind = LinearSolverKind::kBanded;
+        else if (kHaveKlu) kind = LinearSolverKind::kKlu;
+      }
+    }
+    switch (kind) {
+      case LinearSolverKind::kAuto:  // resolved above
       case LinearSolverKind::kDense:
+        kind = LinearSolverKind::kDense;
         A = SUNDenseMatrix(nint, nint, sunctx);
-        LS = SUNLinSol_Dense(y, A, sunctx);
+        if (A) LS = NewEigenDenseLinearSolver(y, A, sunctx);
         break;
       case LinearSolverKind::kBanded: {
-        int mu = config.band_upper, ml = config.band_lower;
+        const bool explicit_band = config.linear_solver == LinearSolverKind::kBanded;
+        int mu = explicit_band ? config.band_upper : -1, ml = explicit_band ? config.band_lower : -1;
         if (mu < 0 || ml < 0) {
-          std::vector<std::vector<int>> rows;
-          DetectSparsity(rows);
+          probe();
           int dmu = 0, dml = 0;
-          for (int j = 0; j < nint; ++j)
-            for (int i : rows[j]) {
-              dmu = std::max(dmu, j - i);
-              dml = std::max(dml, i - j);
-            }
+          Bandwidths(rows, &dmu, &dml);
           if (mu < 0) mu = dmu;
           if (ml < 0) ml = dml;
         }
@@ -565,8 +630,7 @@ void Simulator::Impl::CreateIntegrator() {
       }
       case LinearSolverKind::kKlu: {
 #ifdef BLOCKWORK_HAVE_KLU
-        std::vector<std::vector<int>> rows;
-        DetectSparsity(rows);
+        probe();
         jac_colptr.assign(nint + 1, 0);
         jac_rowidx.clear();
         for (int j = 0; j < nint; ++j) {
@@ -600,6 +664,7 @@ void Simulator::Impl::CreateIntegrator() {
       }
     }
     if (A == nullptr || LS == nullptr) throw Error("Simulator: creating the SUNDIALS linear solver failed");
+    linear_solver_used = kind;
   }
 
   auto check = [this](int flag, const char* what) {
@@ -625,6 +690,12 @@ void Simulator::Impl::CreateIntegrator() {
       NLS = SUNNonlinSol_FixedPoint(y, 0, sunctx);
       check(CVodeSetNonlinearSolver(mem, NLS), "CVodeSetNonlinearSolver");
     }
+    // Set once the nonlinear solver is attached, so that the limit reaches
+    // it. 0 keeps CVODE's defaults (3 iterations, 0.1).
+    if (config.max_nonlinear_iterations > 0)
+      check(CVodeSetMaxNonlinIters(mem, config.max_nonlinear_iterations), "CVodeSetMaxNonlinIters");
+    if (config.nonlinear_convergence_coefficient > 0)
+      check(CVodeSetNonlinConvCoef(mem, config.nonlinear_convergence_coefficient), "CVodeSetNonlinConvCoef");
     if (config.max_step > 0 && std::isfinite(config.max_step))
       check(CVodeSetMaxStep(mem, config.max_step), "CVodeSetMaxStep");
     if (config.initial_step > 0) check(CVodeSetInitStep(mem, config.initial_step), "CVodeSetInitStep");
@@ -659,6 +730,17 @@ void Simulator::Impl::CreateIntegrator() {
       // than the tolerance. The Jacobian itself is still reused.
       check(ARKStepSetLSetupFrequency(mem, 1), "ARKStepSetLSetupFrequency");
       if (sparse_jacobian) check(ARKStepSetJacFn(mem, &Impl::SparseJacobian), "ARKStepSetJacFn");
+      // Newton settings: 10 iterations and coefficient 0.3 unless configured
+      // (ARKODE's 3 and 0.1 fail the Newton iteration on most steps of a
+      // stiff, non-smooth loop; docs/simulator.md, docs/performance.md).
+      check(ARKStepSetMaxNonlinIters(mem, config.max_nonlinear_iterations > 0
+                                              ? config.max_nonlinear_iterations
+                                              : kEsdirkMaxNonlinearIterations),
+            "ARKStepSetMaxNonlinIters");
+      check(ARKStepSetNonlinConvCoef(mem, config.nonlinear_convergence_coefficient > 0
+                                              ? config.nonlinear_convergence_coefficient
+                                              : kEsdirkNonlinearConvergenceCoefficient),
+            "ARKStepSetNonlinConvCoef");
     }
     if (config.max_step > 0 && std::isfinite(config.max_step))
       check(ARKStepSetMaxStep(mem, config.max_step), "ARKStepSetMaxStep");
@@ -693,6 +775,7 @@ void Simulator::Impl::FreeIntegrator() {
   if (sunctx) SUNContext_Free(&sunctx);
   sunctx = nullptr;
   integrating = false;
+  linear_solver_used.reset();
 }
 
 void Simulator::Impl::Reinitialize() {
@@ -1134,5 +1217,7 @@ Simulator::~Simulator() = default;
 void Simulator::Initialize() { impl_->Initialize(); }
 
 SimulationResult Simulator::AdvanceTo(double t_final) { return impl_->AdvanceTo(t_final); }
+
+std::optional<LinearSolverKind> Simulator::linear_solver() const { return impl_->linear_solver_used; }
 
 }  // namespace blockwork

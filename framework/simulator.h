@@ -25,13 +25,14 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace blockwork {
 
 enum class IntegratorKind {
-  kCvodeBdf,     // CVODE BDF, Newton, dense direct linear solver (default; stiff)
+  kCvodeBdf,     // CVODE BDF, Newton, direct linear solver (default; stiff)
   kCvodeAdams,   // CVODE Adams-Moulton, fixed-point iteration (non-stiff)
   kArkodeErk,    // ARKODE explicit Dormand-Prince 5(4)
   kArkodeEsdirk  // ARKODE ESDIRK 5(4) 7 stages, L-stable, stiffly accurate
@@ -41,7 +42,25 @@ std::string to_string(IntegratorKind kind);
 /// "bdf", "adams", "erk", "esdirk" (and the to_string names); throws listing the valid names.
 IntegratorKind IntegratorKindFromString(const std::string& name);
 
-enum class LinearSolverKind { kDense, kBanded, kKlu };
+/// Linear solver of the Newton iteration (CVODE BDF, ARKODE ESDIRK).
+///   kDense:  SUNDIALS' difference-quotient Jacobian, LU and solves with Eigen
+///            (framework/eigen_dense_solver.h; not SUNDIALS' own dense LU,
+///            which is slow at these sizes).
+///   kBanded: SUNDIALS' banded difference-quotient Jacobian and band LU.
+///   kKlu:    sparse direct (KLU) on a column-grouped finite-difference
+///            Jacobian (only if SUNDIALS was built with KLU).
+///   kAuto:   chosen from the system when the integrator is created:
+///            dense for n <= 30 states; else banded if the band found by the
+///            sparsity probe is narrow, mu + ml + 1 <= n / 10 diagonals (mu,
+///            ml: upper and lower bandwidth); else KLU when built with it;
+///            else dense. Evidence (docs/performance.md section 4, the stiff
+///            chain): banded/KLU cost 0.82-0.97 of dense at n = 10, 0.64 at
+///            n = 30, 0.30 at n = 100. The probe costs 2(n+1) RHS evaluations
+///            and runs only for n > 30. Simulator::linear_solver() tells
+///            which one was picked.
+enum class LinearSolverKind { kDense, kBanded, kKlu, kAuto };
+/// "dense", "banded", "klu", "auto".
+std::string to_string(LinearSolverKind kind);
 
 struct SimulatorConfig {
   IntegratorKind integrator{IntegratorKind::kCvodeBdf};
@@ -54,14 +73,24 @@ struct SimulatorConfig {
   /// an AdvanceTo call to the first event); exceeding it throws.
   long max_steps{100000};
   int max_bdf_order{5};  // 1..5, CVODE BDF only
-  /// Linear solver of the Newton iteration (kCvodeBdf and kArkodeEsdirk only).
-  /// kDense and kBanded use SUNDIALS' difference-quotient Jacobian; kKlu
-  /// (when SUNDIALS was built with KLU) uses a column-grouped finite-difference
-  /// sparse Jacobian on a sparsity pattern found by perturbation at start.
-  LinearSolverKind linear_solver{LinearSolverKind::kDense};
+  /// Linear solver of the Newton iteration (kCvodeBdf and kArkodeEsdirk only;
+  /// see LinearSolverKind). kAuto: dense up to 30 states, else banded for a
+  /// narrow band, else KLU (else dense).
+  LinearSolverKind linear_solver{LinearSolverKind::kAuto};
   /// For kBanded: -1 derives the bandwidth from the sparsity pattern found by
-  /// perturbation at the initial state.
+  /// perturbation at the initial state. (kAuto always derives it.)
   int band_upper{-1}, band_lower{-1};
+  /// Newton (BDF, ESDIRK) or fixed-point (Adams) iterations per nonlinear
+  /// solve before it counts as a convergence failure; 0: the method's
+  /// default (CVODE: 3; ESDIRK: 10, not ARKODE's 3). Ignored by ERK.
+  int max_nonlinear_iterations{0};
+  /// Safety factor of the nonlinear solver's convergence test (the iteration
+  /// stops when its error estimate is below this fraction of the local error
+  /// tolerance); 0: the method's default (CVODE: 0.1; ESDIRK: 0.3, not
+  /// ARKODE's 0.1). ESDIRK's defaults come from docs/performance.md: with
+  /// ARKODE's 3 iterations and 0.1 the Newton iteration failed on 92 % of the
+  /// steps of the paper's loop; 10 and 0.3 made it ~6x cheaper. Ignored by ERK.
+  double nonlinear_convergence_coefficient{0.0};
   /// Throws (naming block and port/state) when a derivative or output is NaN/Inf.
   bool check_finite{true};
 };
@@ -110,6 +139,10 @@ class Simulator {
   const Context& get_context() const { return *context_; }
   const SimulatorConfig& config() const { return config_; }
   const SimulatorStats& stats() const { return stats_; }
+  /// The Newton linear solver in use, with kAuto resolved: set when the
+  /// integrator is created (Initialize or the first AdvanceTo); empty before,
+  /// and for integrators or systems without one (Adams, ERK, no state).
+  std::optional<LinearSolverKind> linear_solver() const;
 
   /// Called after every integrator step (after the events at its end time)
   /// with the current context, whose output buffers are then valid.

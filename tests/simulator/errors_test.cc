@@ -58,6 +58,23 @@ TEST(SimulatorErrors, BadConfigurationNamesSettingAndValue) {
   c.band_upper = 2;
   EXPECT_THAT(ConfigError(c), HasSubstr("SimulatorConfig.band_upper = 2 is invalid: must be -1 (derived) or in 0..1"));
   c = {};
+  c.max_nonlinear_iterations = -1;
+  EXPECT_EQ(ConfigError(c),
+            "SimulatorConfig.max_nonlinear_iterations = -1 is invalid: must be >= 0 (0: the method's default)");
+  c = {};
+  c.nonlinear_convergence_coefficient = 1.5;
+  EXPECT_EQ(ConfigError(c),
+            "SimulatorConfig.nonlinear_convergence_coefficient = 1.5 is invalid: must be 0 (the method's default) "
+            "or in (0, 1] (a fraction of the local error tolerance)");
+  c.nonlinear_convergence_coefficient = -0.1;
+  EXPECT_THAT(ConfigError(c), HasSubstr("SimulatorConfig.nonlinear_convergence_coefficient = -0.1 is invalid"));
+  c.nonlinear_convergence_coefficient = std::nan("");
+  EXPECT_THAT(ConfigError(c), HasSubstr("SimulatorConfig.nonlinear_convergence_coefficient = nan is invalid"));
+  c = {};
+  c.max_nonlinear_iterations = 10;
+  c.nonlinear_convergence_coefficient = 1.0;
+  EXPECT_EQ(ConfigError(c), "(no error)");
+  c = {};
   EXPECT_EQ(ConfigError(c), "(no error)");
 }
 
