@@ -176,7 +176,9 @@ class Context {
     const Context* context;
     int offset, size;  // the leaf's segment of the derivative vector
   };
-  std::vector<OutputStep> output_plan_;
+  std::vector<OutputStep> output_plan_;             // every step, in schedule order
+  std::vector<OutputStep> derivative_output_plan_;  // the steps the derivatives depend on
+  std::vector<OutputStep> other_output_plan_;       // the rest
   std::vector<DerivativeStep> derivative_plan_;
 };
 

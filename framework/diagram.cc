@@ -55,14 +55,15 @@ std::unique_ptr<Context> Diagram::CreateDefaultContext() const {
   for (const EvalNode& e : evaluation_order_) {
     const LeafSystem* leaf = leaves_[e.leaf];
     const Context& c = *ctx->leaves_[e.leaf];
+    Context::OutputStep step{};
     if (e.cache >= 0) {
-      ctx->output_plan_.push_back(
-          {nullptr, leaf, nullptr, &leaf->cache_entries()[e.cache].calc, &c, nullptr, 0, c.caches_[e.cache].value});
-      continue;
+      step = {nullptr, leaf, nullptr, &leaf->cache_entries()[e.cache].calc, &c, nullptr, 0, c.caches_[e.cache].value};
+    } else {
+      const OutputPort& port = leaf->get_output_port(OutputPortIndex(e.port));
+      step = {port.member_calc_, leaf, &port.calc_, nullptr, &c, c.outputs_[e.port], c.output_sizes_[e.port], nullptr};
     }
-    const OutputPort& port = leaf->get_output_port(OutputPortIndex(e.port));
-    ctx->output_plan_.push_back(
-        {port.member_calc_, leaf, &port.calc_, nullptr, &c, c.outputs_[e.port], c.output_sizes_[e.port], nullptr});
+    ctx->output_plan_.push_back(step);
+    (e.for_derivatives ? ctx->derivative_output_plan_ : ctx->other_output_plan_).push_back(step);
   }
   ctx->derivative_plan_.reserve(stateful_leaves_.size());
   for (int k : stateful_leaves_)
@@ -222,12 +223,32 @@ void Diagram::ComputeSchedule() {
     const int nout = leaves_[k]->num_output_ports();
     if (local < nin) continue;
     if (local >= nin + nout) {
-      evaluation_order_.push_back({k, -1, local - nin - nout});
+      evaluation_order_.push_back({k, -1, local - nin - nout, false});
     } else if (!leaves_[k]->get_output_port(OutputPortIndex(local - nin)).is_state_view()) {
       schedule_.push_back({k, local - nin});
-      evaluation_order_.push_back({k, local - nin, -1});
+      evaluation_order_.push_back({k, local - nin, -1, false});
     }
   }
+
+  // What the derivatives need: every vertex upstream of a stateful leaf's
+  // inputs and cache entries (its DoCalcTimeDerivatives may read any of them).
+  std::vector<std::vector<Vertex>> upstream(boost::num_vertices(g));
+  for (auto [e, end] = boost::edges(g); e != end; ++e) upstream[boost::target(*e, g)].push_back(boost::source(*e, g));
+  std::vector<char> needed(boost::num_vertices(g), 0);
+  std::vector<Vertex> stack;
+  for (int k : stateful_leaves_) {
+    for (int i = 0; i < leaves_[k]->num_input_ports(); ++i) stack.push_back(in_v(k, i));
+    for (int c = 0; c < static_cast<int>(leaves_[k]->cache_entries().size()); ++c) stack.push_back(cache_v(k, c));
+  }
+  while (!stack.empty()) {
+    const Vertex v = stack.back();
+    stack.pop_back();
+    if (needed[v]) continue;
+    needed[v] = 1;
+    for (Vertex u : upstream[v]) stack.push_back(u);
+  }
+  for (EvalNode& e : evaluation_order_)
+    e.for_derivatives = needed[e.cache >= 0 ? cache_v(e.leaf, e.cache) : out_v(e.leaf, e.port)] != 0;
 
   // Initialization order: a leaf after the ports it reads.
   std::vector<std::pair<int, int>> keyed;
@@ -260,13 +281,18 @@ void Diagram::ComputeSchedule() {
     AddOutputPort(exported_outputs_[j].name, exported_outputs_[j].source->size(), ft[j], nullptr);
 }
 
-void Diagram::DoEvalAllOutputs(const Context& context) const {
-  for (const Context::OutputStep& s : context.output_plan_) {
+template <class Plan>
+void Diagram::Run(const Plan& plan) {
+  for (const Context::OutputStep& s : plan) {
     if (s.member != nullptr) (s.leaf->*s.member)(*s.context, VectorMap(s.buffer, s.size));
     else if (s.calc != nullptr) (*s.calc)(*s.context, VectorMap(s.buffer, s.size));
     else (*s.cache_calc)(*s.context, s.value);
   }
 }
+
+void Diagram::DoEvalAllOutputs(const Context& context) const { Run(context.output_plan_); }
+
+void Diagram::DoEvalOutputsNotNeededByDerivatives(const Context& context) const { Run(context.other_output_plan_); }
 
 void Diagram::DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const {
   DoEvalAllOutputs(context);
@@ -274,7 +300,7 @@ void Diagram::DoCalcOutput(const Context& context, OutputPortIndex index, Vector
 }
 
 void Diagram::DoCalcAllTimeDerivatives(const Context& context, VectorRef derivatives) const {
-  DoEvalAllOutputs(context);
+  Run(context.derivative_output_plan_);  // only what the derivatives read, directly or not
   for (const Context::DerivativeStep& s : context.derivative_plan_)
     s.leaf->DoCalcTimeDerivatives(*s.context, VectorMap(derivatives.data() + s.offset, s.size));
 }

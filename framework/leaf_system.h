@@ -213,6 +213,7 @@ class LeafSystem : public System {
   void CalcAllCaches(const Context& context) const;
 
   void DoEvalAllOutputs(const Context& context) const final;
+  void DoEvalOutputsNotNeededByDerivatives(const Context& context) const final { DoEvalAllOutputs(context); }
   void DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const final;
   void DoCalcAllTimeDerivatives(const Context& context, VectorRef derivatives) const final;
 

@@ -906,7 +906,10 @@ bool Simulator::Impl::ScanOutputs(std::ostream* os) const {
 
 void Simulator::Impl::CheckOutputsFinite(double t, bool evaluated) {
   // The buffers hold the outputs of the last evaluation (for a diagram, the
-  // last RHS at the step's end time): scanning them costs no evaluation.
+  // last RHS near the step's end): scanning them costs no evaluation. The
+  // RHS skips the outputs no derivative depends on (e.g. read only by a
+  // logger); those are evaluated here, at the step's end state.
+  if (!evaluated) system.EvalOutputsNotNeededByDerivatives(context);
   if (!ScanOutputs(nullptr)) return;
   if (!evaluated) {  // confirm at the step's end state, not a trial state
     system.EvalAllOutputs(context);

@@ -148,6 +148,11 @@ void System::EvalAllOutputs(const Context& context) const {
   DoEvalAllOutputs(context);
 }
 
+void System::EvalOutputsNotNeededByDerivatives(const Context& context) const {
+  ValidateContext(context, "EvalOutputsNotNeededByDerivatives");
+  DoEvalOutputsNotNeededByDerivatives(context);
+}
+
 void System::CalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const {
   ValidateContext(context, "CalcOutput");
   const OutputPort& port = get_output_port(index);

@@ -135,7 +135,15 @@ class System {
   void CalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const;
 
   /// Time derivatives of the whole continuous state (size num_continuous_states()).
+  /// Evaluates only the outputs and cache entries that some derivative
+  /// depends on; the others (ports read only by loggers, or by nobody) keep
+  /// their last values.
   void CalcTimeDerivatives(const Context& context, VectorRef derivatives) const;
+
+  /// The outputs CalcTimeDerivatives leaves alone, at the context's current
+  /// time and state: after CalcTimeDerivatives and this, every output is as
+  /// EvalAllOutputs would make it. For a lone leaf, all its outputs.
+  void EvalOutputsNotNeededByDerivatives(const Context& context) const;
 
   /// Throws a clear error if `context` was not created by this system.
   void ValidateContext(const Context& context, const char* caller) const;
@@ -155,6 +163,7 @@ class System {
   friend class DiagramBuilder;
   friend class Diagram;
   virtual void DoEvalAllOutputs(const Context& context) const = 0;
+  virtual void DoEvalOutputsNotNeededByDerivatives(const Context& context) const = 0;
   virtual void DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const = 0;
   virtual void DoCalcAllTimeDerivatives(const Context& context, VectorRef derivatives) const = 0;
 

@@ -1,0 +1,77 @@
+// CalcTimeDerivatives evaluates only what the derivatives depend on;
+// EvalOutputsNotNeededByDerivatives evaluates the rest.
+#include "framework/diagram.h"
+#include "framework/diagram_builder.h"
+#include "framework/leaf_system.h"
+#include "test_blocks.h"
+
+#include <gtest/gtest.h>
+
+namespace blockwork {
+namespace {
+
+// y = 2 u, counting its evaluations (test-only mutable counter).
+class CountingGain : public LeafSystem {
+ public:
+  explicit CountingGain(std::string name) : LeafSystem(std::move(name)) {
+    u_ = DeclareInputPort("u", 1);
+    DeclareVectorOutputPort("y", 1, Feedthrough::On({u_}), &CountingGain::CalcY);
+  }
+  mutable int calls = 0;
+
+ private:
+  void CalcY(const Context& c, VectorRef y) const {
+    ++calls;
+    y(0) = 2.0 * c.input(u_)(0);
+  }
+  InputPortIndex u_;
+};
+
+// lag (ẋ = -x + fed.y) ; lag.y -> fed -> lag.u  (needed by the derivatives)
+//                       lag.y -> side          (read by nobody with state)
+struct Plan {
+  std::unique_ptr<Diagram> diagram;
+  const CountingGain* fed;
+  const CountingGain* side;
+};
+Plan Make() {
+  DiagramBuilder b("plan");
+  auto* lag = b.AddSystem<test::TestLag>("lag", 1, -1.0, 3.0);
+  auto* fed = b.AddSystem<CountingGain>("fed");
+  auto* side = b.AddSystem<CountingGain>("side");
+  b.Connect(lag->get_output_port(), fed->get_input_port());
+  b.Connect(fed->get_output_port(), lag->get_input_port("u"));
+  b.Connect(lag->get_output_port(), side->get_input_port());
+  b.ExportOutput(side->get_output_port(), "side");
+  return {b.Build(), fed, side};
+}
+
+TEST(EvaluationPlan, DerivativesSkipOutputsNoStateDependsOn) {
+  Plan p = Make();
+  auto ctx = p.diagram->CreateDefaultContext();
+  Vector xdot(1);
+  p.diagram->CalcTimeDerivatives(*ctx, xdot);
+  EXPECT_DOUBLE_EQ(xdot(0), -3.0 + 6.0);
+  EXPECT_EQ(p.fed->calls, 1);
+  EXPECT_EQ(p.side->calls, 0);  // only the exported output reads it
+  EXPECT_DOUBLE_EQ(ctx->output_buffer(OutputPortIndex(0))(0), 0.0);  // not evaluated yet
+
+  p.diagram->EvalOutputsNotNeededByDerivatives(*ctx);
+  EXPECT_EQ(p.fed->calls, 1);
+  EXPECT_EQ(p.side->calls, 1);
+  EXPECT_DOUBLE_EQ(ctx->output_buffer(OutputPortIndex(0))(0), 6.0);
+
+  p.diagram->EvalAllOutputs(*ctx);
+  EXPECT_EQ(p.fed->calls, 2);
+  EXPECT_EQ(p.side->calls, 2);
+}
+
+TEST(EvaluationPlan, ForALoneLeafTheOutputsAreAllNotNeeded) {
+  test::TestLag lag("lag", 1, -1.0, 5.0);
+  auto ctx = lag.CreateDefaultContext();
+  lag.EvalOutputsNotNeededByDerivatives(*ctx);
+  EXPECT_DOUBLE_EQ(ctx->output_buffer(OutputPortIndex(0))(0), 5.0);
+}
+
+}  // namespace
+}  // namespace blockwork
