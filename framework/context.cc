@@ -239,6 +239,10 @@ std::unique_ptr<Context> Context::Clone() const {
   return copy;
 }
 
+ConstVectorMap Context::all_output_values() const {
+  return ConstVectorMap(storage_->outputs.data(), storage_->outputs.size());
+}
+
 VectorMap Context::all_continuous_state() { return VectorMap(storage_->xc.data(), storage_->xc.size()); }
 ConstVectorMap Context::all_continuous_state() const {
   return ConstVectorMap(storage_->xc.data(), storage_->xc.size());

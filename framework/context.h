@@ -110,6 +110,10 @@ class Context {
   /// A deep copy (a new root context with the same values).
   std::unique_ptr<Context> Clone() const;
 
+  /// Every computed output port's buffer of the whole system, contiguous
+  /// (root only; state views are not in it): one finiteness scan.
+  ConstVectorMap all_output_values() const;
+
   /// Whole-system views (root only): all continuous / discrete state.
   VectorMap all_continuous_state();
   ConstVectorMap all_continuous_state() const;
@@ -179,6 +183,7 @@ class Context {
   std::vector<OutputStep> output_plan_;             // every step, in schedule order
   std::vector<OutputStep> derivative_output_plan_;  // the steps the derivatives depend on
   std::vector<OutputStep> other_output_plan_;       // the rest
+  std::vector<OutputStep> witness_output_plan_;     // the steps witness guards depend on
   std::vector<DerivativeStep> derivative_plan_;
 };
 

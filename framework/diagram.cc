@@ -64,6 +64,7 @@ std::unique_ptr<Context> Diagram::CreateDefaultContext() const {
     }
     ctx->output_plan_.push_back(step);
     (e.for_derivatives ? ctx->derivative_output_plan_ : ctx->other_output_plan_).push_back(step);
+    if (e.for_witnesses) ctx->witness_output_plan_.push_back(step);
   }
   ctx->derivative_plan_.reserve(stateful_leaves_.size());
   for (int k : stateful_leaves_)
@@ -231,24 +232,39 @@ void Diagram::ComputeSchedule() {
   }
 
   // What the derivatives need: every vertex upstream of a stateful leaf's
-  // inputs and cache entries (its DoCalcTimeDerivatives may read any of them).
+  // inputs and cache entries (its DoCalcTimeDerivatives may read any of
+  // them). What the witness guards need: the same for each leaf with
+  // witness functions, and that leaf's own outputs.
   std::vector<std::vector<Vertex>> upstream(boost::num_vertices(g));
   for (auto [e, end] = boost::edges(g); e != end; ++e) upstream[boost::target(*e, g)].push_back(boost::source(*e, g));
-  std::vector<char> needed(boost::num_vertices(g), 0);
-  std::vector<Vertex> stack;
-  for (int k : stateful_leaves_) {
-    for (int i = 0; i < leaves_[k]->num_input_ports(); ++i) stack.push_back(in_v(k, i));
-    for (int c = 0; c < static_cast<int>(leaves_[k]->cache_entries().size()); ++c) stack.push_back(cache_v(k, c));
+  auto upstream_of = [&](auto&& leaf_filter, bool with_outputs) {
+    std::vector<char> needed(boost::num_vertices(g), 0);
+    std::vector<Vertex> stack;
+    for (int k = 0; k < n_leaves; ++k) {
+      if (!leaf_filter(*leaves_[k])) continue;
+      for (int i = 0; i < leaves_[k]->num_input_ports(); ++i) stack.push_back(in_v(k, i));
+      for (int c = 0; c < static_cast<int>(leaves_[k]->cache_entries().size()); ++c) stack.push_back(cache_v(k, c));
+      if (with_outputs)
+        for (int j = 0; j < leaves_[k]->num_output_ports(); ++j) stack.push_back(out_v(k, j));
+    }
+    while (!stack.empty()) {
+      const Vertex v = stack.back();
+      stack.pop_back();
+      if (needed[v]) continue;
+      needed[v] = 1;
+      for (Vertex u : upstream[v]) stack.push_back(u);
+    }
+    return needed;
+  };
+  const std::vector<char> for_derivatives =
+      upstream_of([](const LeafSystem& l) { return l.num_continuous_states() > 0; }, false);
+  const std::vector<char> for_witnesses =
+      upstream_of([](const LeafSystem& l) { return !l.witness_functions().empty(); }, true);
+  for (EvalNode& e : evaluation_order_) {
+    const Vertex v = e.cache >= 0 ? cache_v(e.leaf, e.cache) : out_v(e.leaf, e.port);
+    e.for_derivatives = for_derivatives[v] != 0;
+    e.for_witnesses = for_witnesses[v] != 0;
   }
-  while (!stack.empty()) {
-    const Vertex v = stack.back();
-    stack.pop_back();
-    if (needed[v]) continue;
-    needed[v] = 1;
-    for (Vertex u : upstream[v]) stack.push_back(u);
-  }
-  for (EvalNode& e : evaluation_order_)
-    e.for_derivatives = needed[e.cache >= 0 ? cache_v(e.leaf, e.cache) : out_v(e.leaf, e.port)] != 0;
 
   // Initialization order: a leaf after the ports it reads.
   std::vector<std::pair<int, int>> keyed;
@@ -293,6 +309,8 @@ void Diagram::Run(const Plan& plan) {
 void Diagram::DoEvalAllOutputs(const Context& context) const { Run(context.output_plan_); }
 
 void Diagram::DoEvalOutputsNotNeededByDerivatives(const Context& context) const { Run(context.other_output_plan_); }
+
+void Diagram::DoEvalOutputsNeededByWitnesses(const Context& context) const { Run(context.witness_output_plan_); }
 
 void Diagram::DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const {
   DoEvalAllOutputs(context);

@@ -214,6 +214,7 @@ class LeafSystem : public System {
 
   void DoEvalAllOutputs(const Context& context) const final;
   void DoEvalOutputsNotNeededByDerivatives(const Context& context) const final { DoEvalAllOutputs(context); }
+  void DoEvalOutputsNeededByWitnesses(const Context& context) const final { DoEvalAllOutputs(context); }
   void DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const final;
   void DoCalcAllTimeDerivatives(const Context& context, VectorRef derivatives) const final;
 

@@ -427,7 +427,7 @@ int Simulator::Impl::Roots(double t, N_Vector yv, double* g, void* user) {
       x = ConstVectorMap(N_VGetArrayPointer(yv), s.nx);
     }
     s.context.SetTime(t);
-    s.system.EvalAllOutputs(s.context);
+    s.system.EvalOutputsNeededByWitnesses(s.context);  // not the whole diagram: called every step
     for (std::size_t j = 0; j < s.witnesses.size(); ++j) {
       const Witness& w = s.witnesses[j];
       g[j] = w.event->guard(s.context.leaf_context(w.leaf));
@@ -881,6 +881,9 @@ void Simulator::Impl::ThrowFlag(int flag, double t_from, double t_stop) {
 }
 
 bool Simulator::Impl::ScanOutputs(std::ostream* os) const {
+  // Every step: one pass over the contiguous output storage; the port-by-port
+  // scan below only runs to name the culprit.
+  if (os == nullptr) return !context.all_output_values().allFinite();
   const auto& leaves = system.leaves();
   auto check_port = [&](int leaf, int port) -> bool {
     ConstVectorMap v = context.leaf_context(leaf).output_buffer(OutputPortIndex(port));

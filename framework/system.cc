@@ -153,6 +153,11 @@ void System::EvalOutputsNotNeededByDerivatives(const Context& context) const {
   DoEvalOutputsNotNeededByDerivatives(context);
 }
 
+void System::EvalOutputsNeededByWitnesses(const Context& context) const {
+  ValidateContext(context, "EvalOutputsNeededByWitnesses");
+  DoEvalOutputsNeededByWitnesses(context);
+}
+
 void System::CalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const {
   ValidateContext(context, "CalcOutput");
   const OutputPort& port = get_output_port(index);

@@ -145,6 +145,11 @@ class System {
   /// EvalAllOutputs would make it. For a lone leaf, all its outputs.
   void EvalOutputsNotNeededByDerivatives(const Context& context) const;
 
+  /// The outputs and cache entries that the leaves with witness functions
+  /// read (their inputs, cache entries and own outputs, and all upstream of
+  /// them): enough to evaluate every witness guard. For a lone leaf, all.
+  void EvalOutputsNeededByWitnesses(const Context& context) const;
+
   /// Throws a clear error if `context` was not created by this system.
   void ValidateContext(const Context& context, const char* caller) const;
 
@@ -164,6 +169,7 @@ class System {
   friend class Diagram;
   virtual void DoEvalAllOutputs(const Context& context) const = 0;
   virtual void DoEvalOutputsNotNeededByDerivatives(const Context& context) const = 0;
+  virtual void DoEvalOutputsNeededByWitnesses(const Context& context) const = 0;
   virtual void DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const = 0;
   virtual void DoCalcAllTimeDerivatives(const Context& context, VectorRef derivatives) const = 0;
 

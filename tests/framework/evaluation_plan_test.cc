@@ -73,5 +73,40 @@ TEST(EvaluationPlan, ForALoneLeafTheOutputsAreAllNotNeeded) {
   EXPECT_DOUBLE_EQ(ctx->output_buffer(OutputPortIndex(0))(0), 5.0);
 }
 
+// A stateless leaf with a witness function on its input.
+class Watch : public LeafSystem {
+ public:
+  Watch() : LeafSystem("watch") {
+    auto u = DeclareInputPort("u", 1);
+    DeclareWitnessFunction("crossing", CrossingDirection::kBoth,
+                           [u](const Context& c) { return c.input(u)(0) - 1.0; }, [](Context&) {});
+  }
+};
+
+TEST(EvaluationPlan, WitnessesEvaluateOnlyWhatTheirLeavesRead) {
+  // lag -> fed -> watch (witness) ; lag -> side (nobody with a witness)
+  DiagramBuilder b("w");
+  auto* lag = b.AddSystem<test::TestLag>("lag", 1, -1.0, 3.0);
+  auto* fed = b.AddSystem<CountingGain>("fed");
+  auto* side = b.AddSystem<CountingGain>("side");
+  auto* watch = b.AddSystem<Watch>();
+  b.Connect(lag->get_output_port(), fed->get_input_port());
+  b.Connect(fed->get_output_port(), watch->get_input_port());
+  b.Connect(lag->get_output_port(), side->get_input_port());
+  b.Connect(side->get_output_port(), lag->get_input_port("u"));
+  auto d = b.Build();
+  auto ctx = d->CreateDefaultContext();
+  d->EvalOutputsNeededByWitnesses(*ctx);
+  EXPECT_EQ(fed->calls, 1);
+  EXPECT_EQ(side->calls, 0);
+  EXPECT_DOUBLE_EQ(watch->witness_functions()[0].guard(ctx->GetSubsystemContext(*watch)), 6.0 - 1.0);
+  // The derivatives need `side`, not `fed`.
+  Vector xdot(1);
+  d->CalcTimeDerivatives(*ctx, xdot);
+  EXPECT_EQ(fed->calls, 1);
+  EXPECT_EQ(side->calls, 1);
+  EXPECT_DOUBLE_EQ(xdot(0), -3.0 + 6.0);
+}
+
 }  // namespace
 }  // namespace blockwork
