@@ -110,7 +110,42 @@ int Free(SUNLinearSolver S) {
   return SUNLS_SUCCESS;
 }
 
+// ---- matrix operations ------------------------------------------------------
+
+using DenseMap = Eigen::Map<Eigen::MatrixXd>;
+DenseMap AsEigen(SUNMatrix A) {
+  return DenseMap(SUNDenseMatrix_Data(A), SUNDenseMatrix_Rows(A), SUNDenseMatrix_Columns(A));
+}
+bool SameShapeDense(SUNMatrix A, SUNMatrix B) {
+  return SUNMatGetID(A) == SUNMATRIX_DENSE && SUNMatGetID(B) == SUNMATRIX_DENSE &&
+         SUNDenseMatrix_Rows(A) == SUNDenseMatrix_Rows(B) && SUNDenseMatrix_Columns(A) == SUNDenseMatrix_Columns(B);
+}
+int EigenCopy(SUNMatrix A, SUNMatrix B) {  // B = A
+  if (!SameShapeDense(A, B)) return SUNMAT_ILL_INPUT;
+  AsEigen(B) = AsEigen(A);
+  return SUNMAT_SUCCESS;
+}
+int EigenScaleAddI(realtype c, SUNMatrix A) {  // A = c A + I
+  DenseMap M = AsEigen(A);
+  M *= c;
+  M.diagonal().array() += 1.0;
+  return SUNMAT_SUCCESS;
+}
+SUNMatrix EigenClone(SUNMatrix A) {
+  SUNMatrix B = SUNDenseMatrix(SUNDenseMatrix_Rows(A), SUNDenseMatrix_Columns(A), A->sunctx);
+  if (B != nullptr) UseEigenDenseMatrixOps(B);
+  return B;
+}
+
 }  // namespace
+
+bool UseEigenDenseMatrixOps(SUNMatrix A) {
+  if (A == nullptr || SUNMatGetID(A) != SUNMATRIX_DENSE) return false;
+  A->ops->copy = EigenCopy;
+  A->ops->scaleaddi = EigenScaleAddI;
+  A->ops->clone = EigenClone;
+  return true;
+}
 
 SUNLinearSolver NewEigenDenseLinearSolver(N_Vector y, SUNMatrix A, SUNContext sunctx) {
   if (A == nullptr || y == nullptr || SUNMatGetID(A) != SUNMATRIX_DENSE) return nullptr;

@@ -35,6 +35,15 @@ namespace blockwork {
 /// match. Free it with SUNLinSolFree.
 SUNLinearSolver NewEigenDenseLinearSolver(N_Vector y, SUNMatrix A, SUNContext sunctx);
 
+/// Replaces the copy, scale-add-identity and clone operations of the
+/// SUNDenseMatrix `A` (and of its clones, e.g. CVODE's saved Jacobian) with
+/// Eigen ones. CVODE forms I − γJ from the saved J at every linear-solver
+/// setup through these two operations; Debian's SUNDIALS implements them as
+/// element loops that cost ~30 instructions per entry (callgrind: 10–14 % of
+/// the paper's whole run). Returns false (and changes nothing) if A is not a
+/// SUNDenseMatrix.
+bool UseEigenDenseMatrixOps(SUNMatrix A);
+
 /// Setups (factorizations) and solves performed by a solver made by
 /// NewEigenDenseLinearSolver since it was created (for tests); -1 for any other solver.
 long EigenDenseLinearSolverSetups(SUNLinearSolver S);

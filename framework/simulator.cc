@@ -610,6 +610,7 @@ void Simulator::Impl::CreateIntegrator() {
       case LinearSolverKind::kDense:
         kind = LinearSolverKind::kDense;
         A = SUNDenseMatrix(nint, nint, sunctx);
+        if (A) UseEigenDenseMatrixOps(A);  // I − γJ at each setup, and its clones
         if (A) LS = NewEigenDenseLinearSolver(y, A, sunctx);
         break;
       case LinearSolverKind::kBanded: {

@@ -113,6 +113,34 @@ TEST(EigenDenseSolver, SolvesKnownSystemsLikeEigenAndSundialsDense) {
   }
 }
 
+TEST(EigenDenseSolver, EigenMatrixOpsMatchSundialsOnesAndSurviveCloning) {
+  const int n = 7;
+  Fixture ours(n), theirs(n);
+  ASSERT_TRUE(UseEigenDenseMatrixOps(ours.A));
+  ours.a() = TestMatrix(n);
+  theirs.a() = TestMatrix(n);
+  // A = c A + I, as CVODE forms I - gamma J.
+  ASSERT_EQ(SUNMatScaleAddI(-0.37, ours.A), SUNMAT_SUCCESS);
+  ASSERT_EQ(SUNMatScaleAddI(-0.37, theirs.A), SUNMAT_SUCCESS);
+  EXPECT_EQ((ours.a() - theirs.a()).cwiseAbs().maxCoeff(), 0.0);
+  Matrix expected = -0.37 * TestMatrix(n);
+  expected.diagonal().array() += 1.0;
+  EXPECT_LT((ours.a() - expected).cwiseAbs().maxCoeff(), 1e-15);
+  // A clone (CVODE's saved Jacobian) has the Eigen ops too, and copies.
+  SUNMatrix saved = SUNMatClone(ours.A);
+  ASSERT_NE(saved, nullptr);
+  EXPECT_EQ(saved->ops->scaleaddi, ours.A->ops->scaleaddi);
+  ASSERT_EQ(SUNMatCopy(ours.A, saved), SUNMAT_SUCCESS);
+  EXPECT_EQ((Eigen::Map<Matrix>(SUNDenseMatrix_Data(saved), n, n) - ours.a()).cwiseAbs().maxCoeff(), 0.0);
+  // Shapes that do not match are refused, not overrun.
+  Fixture small(n - 1);
+  EXPECT_EQ(SUNMatCopy(ours.A, small.A), SUNMAT_ILL_INPUT);
+  SUNMatDestroy(saved);
+  SUNMatrix band = SUNBandMatrix(n, 1, 1, ours.ctx);
+  EXPECT_FALSE(UseEigenDenseMatrixOps(band));
+  SUNMatDestroy(band);
+}
+
 TEST(EigenDenseSolver, SingularMatrixIsARecoverableLuFailureLikeSundialsDense) {
   // Second pivot exactly zero after elimination (column 2 = 2 x column 1).
   Matrix m(2, 2);
