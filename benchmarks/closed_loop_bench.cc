@@ -42,6 +42,18 @@ diagrams::ClosedLoop NominalLoop() {
   return diagrams::BuildClosedLoop(o);
 }
 
+/// The paper's uniform settings, the reference point of the Method, StepLimit
+/// and Defaults families: the loop's defaults without the observer's own
+/// absolute tolerance and with the integrator's own Newton settings (BDF,
+/// rtol 1e-7, atol 1e-9 for every state, 3 iterations, coefficient 0.1).
+SimulatorConfig UniformConfig(const diagrams::ClosedLoop& loop) {
+  SimulatorConfig c = loop.options.simulator;
+  c.atol_per_state.resize(0);
+  c.max_nonlinear_iterations = 0;
+  c.nonlinear_convergence_coefficient = 0.0;
+  return c;
+}
+
 /// The loop's state after the initialization events (observer and filter
 /// start at rest on their inputs), the flat system's initial state.
 Vector InitialState(const diagrams::ClosedLoop& loop) {
@@ -157,7 +169,7 @@ const RunResult& TightReference(double t_final) {
   auto it = cache.find(t_final);
   if (it == cache.end()) {
     const diagrams::ClosedLoop loop = NominalLoop();
-    SimulatorConfig c = loop.options.simulator;
+    SimulatorConfig c = UniformConfig(loop);
     c.rtol = 1e-10;
     c.atol = 1e-12;
     it = cache.emplace(t_final, Simulate(*loop.diagram, c, loop.options.arm.geometry, ArmOffset(loop), t_final)).first;
@@ -179,7 +191,7 @@ void Accuracy(benchmark::State& state, const RunResult& r, double t_final = kFin
 
 void RunMethod(benchmark::State& state, IntegratorKind kind, double horizon) {
   const diagrams::ClosedLoop loop = NominalLoop();
-  SimulatorConfig c = loop.options.simulator;
+  SimulatorConfig c = UniformConfig(loop);
   c.integrator = kind;
   c.rtol = std::pow(10.0, -static_cast<double>(state.range(0)));
   c.atol = c.rtol * 1e-2;
@@ -226,7 +238,7 @@ BENCHMARK(BM_EsdirkShort)->Name("MethodShort/esdirk")->Arg(5)->Unit(benchmark::k
 void RunStepLimit(benchmark::State& state, const std::string& group) {
   const diagrams::ClosedLoop loop = NominalLoop();
   const Diagram& d = *loop.diagram;
-  SimulatorConfig c = loop.options.simulator;
+  SimulatorConfig c = UniformConfig(loop);
   if (group != "baseline") {
     std::map<std::string, const System*> leaves = {
         {"arm_q", loop.arm},
@@ -263,14 +275,30 @@ Vector StateScale(const diagrams::ClosedLoop& loop) {
   return scale;
 }
 
-/// "baseline": ClosedLoopOptions::Defaults() (BDF, rtol 1e-7, atol 1e-9);
-/// "rtol<e>": BDF, rtol 1e-e, atol rtol/100; "scaled<e>": BDF, rtol 1e-e,
-/// atol_i = rtol * max(size of state i, 1e-3): each state's absolute
-/// tolerance follows its own size; "esdirk_scaled<e>": the same with ESDIRK.
+/// "baseline": UniformConfig (the paper's settings, BDF, rtol 1e-7, atol
+/// 1e-9); "default": ClosedLoopOptions::Defaults() as built (what the paper
+/// run uses); "observer<e>": baseline with atol 1e-e on the observer's four
+/// states; "newton<k>": baseline with k Newton iterations (coefficient 0.1);
+/// "observer<e>_newton<k>": both; "rtol<e>": BDF, rtol 1e-e, atol rtol/100;
+/// "scaled<e>": BDF, rtol 1e-e, atol_i = rtol * max(size of state i, 1e-3):
+/// each state's absolute tolerance follows its own size.
 void RunDefaults(benchmark::State& state, const std::string& config) {
   const diagrams::ClosedLoop loop = NominalLoop();
-  SimulatorConfig c = loop.options.simulator;
-  if (config != "baseline") {
+  SimulatorConfig c = config == "default" ? loop.options.simulator : UniformConfig(loop);
+  const auto observer = config.find("observer");
+  const auto newton = config.find("newton");
+  if (observer != std::string::npos || newton != std::string::npos) {
+    if (observer != std::string::npos) {
+      const Diagram& d = *loop.diagram;
+      c.atol_per_state = Vector::Constant(25, c.atol);
+      c.atol_per_state.segment(d.continuous_state_offset(d.leaf_index(*loop.observer)), 4)
+          .setConstant(std::pow(10.0, -std::stod(config.substr(observer + 8))));
+    }
+    if (newton != std::string::npos) c.max_nonlinear_iterations = std::stoi(config.substr(newton + 6));
+    if (const auto o = config.find("order"); o != std::string::npos) c.max_bdf_order = std::stoi(config.substr(o + 5));
+    if (const auto k = config.find("coef"); k != std::string::npos)
+      c.nonlinear_convergence_coefficient = 0.1 * std::stoi(config.substr(k + 4));
+  } else if (config != "baseline" && config != "default") {
     const bool scaled = config.find("scaled") != std::string::npos;
     c.rtol = std::pow(10.0, -std::stod(config.substr(config.find_first_of("0123456789"))));
     c.atol = c.rtol * 1e-2;
@@ -292,7 +320,10 @@ void RunDefaults(benchmark::State& state, const std::string& config) {
 
 void RegisterStepLimits() {
   // scaled5 is left out: it stalls at t = 1.003 s (more than 5e6 steps).
-  for (const char* g : {"baseline", "rtol5", "rtol6", "scaled6", "scaled7"})
+  for (const char* g : {"baseline", "default", "observer6", "observer5", "observer4", "newton5", "newton10",
+                        "observer6_newton10", "observer5_newton10", "observer6_newton10_order3",
+                        "observer6_newton10_order4", "observer6_newton10_coef3", "observer6_newton5",
+                        "rtol5", "rtol6", "scaled6", "scaled7"})
     benchmark::RegisterBenchmark((std::string("Defaults/") + g).c_str(),
                                  [g](benchmark::State& s) { RunDefaults(s, g); })
         ->Unit(benchmark::kMillisecond)

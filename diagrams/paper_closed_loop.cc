@@ -46,6 +46,14 @@ ClosedLoopOptions ClosedLoopOptions::Defaults() {
   o.simulator.integrator = IntegratorKind::kCvodeBdf;
   o.simulator.rtol = 1e-7;
   o.simulator.atol = 1e-9;
+  // From the evidence in docs/performance.md §3: the observer's states limit
+  // BDF's step (x̂₁ in N m, x̂₂ in N m/s; 1e-6 is far below any torque that
+  // matters), and Newton failures at the boundary layers cost fresh
+  // Jacobians (10 iterations instead of 3 halve them). Together: 0.52x the
+  // CPU time of the uniform settings, tool position still within 1 nm of a
+  // tight run.
+  o.observer_atol = 1e-6;
+  o.simulator.max_nonlinear_iterations = 10;
   // The loop is stiff and fast (ω_f = 1000 rad/s, observer gains ~1e4/s);
   // BDF takes many small steps, so the per-interval step cap is raised.
   o.simulator.max_steps = 5000000;
@@ -356,6 +364,19 @@ ClosedLoop BuildClosedLoop(const ClosedLoopOptions& options, const VariantRegist
     loop.logger = logger;
   }
   loop.diagram = top.Build();
+
+  // Per-state absolute tolerances: the observer's own, the rest simulator.atol.
+  SimulatorConfig& sim = loop.options.simulator;
+  if (loop.options.observer_atol < 0.0 || !std::isfinite(loop.options.observer_atol))
+    throw Error("BuildClosedLoop: observer_atol must be a finite number >= 0 (0: use simulator.atol), got " +
+                std::to_string(loop.options.observer_atol));
+  if (loop.observer != nullptr && loop.options.observer_atol > 0.0 && sim.atol_per_state.size() == 0) {
+    const Diagram& d = *loop.diagram;
+    sim.atol_per_state = Vector::Constant(d.num_continuous_states(), sim.atol);
+    sim.atol_per_state.segment(d.continuous_state_offset(d.leaf_index(*loop.observer)),
+                               loop.observer->num_continuous_states())
+        .setConstant(loop.options.observer_atol);
+  }
   return loop;
 }
 

@@ -96,12 +96,19 @@ struct ClosedLoopOptions {
   std::uint64_t torque_noise_seed{20240611};
   // ---- simulation -------------------------------------------------------------
   SimulatorConfig simulator{};        // CVODE BDF; tolerances set in Defaults()
+  /// Absolute tolerance of the sliding observer's four states (x̂₁ [N m],
+  /// x̂₂ [N m/s]); 0 means simulator.atol. BuildClosedLoop writes it into
+  /// simulator.atol_per_state unless that is already set. See
+  /// docs/performance.md §3: these states limit BDF's step.
+  double observer_atol{0.0};
   std::string variant{"nominal"};
   double log_period{1e-3};            // trace rate (1 kHz)
   bool log{true};                     // add the trace logger
 
   /// The spec's scenario: the defaults above plus the simulator settings
-  /// this reproduction uses (docs/results.md): BDF, rtol 1e-7, atol 1e-9.
+  /// this reproduction uses (docs/results.md, chosen in docs/performance.md
+  /// §3): BDF, rtol 1e-7, atol 1e-9, the observer's states at atol 1e-6,
+  /// 10 Newton iterations per step.
   static ClosedLoopOptions Defaults();
 
   /// Sets the sign function of the plant's friction and of the MRAC together
