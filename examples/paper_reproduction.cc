@@ -41,7 +41,7 @@ struct Args {
   bool all_variants{false};
   double t_final{10.0};
   int force_repeats{1};
-  double rtol{-1}, atol{-1};
+  double rtol{-1}, atol{-1}, observer_atol{-1};
   std::string integrator;
   std::string scripts{std::string(BLOCKWORK_SOURCE_DIR) + "/scripts"};
   bool figures{true};
@@ -58,7 +58,10 @@ void PrintHelp(const VariantRegistry& registry) {
       "  --t-final T        simulated time [s] (default 10)\n"
       "  --force-repeats N  run the force profile N times back to back (long-horizon runs;\n"
       "                     default 1: the paper's scenario, F_d = 0 after T_f)\n"
-      "  --rtol R, --atol A integrator tolerances (default 1e-7, 1e-9)\n"
+      "  --rtol R, --atol A integrator tolerances (default 1e-7, 1e-9; the observer's\n"
+      "                     states 1e-6, see docs/performance.md §3). --atol makes every\n"
+      "                     state's absolute tolerance A unless --observer-atol is given\n"
+      "  --observer-atol A  absolute tolerance of the observer's four states (0: --atol)\n"
       "  --integrator K     bdf (default), adams, erk, esdirk\n"
       "  --scripts DIR      where plot_paper.gp / plot_ablations.gp are (default: the source tree)\n"
       "  --no-figures       skip gnuplot\n"
@@ -101,6 +104,7 @@ Args Parse(int argc, char** argv, const VariantRegistry& registry, bool* help) {
     }
     else if (f == "--rtol") a.rtol = ParseDouble(f, value());
     else if (f == "--atol") a.atol = ParseDouble(f, value());
+    else if (f == "--observer-atol") a.observer_atol = ParseDouble(f, value());
     else if (f == "--integrator") a.integrator = value();
     else if (f == "--scripts") a.scripts = value();
     else if (f == "--no-figures") a.figures = false;
@@ -111,6 +115,8 @@ Args Parse(int argc, char** argv, const VariantRegistry& registry, bool* help) {
     if (!(a.t_final > 0)) throw Error("paper_reproduction: --t-final must be > 0");
     if (a.rtol != -1 && !(a.rtol > 0)) throw Error("paper_reproduction: --rtol must be > 0");
     if (a.atol != -1 && !(a.atol > 0)) throw Error("paper_reproduction: --atol must be > 0");
+    if (a.observer_atol != -1 && !(a.observer_atol >= 0))
+      throw Error("paper_reproduction: --observer-atol must be >= 0");
   }
   return a;
 }
@@ -194,7 +200,9 @@ std::string MetricsJson(const RunResult& r, const ClosedLoopOptions& o, double t
     << "  \"max_abs_u\": " << Num(m.max_abs_u) << ",\n"
     << "  \"max_abs_u_1_10\": " << Num(m.max_abs_u_1_10) << ",\n"
     << "  \"solver\": {\"integrator\": \"" << to_string(o.simulator.integrator) << "\", \"rtol\": "
-    << Num(o.simulator.rtol) << ", \"atol\": " << Num(o.simulator.atol) << ", \"steps\": " << r.stats.steps
+    << Num(o.simulator.rtol) << ", \"atol\": " << Num(o.simulator.atol)
+    << ", \"observer_atol\": " << Num(o.observer_atol > 0 ? o.observer_atol : o.simulator.atol)
+    << ", \"max_nonlinear_iterations\": " << o.simulator.max_nonlinear_iterations << ", \"steps\": " << r.stats.steps
     << ", \"rhs_evals\": " << r.stats.rhs_evals << ", \"jacobian_evals\": " << r.stats.jacobian_evals
     << ", \"events\": " << r.stats.events() << ", \"error_test_failures\": " << r.stats.error_test_failures
     << ", \"nonlinear_convergence_failures\": " << r.stats.nonlinear_convergence_failures
@@ -243,10 +251,13 @@ std::string MetricsMarkdown(const RunResult& r, const ClosedLoopOptions& o, cons
     << Verdict(m.tau_dot_err.max_1_10, kDelta) << " |\n";
   if (!r.completed) s << "\nThe run did not reach its final time; the metrics cover t ≤ " << Num(r.t_reached) << " s.\n";
   s << "\n## Solver\n\n"
-    << "| integrator | rtol | atol | steps | rhs evals | Jacobian evals | events | wall time [s] |\n"
-    << "|---|---|---|---|---|---|---|---|\n"
+    << "| integrator | rtol | atol | observer atol | Newton iterations | steps | rhs evals | Jacobian evals | events | wall time [s] |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|\n"
     << "| " << to_string(o.simulator.integrator) << " | " << Num(o.simulator.rtol) << " | "
-    << Num(o.simulator.atol) << " | " << r.stats.steps << " | " << r.stats.rhs_evals << " | "
+    << Num(o.simulator.atol) << " | " << Num(o.observer_atol > 0 ? o.observer_atol : o.simulator.atol) << " | "
+    << (o.simulator.max_nonlinear_iterations > 0 ? std::to_string(o.simulator.max_nonlinear_iterations)
+                                                 : std::string("method default"))
+    << " | " << r.stats.steps << " | " << r.stats.rhs_evals << " | "
     << r.stats.jacobian_evals << " | " << r.stats.events() << " | " << Num(r.wall_s, 4) << " |\n";
   return s.str();
 }
@@ -289,7 +300,11 @@ VariantOutcome RunVariant(const Args& a, const VariantRegistry& registry, const 
   o.variant = variant;
   o.reference.force_repeats = a.force_repeats;
   if (a.rtol > 0) o.simulator.rtol = a.rtol;
-  if (a.atol > 0) o.simulator.atol = a.atol;
+  if (a.atol > 0) {
+    o.simulator.atol = a.atol;
+    o.observer_atol = 0.0;  // one absolute tolerance for every state...
+  }
+  if (a.observer_atol >= 0) o.observer_atol = a.observer_atol;  // ...unless told otherwise
   if (!a.integrator.empty()) o.simulator.integrator = IntegratorKindFromString(a.integrator);
   MakeDirs(dir);
 
