@@ -2,7 +2,7 @@
 # Long-horizon run of the paper's loop (issue 6): the motion and the force
 # profile repeated back to back for 200 s (20 periods of T_f). Checks that
 # the run completes and that the adaptive estimates stay bounded, comparing
-# the first and the last period. Not part of CI (about a minute of wall time).
+# the first and the last period. Not part of CI (about 10 s of wall time).
 #   examples/long_horizon.sh [OUT_DIR] [T_FINAL]
 set -euo pipefail
 cd "$(dirname "$0")/.."
