@@ -8,7 +8,7 @@
 //   Y(s)/U(s) = ω_f² / (s + ω_f)²,  Yd = s·Y,  Ydd = s²·Y
 //
 // Input:  u (n).
-// Outputs: y = z1 (n, no feedthrough), yd = z2 (n, no feedthrough),
+// Outputs: y = z1, yd = z2 (n each; views of the state, no feedthrough),
 //          ydd = ż2 (n, reads u directly).
 // State: z1 (n), z2 (n), stored [z1; z2]. An initialization event starts the
 //   filter at rest on its input: z1 = u(t0), z2 = 0.

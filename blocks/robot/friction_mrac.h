@@ -15,7 +15,7 @@
 //
 // Inputs:  xd (2, ẋ), xdd (2, ẍ), F_s (2, measured sensor force F_n + F_t),
 //          s_r_prime (2, s'_r from RigidSubsystemController).
-// Outputs: mu_hat (1, state only), Ft_hat (2, reads xd and F_s).
+// Outputs: mu_hat (1, a view of the state), Ft_hat (2, reads xd and F_s).
 // State:   [μ̂, λ̂, ρ̂, k̂], initially [0.1, 1.0, 0.5, 5].
 // Events:  witnesses "adaptation_speed" = s − v_min and "adaptation_load" =
 //          w − f_min (both directions, no-op handlers), unless

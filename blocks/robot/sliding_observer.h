@@ -17,7 +17,7 @@
 // (18.707 and 44.898 with the defaults), see DeriveObserverBounds.
 //
 // Inputs (size 2): tau_j (measured x_1), u (motor torque), qdd (link acceleration).
-// Outputs: x1_hat (2), x2_hat (2); both state only (no feedthrough).
+// Outputs: x1_hat (2), x2_hat (2); views of the state (no feedthrough).
 // State: x̂_1 (2), x̂_2 (2), stored [x̂_1; x̂_2]. An initialization event sets
 //   x̂_1 = τ_j(t0), x̂_2 = 0. Time enters Λ_1 (t is the context time).
 #pragma once
