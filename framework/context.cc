@@ -30,7 +30,7 @@ Totals Count(const std::vector<const LeafSystem*>& leaves) {
     for (const auto& p : leaf->numeric_parameters()) t.params += static_cast<int>(p.default_value.size());
     for (int j = 0; j < leaf->num_output_ports(); ++j) {
       const OutputPort& port = leaf->get_output_port(OutputPortIndex(j));
-      if (!port.is_state_view()) t.outputs += port.size();
+      if (!port.is_view()) t.outputs += port.size();
     }
     t.abstract += static_cast<int>(leaf->abstract_state_models().size());
     t.caches += static_cast<int>(leaf->cache_entries().size());
@@ -91,20 +91,23 @@ std::unique_ptr<Context> Context::CreateFor(const System& root) {
     }
     c->abstract_offset_ = static_cast<int>(s.abstract.size());
     for (const auto& model : leaf->abstract_state_models()) s.abstract.push_back(model);
+    for (const LeafSystem::CacheEntry& e : leaf->cache_entries()) {
+      s.caches.push_back(e.model);
+      c->caches_.push_back({e.value_in(s.caches.back()), e.type});
+    }
     for (int j = 0; j < leaf->num_output_ports(); ++j) {
       const OutputPort& port = leaf->get_output_port(OutputPortIndex(j));
       const int n = port.size();
       c->output_sizes_.push_back(n);
       if (port.is_state_view()) {  // the port is a view of the state
         c->outputs_.push_back(c->xc_ + port.state_offset());
-        continue;
+      } else if (port.is_cache_view()) {  // ... or of a member of a cache entry's value
+        char* value = static_cast<char*>(c->caches_[port.cache_view()].value);
+        c->outputs_.push_back(reinterpret_cast<double*>(value + port.cache_view_offset()));
+      } else {
+        c->outputs_.push_back(s.outputs.data() + out);
+        out += n;
       }
-      c->outputs_.push_back(s.outputs.data() + out);
-      out += n;
-    }
-    for (const LeafSystem::CacheEntry& e : leaf->cache_entries()) {
-      s.caches.push_back(e.model);
-      c->caches_.push_back({e.value_in(s.caches.back()), e.type});
     }
     c->inputs_.assign(leaf->num_input_ports(), nullptr);
     for (int i = 0; i < leaf->num_input_ports(); ++i)

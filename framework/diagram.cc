@@ -225,7 +225,7 @@ void Diagram::ComputeSchedule() {
     if (local < nin) continue;
     if (local >= nin + nout) {
       evaluation_order_.push_back({k, -1, local - nin - nout, false});
-    } else if (!leaves_[k]->get_output_port(OutputPortIndex(local - nin)).is_state_view()) {
+    } else if (!leaves_[k]->get_output_port(OutputPortIndex(local - nin)).is_view()) {
       schedule_.push_back({k, local - nin});
       evaluation_order_.push_back({k, local - nin, -1, false});
     }

@@ -86,6 +86,27 @@ OutputPortIndex LeafSystem::DeclareStateOutputPort(std::string name, int start, 
   return index;
 }
 
+OutputPortIndex LeafSystem::AddCacheOutputPort(std::string name, CacheIndex cache, const void* type, int size,
+                                               std::ptrdiff_t offset, OutputCalc copy) {
+  if (name.empty()) name = "y" + std::to_string(num_output_ports());
+  if (cache < 0 || cache >= static_cast<int>(caches_.size()))
+    throw Error("DeclareCacheOutputPort: output port '" + name + "' of system '" + this->name() +
+                "' shows cache entry index " + std::to_string(int(cache)) + ", but the system has " +
+                std::to_string(caches_.size()) + " cache entries (declare the cache entry first)");
+  if (caches_[cache].type != type)
+    throw Error("DeclareCacheOutputPort: output port '" + name + "' of system '" + this->name() +
+                "' names a member of a different type than cache entry '" + caches_[cache].name + "' holds");
+  std::vector<InputPortIndex> inputs;
+  std::vector<CacheIndex> closure;
+  ResolveCaches("DeclareCacheOutputPort", "output port '" + name + "'", {cache}, &inputs, &closure);
+  const OutputPortIndex index = AddOutputPort(std::move(name), size, std::move(inputs), std::move(copy));
+  OutputPort& port = mutable_output_port(index);
+  port.caches_ = std::move(closure);
+  port.cache_view_ = cache;
+  port.cache_view_offset_ = offset;
+  return index;
+}
+
 CacheIndex LeafSystem::AddCacheEntry(std::string name, Feedthrough inputs, std::vector<CacheIndex> caches,
                                      std::any model, std::function<void(const Context&, void*)> calc,
                                      void* (*value_in)(std::any&), const void* type) {
@@ -217,7 +238,7 @@ void LeafSystem::DoEvalAllOutputs(const Context& context) const {
   CalcAllCaches(context);
   for (int j = 0; j < num_output_ports(); ++j) {
     const OutputPort& port = get_output_port(OutputPortIndex(j));
-    if (!port.is_state_view()) port.calc_(context, context.mutable_output_buffer(OutputPortIndex(j)));
+    if (!port.is_view()) port.calc_(context, context.mutable_output_buffer(OutputPortIndex(j)));
   }
 }
 

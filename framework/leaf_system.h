@@ -143,6 +143,30 @@ class LeafSystem : public System {
   /// Declare the continuous state first.
   OutputPortIndex DeclareStateOutputPort(std::string name, int start, int size);
 
+  /// An output port that shows the member `member` (a double or a
+  /// fixed-size Eigen column vector) of cache entry `cache` (of type T): its
+  /// buffer is that member of the context's value, so nothing computes or
+  /// copies it; its feedthrough is what the cache entry reads.
+  template <class T, class V>
+  OutputPortIndex DeclareCacheOutputPort(std::string name, CacheIndex cache, V T::*member) {
+    int size = 1;
+    if constexpr (!std::is_same_v<V, double>) {
+      static_assert(V::ColsAtCompileTime == 1 && V::RowsAtCompileTime > 0 && sizeof(V) == sizeof(double) * V::RowsAtCompileTime,
+                    "DeclareCacheOutputPort: the member must be a double or a fixed-size column vector");
+      size = V::RowsAtCompileTime;
+    }
+    std::ptrdiff_t offset = 0;
+    if (cache >= 0 && cache < static_cast<int>(caches_.size()))
+      if (const T* model = std::any_cast<T>(&caches_[cache].model))
+        offset = reinterpret_cast<const char*>(&(model->*member)) - reinterpret_cast<const char*>(model);
+    return AddCacheOutputPort(
+        std::move(name), cache, internal::TypeTag<T>(), size, offset,
+        [cache, member](const Context& c, VectorRef y) {  // a copy, for CalcOutput into a caller's vector
+          if constexpr (std::is_same_v<V, double>) y(0) = c.cache<T>(cache).*member;
+          else y = c.cache<T>(cache).*member;
+        });
+  }
+
   /// A cache entry of type T (default-constructible, copyable), computed by
   /// `calc` from time, state, parameters, the inputs in `inputs` and the
   /// cache entries in `caches` (declared before this one). Read it with
@@ -203,6 +227,8 @@ class LeafSystem : public System {
                            std::function<void(const Context&, void*)> calc, void* (*value_in)(std::any&),
                            const void* type);
   void SetMemberCalc(OutputPortIndex index, MemberOutputCalc calc);
+  OutputPortIndex AddCacheOutputPort(std::string name, CacheIndex cache, const void* type, int size,
+                                     std::ptrdiff_t offset, OutputCalc copy);
   std::vector<InputPortIndex> ResolveFeedthrough(const char* caller, const std::string& what,
                                                  const Feedthrough& feedthrough) const;
   void ResolveCaches(const char* caller, const std::string& what, const std::vector<CacheIndex>& caches,

@@ -9,6 +9,7 @@
 
 #include "framework/types.h"
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
@@ -69,6 +70,13 @@ class OutputPort {
   /// DeclareStateOutputPort): it has no computation; its buffer is the state.
   bool is_state_view() const { return state_offset_ >= 0; }
   int state_offset() const { return state_offset_; }
+  /// A leaf port that shows a member of one of its leaf's cache entries
+  /// (declared with DeclareCacheOutputPort): its buffer is that member.
+  bool is_cache_view() const { return cache_view_ >= 0; }
+  CacheIndex cache_view() const { return CacheIndex(cache_view_); }
+  std::ptrdiff_t cache_view_offset() const { return cache_view_offset_; }  // bytes into the value
+  /// Either kind of view: nothing computes or copies it.
+  bool is_view() const { return is_state_view() || is_cache_view(); }
   /// Cache entries of the leaf that this port reads (with their own
   /// prerequisites, in declaration order).
   const std::vector<CacheIndex>& cache_prerequisites() const { return caches_; }
@@ -90,6 +98,8 @@ class OutputPort {
   MemberOutputCalc member_calc_{nullptr};  // fast path of calc_, when declared from a member
   std::vector<CacheIndex> caches_;
   int state_offset_{-1};  // >= 0: view of the continuous state from this index
+  int cache_view_{-1};    // >= 0: view of a member of this cache entry
+  std::ptrdiff_t cache_view_offset_{0};
 };
 
 class System {

@@ -216,6 +216,76 @@ TEST(CacheEntry, ReadingAnUnknownIndexOrTheWrongTypeThrows) {
               HasSubstr("cache entry 'sum' of system 'cached' was read as a different type"));
 }
 
+// A cache entry with members shown as ports: v = (u, 2u), a = u + t.
+struct Shown {
+  double a{0.0};
+  Eigen::Vector2d v{Eigen::Vector2d::Zero()};
+};
+class ShowsCache : public LeafSystem {
+ public:
+  ShowsCache() : LeafSystem("shows") {
+    u_ = DeclareInputPort("u", 1);
+    c_ = DeclareCacheEntry<Shown>("shown", Feedthrough::On({u_}), &ShowsCache::Calc);
+    v_ = DeclareCacheOutputPort("v", c_, &Shown::v);
+    a_ = DeclareCacheOutputPort("a", c_, &Shown::a);
+  }
+  InputPortIndex u_;
+  CacheIndex c_;
+  OutputPortIndex v_, a_;
+
+ private:
+  void Calc(const Context& c, Shown& s) const {
+    s.v << c.input(u_)(0), 2.0 * c.input(u_)(0);
+    s.a = c.input(u_)(0) + c.time();
+  }
+};
+
+TEST(CacheEntry, ACacheOutputPortIsAViewOfAMember) {
+  ShowsCache b;
+  EXPECT_EQ(b.get_output_port(b.v_).size(), 2);
+  EXPECT_EQ(b.get_output_port(b.a_).size(), 1);
+  EXPECT_TRUE(b.get_output_port(b.v_).HasDirectFeedthrough(b.u_));  // through the cache entry
+  EXPECT_TRUE(b.get_output_port(b.v_).is_view());
+  auto ctx = b.CreateDefaultContext();
+  ctx->FixInputPortValue(b.u_, Vector::Constant(1, 3.0));
+  ctx->SetTime(0.5);
+  // On the block's own context CalcOutput computes the entry, then copies.
+  EXPECT_EQ(b.get_output_port(b.v_).Eval(*ctx), (Vector(2) << 3.0, 6.0).finished());
+  EXPECT_DOUBLE_EQ(b.get_output_port(b.a_).Eval(*ctx)(0), 3.5);
+  // The buffers are the members of the context's value.
+  const Shown& value = ctx->cache<Shown>(b.c_);
+  EXPECT_EQ(ctx->output_buffer(b.v_).data(), value.v.data());
+  EXPECT_EQ(ctx->output_buffer(b.a_).data(), &value.a);
+
+  // In a diagram the readers see this evaluation's value; the views are not scheduled.
+  DiagramBuilder d("d");
+  auto* shows = d.AddSystem<ShowsCache>();
+  auto* gain = d.AddSystem<test::TestGain>("gain", 2, 10.0);
+  d.Connect(shows->get_output_port("v"), gain->get_input_port());
+  d.ExportInput(shows->get_input_port("u"), "u");
+  d.ExportOutput(gain->get_output_port(), "y");
+  auto diagram = d.Build();
+  auto dc = diagram->CreateDefaultContext();
+  dc->FixInputPortValue(InputPortIndex(0), Vector::Constant(1, -1.0));
+  diagram->EvalAllOutputs(*dc);
+  EXPECT_EQ(Vector(dc->output_buffer(OutputPortIndex(0))), (Vector(2) << -10.0, -20.0).finished());
+  EXPECT_EQ(diagram->schedule().size(), 1u);  // gain.y only
+}
+
+class BadCacheView : public LeafSystem {
+ public:
+  BadCacheView() : LeafSystem("badview") {
+    auto c = DeclareCacheEntry<double>("d", Feedthrough::None(), &BadCacheView::Calc);
+    DeclareCacheOutputPort("v", c, &Shown::v);  // the entry holds a double, not a Shown
+  }
+  void Calc(const Context&, double& v) const { v = 0.0; }
+};
+
+TEST(CacheEntry, ACacheOutputPortOfTheWrongTypeIsRefused) {
+  EXPECT_THAT(ErrorOf([] { BadCacheView b; }),
+              HasSubstr("output port 'v' of system 'badview' names a member of a different type than cache entry 'd'"));
+}
+
 TEST(CacheEntry, EachContextHasItsOwnCacheStorage) {
   Loop l = MakeLoop();
   auto a = l.diagram->CreateDefaultContext();
