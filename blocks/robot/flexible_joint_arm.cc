@@ -53,8 +53,8 @@ FlexibleJointArm::FlexibleJointArm(FlexibleJointArmParams params, std::string na
   DeclareStateOutputPort("theta", 4, 2);
   DeclareStateOutputPort("thetad", 6, 2);
   DeclareVectorOutputPort("tau_j", 2, Feedthrough::None(), &FlexibleJointArm::CalcTauJ);
-  DeclareVectorOutputPort("x", 2, Feedthrough::None(), &FlexibleJointArm::CalcX, {kinematics_});
-  DeclareVectorOutputPort("xd", 2, Feedthrough::None(), &FlexibleJointArm::CalcXd, {kinematics_});
+  DeclareCacheOutputPort("x", kinematics_, &ArmKinematics::x);  // views of the cache entry
+  DeclareCacheOutputPort("xd", kinematics_, &ArmKinematics::xd);
   DeclareVectorOutputPort("xdd", 2, Feedthrough::On({F_s_}), &FlexibleJointArm::CalcXdd, {kinematics_});
 }
 
@@ -101,8 +101,6 @@ void FlexibleJointArm::CalcQdd(const Context& c, VectorRef y) const { y = LinkAc
 void FlexibleJointArm::CalcTauJ(const Context& c, VectorRef y) const {
   y = params_.Kj.cwiseProduct(Theta(c) - Q(c));
 }
-void FlexibleJointArm::CalcX(const Context& c, VectorRef y) const { y = c.cache<ArmKinematics>(kinematics_).x; }
-void FlexibleJointArm::CalcXd(const Context& c, VectorRef y) const { y = c.cache<ArmKinematics>(kinematics_).xd; }
 void FlexibleJointArm::CalcXdd(const Context& c, VectorRef y) const {
   const ArmKinematics& k = c.cache<ArmKinematics>(kinematics_);
   y = k.J * LinkAcceleration(c) + k.Jdot_qd;

@@ -11,7 +11,7 @@
 //          Only qdd and xdd read an input (F_s); all others are functions of
 //          the state. q̈ does not read u: u acts on θ̈, and q̈ sees the motors
 //          only through τ_j, which is state. q, qd, theta, thetad are views
-//          of the state.
+//          of the state; x, xd views of the cache entry.
 // Cache:   "kinematics" (state only, once per evaluation): x, ẋ, J, J̇q̇, M⁻¹
 //          and τ_j − C q̇ − G, so q̈ = M⁻¹(τ_j − C q̇ − G − Jᵀ F_s) costs one
 //          2×2 product per reader.
@@ -72,8 +72,6 @@ class FlexibleJointArm final : public LeafSystem {
   Vec2 LinkAcceleration(const Context& context) const;  // q̈, reads F_s and the cache
   void CalcQdd(const Context& c, VectorRef y) const;
   void CalcTauJ(const Context& c, VectorRef y) const;
-  void CalcX(const Context& c, VectorRef y) const;
-  void CalcXd(const Context& c, VectorRef y) const;
   void CalcXdd(const Context& c, VectorRef y) const;
 
   FlexibleJointArmParams params_;

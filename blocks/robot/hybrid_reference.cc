@@ -77,11 +77,12 @@ HybridReference::HybridReference(HybridReferenceParams params, std::string name)
     : LeafSystem(name), params_(params) {
   params_.Validate(name);
   value_ = DeclareCacheEntry<HybridReferenceValue>("value", Feedthrough::None(), &HybridReference::CalcValue);
-  DeclareVectorOutputPort("x_d", 2, Feedthrough::None(), &HybridReference::CalcX, {value_});
-  DeclareVectorOutputPort("xd_d", 2, Feedthrough::None(), &HybridReference::CalcXd, {value_});
-  DeclareVectorOutputPort("xdd_d", 2, Feedthrough::None(), &HybridReference::CalcXdd, {value_});
-  DeclareVectorOutputPort("F_d", 1, Feedthrough::None(), &HybridReference::CalcF, {value_});
-  DeclareVectorOutputPort("Fd_d", 1, Feedthrough::None(), &HybridReference::CalcFd, {value_});
+  // Every port is a view of a member of the cache entry.
+  DeclareCacheOutputPort("x_d", value_, &HybridReferenceValue::x);
+  DeclareCacheOutputPort("xd_d", value_, &HybridReferenceValue::xd);
+  DeclareCacheOutputPort("xdd_d", value_, &HybridReferenceValue::xdd);
+  DeclareCacheOutputPort("F_d", value_, &HybridReferenceValue::F);
+  DeclareCacheOutputPort("Fd_d", value_, &HybridReferenceValue::Fd);
   std::vector<double> breakpoints;
   for (int k = 0; k < params_.force_repeats; ++k)
     for (double t : {params_.t1, params_.t2, params_.T_f}) breakpoints.push_back(k * params_.T_f + t);
@@ -91,10 +92,6 @@ HybridReference::HybridReference(HybridReferenceParams params, std::string name)
 void HybridReference::CalcValue(const Context& c, HybridReferenceValue& v) const {
   v = EvaluateHybridReference(params_, c.time());
 }
-void HybridReference::CalcX(const Context& c, VectorRef y) const { y = Value(c).x; }
-void HybridReference::CalcXd(const Context& c, VectorRef y) const { y = Value(c).xd; }
-void HybridReference::CalcXdd(const Context& c, VectorRef y) const { y = Value(c).xdd; }
-void HybridReference::CalcF(const Context& c, VectorRef y) const { y(0) = Value(c).F; }
-void HybridReference::CalcFd(const Context& c, VectorRef y) const { y(0) = Value(c).Fd; }
+
 
 }  // namespace blockwork::robot

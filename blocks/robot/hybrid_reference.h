@@ -17,7 +17,8 @@
 // Inputs:  none.
 // Outputs: x_d (2), xd_d (2), xdd_d (2), F_d (1), Fd_d (1); functions of time only.
 // Cache:   "value", the whole HybridReferenceValue at the context's time, so the
-//          trigonometry runs once per evaluation, not once per port.
+//          trigonometry runs once per evaluation; every output is a view of
+//          one of its members.
 // State:   none.
 // Events:  time breakpoints t_1, t_2, T_f (F̈_d jumps at t_1, t_2; Ḟ_d at T_f),
 //          shifted by k·T_f for each repeat of the force profile.
@@ -68,12 +69,6 @@ class HybridReference final : public LeafSystem {
 
  private:
   void CalcValue(const Context& c, HybridReferenceValue& v) const;
-  const HybridReferenceValue& Value(const Context& c) const { return c.cache<HybridReferenceValue>(value_); }
-  void CalcX(const Context& c, VectorRef y) const;
-  void CalcXd(const Context& c, VectorRef y) const;
-  void CalcXdd(const Context& c, VectorRef y) const;
-  void CalcF(const Context& c, VectorRef y) const;
-  void CalcFd(const Context& c, VectorRef y) const;
 
   HybridReferenceParams params_;
   CacheIndex value_;

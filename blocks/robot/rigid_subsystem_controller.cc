@@ -71,8 +71,7 @@ RigidSubsystemController::RigidSubsystemController(RigidSubsystemControllerParam
                                                  &RigidSubsystemController::CalcRegressor, {errors_});
   tau_md_out_ = DeclareVectorOutputPort("tau_md", 2, Feedthrough::On({f_n_, ft_hat_}),
                                         &RigidSubsystemController::CalcTauMd, {errors_, regressor_});
-  s_r_prime_out_ = DeclareVectorOutputPort("s_r_prime", 2, Feedthrough::None(),
-                                           &RigidSubsystemController::CalcSPrime, {errors_});
+  s_r_prime_out_ = DeclareCacheOutputPort("s_r_prime", errors_, &Errors::s_prime);  // a view
   s_r_out_ = DeclareVectorOutputPort("s_r", 2, Feedthrough::None(), &RigidSubsystemController::CalcSHybrid,
                                      {errors_});
 
@@ -116,10 +115,6 @@ void RigidSubsystemController::CalcTauMd(const Context& c, VectorRef out) const 
   const Vec2 f_task = -params_.r.cwiseProduct(err.s_prime) + Vec2(c.input(f_n_)) +
                       Vec2(c.input(ft_hat_));
   out = r.Y * p_hat + err.J.transpose() * f_task;
-}
-
-void RigidSubsystemController::CalcSPrime(const Context& c, VectorRef out) const {
-  out = c.cache<Errors>(errors_).s_prime;
 }
 
 void RigidSubsystemController::CalcSHybrid(const Context& c, VectorRef out) const {

@@ -82,7 +82,6 @@ class RigidSubsystemController final : public LeafSystem {
   void CalcErrors(const Context& context, Errors& err) const;
   void CalcRegressor(const Context& context, RegressorValue& r) const;
   void CalcTauMd(const Context& context, VectorRef out) const;
-  void CalcSPrime(const Context& context, VectorRef out) const;
   void CalcSHybrid(const Context& context, VectorRef out) const;
   void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;
 
