@@ -49,13 +49,15 @@ FlexibleJointArm::FlexibleJointArm(FlexibleJointArmParams params, std::string na
   kinematics_ = DeclareCacheEntry<ArmKinematics>("kinematics", Feedthrough::None(), &FlexibleJointArm::CalcKinematics);
   DeclareStateOutputPort("q", 0, 2);
   DeclareStateOutputPort("qd", 2, 2);
-  DeclareVectorOutputPort("qdd", 2, Feedthrough::On({F_s_}), &FlexibleJointArm::CalcQdd, {kinematics_});
+  acceleration_ = DeclareCacheEntry<ArmAcceleration>("acceleration", Feedthrough::On({F_s_}),
+                                                     &FlexibleJointArm::CalcAcceleration, {kinematics_});
+  DeclareCacheOutputPort("qdd", acceleration_, &ArmAcceleration::qdd);
   DeclareStateOutputPort("theta", 4, 2);
   DeclareStateOutputPort("thetad", 6, 2);
   DeclareVectorOutputPort("tau_j", 2, Feedthrough::None(), &FlexibleJointArm::CalcTauJ);
   DeclareCacheOutputPort("x", kinematics_, &ArmKinematics::x);  // views of the cache entry
   DeclareCacheOutputPort("xd", kinematics_, &ArmKinematics::xd);
-  DeclareVectorOutputPort("xdd", 2, Feedthrough::On({F_s_}), &FlexibleJointArm::CalcXdd, {kinematics_});
+  DeclareCacheOutputPort("xdd", acceleration_, &ArmAcceleration::xdd);
 }
 
 double FlexibleJointArm::Energy(const Eigen::Ref<const Vector>& x) const {
@@ -83,27 +85,23 @@ void FlexibleJointArm::CalcKinematics(const Context& c, ArmKinematics& k) const 
   k.rhs_free = params_.Kj.cwiseProduct(Theta(c) - q) - CoriolisMatrix(g, q, qd) * qd - Gravity(g, q);
 }
 
-Vec2 FlexibleJointArm::LinkAcceleration(const Context& c) const {
+void FlexibleJointArm::CalcAcceleration(const Context& c, ArmAcceleration& a) const {
   const ArmKinematics& k = c.cache<ArmKinematics>(kinematics_);
-  return k.M_inv * (k.rhs_free - k.J.transpose() * Vec2(c.input(F_s_)));
+  a.qdd = k.M_inv * (k.rhs_free - k.J.transpose() * Vec2(c.input(F_s_)));
+  a.xdd = k.J * a.qdd + k.Jdot_qd;
 }
 
 void FlexibleJointArm::DoCalcTimeDerivatives(const Context& c, VectorRef xdot) const {
   const Vec2 tau_j = params_.Kj.cwiseProduct(Theta(c) - Q(c));
   const Vec2 u = c.input(u_);
   xdot.segment<2>(0) = Qd(c);
-  xdot.segment<2>(2) = LinkAcceleration(c);
+  xdot.segment<2>(2) = c.cache<ArmAcceleration>(acceleration_).qdd;
   xdot.segment<2>(4) = Thetad(c);
   xdot.segment<2>(6) = (u - tau_j).cwiseQuotient(params_.Hm);
 }
 
-void FlexibleJointArm::CalcQdd(const Context& c, VectorRef y) const { y = LinkAcceleration(c); }
 void FlexibleJointArm::CalcTauJ(const Context& c, VectorRef y) const {
   y = params_.Kj.cwiseProduct(Theta(c) - Q(c));
-}
-void FlexibleJointArm::CalcXdd(const Context& c, VectorRef y) const {
-  const ArmKinematics& k = c.cache<ArmKinematics>(kinematics_);
-  y = k.J * LinkAcceleration(c) + k.Jdot_qd;
 }
 
 }  // namespace blockwork::robot

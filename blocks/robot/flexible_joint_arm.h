@@ -11,10 +11,10 @@
 //          Only qdd and xdd read an input (F_s); all others are functions of
 //          the state. q̈ does not read u: u acts on θ̈, and q̈ sees the motors
 //          only through τ_j, which is state. q, qd, theta, thetad are views
-//          of the state; x, xd views of the cache entry.
+//          of the state; x, xd, qdd, xdd views of the cache entries.
 // Cache:   "kinematics" (state only, once per evaluation): x, ẋ, J, J̇q̇, M⁻¹
-//          and τ_j − C q̇ − G, so q̈ = M⁻¹(τ_j − C q̇ − G − Jᵀ F_s) costs one
-//          2×2 product per reader.
+//          and τ_j − C q̇ − G; "acceleration" (reads F_s): q̈ = M⁻¹(τ_j − C q̇
+//          − G − Jᵀ F_s) and ẍ, shared by the ports and the derivatives.
 // State:   [q (2), q̇ (2), θ (2), θ̇ (2)].
 // Params:  FlexibleJointArmParams (geometry, H_m, K_j diagonals, initial state);
 //          SpecInitialCondition() gives the spec §9 start.
@@ -48,6 +48,12 @@ struct ArmKinematics {
   Vec2 rhs_free{Vec2::Zero()};             // τ_j − C(q, q̇) q̇ − G(q): link torques without the contact force
 };
 
+/// q̈ and ẍ, which read the contact force (computed after "kinematics").
+struct ArmAcceleration {
+  Vec2 qdd{Vec2::Zero()};
+  Vec2 xdd{Vec2::Zero()};  // J q̈ + J̇ q̇
+};
+
 class FlexibleJointArm final : public LeafSystem {
  public:
   explicit FlexibleJointArm(FlexibleJointArmParams params = {}, std::string name = "arm");
@@ -69,15 +75,13 @@ class FlexibleJointArm final : public LeafSystem {
  private:
   void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;
   void CalcKinematics(const Context& c, ArmKinematics& k) const;
-  Vec2 LinkAcceleration(const Context& context) const;  // q̈, reads F_s and the cache
-  void CalcQdd(const Context& c, VectorRef y) const;
+  void CalcAcceleration(const Context& c, ArmAcceleration& a) const;  // reads F_s and "kinematics"
   void CalcTauJ(const Context& c, VectorRef y) const;
-  void CalcXdd(const Context& c, VectorRef y) const;
 
   FlexibleJointArmParams params_;
   InputPortIndex u_;
   InputPortIndex F_s_;
-  CacheIndex kinematics_;
+  CacheIndex kinematics_, acceleration_;
 };
 
 }  // namespace blockwork::robot
