@@ -9,14 +9,10 @@ Constant::Constant(const Vector& value, std::string name)
   if (size_ == 0) block_checks::Throw("Constant", this->name(), "value", "empty", "at least one entry");
   block_checks::CheckFinite("Constant", this->name(), "value", value);
   value_ = DeclareNumericParameter("value", value);
-  y_ = DeclareVectorOutputPort("y", size_, Feedthrough::None(), &Constant::CalcY);
+  y_ = DeclareParameterOutputPort("y", value_);  // a view of the parameter: nothing to compute
 }
 
 Constant::Constant(double value, std::string name)
     : Constant(Vector::Constant(1, value), std::move(name)) {}
-
-void Constant::CalcY(const Context& context, VectorRef y) const {
-  y = context.numeric_parameter(value_);
-}
 
 }  // namespace blockwork

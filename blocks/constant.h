@@ -1,7 +1,7 @@
 // Constant: a source whose output is a fixed vector.
 //
 //   input ports:  none
-//   output ports: y (size n), Feedthrough::None
+//   output ports: y (size n), Feedthrough::None; a view of the parameter
 //   state:        none
 //   parameters:   "value" (numeric, size n; a sweep may change it in the context)
 //   equation:     y = value
@@ -26,8 +26,6 @@ class Constant final : public LeafSystem {
   int size() const { return size_; }
 
  private:
-  void CalcY(const Context& context, VectorRef y) const;
-
   int size_;
   ParameterIndex value_;
   OutputPortIndex y_;

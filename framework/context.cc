@@ -101,6 +101,8 @@ std::unique_ptr<Context> Context::CreateFor(const System& root) {
       c->output_sizes_.push_back(n);
       if (port.is_state_view()) {  // the port is a view of the state
         c->outputs_.push_back(c->xc_ + port.state_offset());
+      } else if (port.is_parameter_view()) {  // ... or of a parameter
+        c->outputs_.push_back(s.params.data() + c->param_offsets_[port.parameter_view()]);
       } else if (port.is_cache_view()) {  // ... or of a member of a cache entry's value
         char* value = static_cast<char*>(c->caches_[port.cache_view()].value);
         c->outputs_.push_back(reinterpret_cast<double*>(value + port.cache_view_offset()));

@@ -86,6 +86,22 @@ OutputPortIndex LeafSystem::DeclareStateOutputPort(std::string name, int start, 
   return index;
 }
 
+OutputPortIndex LeafSystem::DeclareParameterOutputPort(std::string name, ParameterIndex parameter) {
+  if (name.empty()) name = "y" + std::to_string(num_output_ports());
+  if (parameter < 0 || parameter >= static_cast<int>(parameters_.size()))
+    throw Error("DeclareParameterOutputPort: output port '" + name + "' of system '" + this->name() +
+                "' shows parameter index " + std::to_string(int(parameter)) + ", but the system has " +
+                std::to_string(parameters_.size()) + " numeric parameters (declare the parameter first)");
+  const int size = static_cast<int>(parameters_[parameter].default_value.size());
+  if (size == 0)
+    throw Error("DeclareParameterOutputPort: output port '" + name + "' of system '" + this->name() +
+                "' shows parameter '" + parameters_[parameter].name + "', which is empty");
+  const OutputPortIndex index = AddOutputPort(
+      std::move(name), size, {}, [parameter](const Context& c, VectorRef y) { y = c.numeric_parameter(parameter); });
+  mutable_output_port(index).parameter_view_ = parameter;
+  return index;
+}
+
 OutputPortIndex LeafSystem::AddCacheOutputPort(std::string name, CacheIndex cache, const void* type, int size,
                                                std::ptrdiff_t offset, OutputCalc copy) {
   if (name.empty()) name = "y" + std::to_string(num_output_ports());

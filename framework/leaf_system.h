@@ -143,6 +143,11 @@ class LeafSystem : public System {
   /// Declare the continuous state first.
   OutputPortIndex DeclareStateOutputPort(std::string name, int start, int size);
 
+  /// An output port that shows numeric parameter `parameter`: its buffer is
+  /// the parameter in the context (a change to it is seen at once; nothing
+  /// computes or copies the port; no feedthrough).
+  OutputPortIndex DeclareParameterOutputPort(std::string name, ParameterIndex parameter);
+
   /// An output port that shows the member `member` (a double or a
   /// fixed-size Eigen column vector) of cache entry `cache` (of type T): its
   /// buffer is that member of the context's value, so nothing computes or

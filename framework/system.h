@@ -75,8 +75,12 @@ class OutputPort {
   bool is_cache_view() const { return cache_view_ >= 0; }
   CacheIndex cache_view() const { return CacheIndex(cache_view_); }
   std::ptrdiff_t cache_view_offset() const { return cache_view_offset_; }  // bytes into the value
-  /// Either kind of view: nothing computes or copies it.
-  bool is_view() const { return is_state_view() || is_cache_view(); }
+  /// A leaf port that shows one of its leaf's numeric parameters (declared
+  /// with DeclareParameterOutputPort): its buffer is the parameter.
+  bool is_parameter_view() const { return parameter_view_ >= 0; }
+  ParameterIndex parameter_view() const { return ParameterIndex(parameter_view_); }
+  /// Any kind of view: nothing computes or copies it.
+  bool is_view() const { return is_state_view() || is_cache_view() || is_parameter_view(); }
   /// Cache entries of the leaf that this port reads (with their own
   /// prerequisites, in declaration order).
   const std::vector<CacheIndex>& cache_prerequisites() const { return caches_; }
@@ -99,6 +103,7 @@ class OutputPort {
   std::vector<CacheIndex> caches_;
   int state_offset_{-1};  // >= 0: view of the continuous state from this index
   int cache_view_{-1};    // >= 0: view of a member of this cache entry
+  int parameter_view_{-1};  // >= 0: view of this numeric parameter
   std::ptrdiff_t cache_view_offset_{0};
 };
 

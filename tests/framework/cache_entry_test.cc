@@ -286,6 +286,29 @@ TEST(CacheEntry, ACacheOutputPortOfTheWrongTypeIsRefused) {
               HasSubstr("output port 'v' of system 'badview' names a member of a different type than cache entry 'd'"));
 }
 
+class ShowsParameter : public LeafSystem {
+ public:
+  explicit ShowsParameter(bool bad = false) : LeafSystem("param") {
+    k_ = DeclareNumericParameter("k", (Vector(2) << 1.0, 2.0).finished());
+    y_ = DeclareParameterOutputPort("y", bad ? ParameterIndex(1) : k_);
+  }
+  ParameterIndex k_;
+  OutputPortIndex y_;
+};
+
+TEST(CacheEntry, AParameterOutputPortIsAViewOfTheParameter) {
+  ShowsParameter b;
+  EXPECT_TRUE(b.get_output_port(b.y_).is_parameter_view());
+  EXPECT_TRUE(b.get_output_port(b.y_).feedthrough().empty());
+  auto ctx = b.CreateDefaultContext();
+  EXPECT_EQ(ctx->output_buffer(b.y_).data(), ctx->numeric_parameter(b.k_).data());
+  ctx->get_mutable_numeric_parameter(b.k_) << 5.0, 6.0;  // a sweep: seen without evaluating
+  EXPECT_EQ(Vector(ctx->output_buffer(b.y_)), (Vector(2) << 5.0, 6.0).finished());
+  EXPECT_EQ(b.get_output_port(b.y_).Eval(*ctx), (Vector(2) << 5.0, 6.0).finished());
+  EXPECT_THAT(ErrorOf([] { ShowsParameter bad(true); }),
+              HasSubstr("output port 'y' of system 'param' shows parameter index 1, but the system has 1"));
+}
+
 TEST(CacheEntry, EachContextHasItsOwnCacheStorage) {
   Loop l = MakeLoop();
   auto a = l.diagram->CreateDefaultContext();
