@@ -41,19 +41,25 @@ void DerivativeFilter::StartAtRest(Context& c) const {
   z.tail(n).setZero();
 }
 
+// Plain loops: n is small (2 here) and known only at run time, where Eigen's
+// size-generic expressions cost several times the arithmetic.
 void DerivativeFilter::CalcYdd(const Context& c, VectorRef out) const {
   const int n = params_.size;
   const double w = params_.omega_f;
-  const ConstVectorMap z = c.continuous_state();
-  out = w * w * (c.input(u_) - z.head(n)) - 2.0 * w * z.tail(n);
+  const double* z = c.continuous_state().data();
+  const double* u = c.input(u_).data();
+  for (int i = 0; i < n; ++i) out[i] = w * w * (u[i] - z[i]) - 2.0 * w * z[n + i];
 }
 
 void DerivativeFilter::DoCalcTimeDerivatives(const Context& c, VectorRef derivatives) const {
   const int n = params_.size;
   const double w = params_.omega_f;
-  const ConstVectorMap z = c.continuous_state();
-  derivatives.head(n) = z.tail(n);
-  derivatives.tail(n) = w * w * (c.input(u_) - z.head(n)) - 2.0 * w * z.tail(n);
+  const double* z = c.continuous_state().data();
+  const double* u = c.input(u_).data();
+  for (int i = 0; i < n; ++i) {
+    derivatives[i] = z[n + i];
+    derivatives[n + i] = w * w * (u[i] - z[i]) - 2.0 * w * z[n + i];
+  }
 }
 
 }  // namespace blockwork::robot

@@ -54,7 +54,7 @@ FlexibleJointArm::FlexibleJointArm(FlexibleJointArmParams params, std::string na
   DeclareCacheOutputPort("qdd", acceleration_, &ArmAcceleration::qdd);
   DeclareStateOutputPort("theta", 4, 2);
   DeclareStateOutputPort("thetad", 6, 2);
-  DeclareVectorOutputPort("tau_j", 2, Feedthrough::None(), &FlexibleJointArm::CalcTauJ);
+  DeclareCacheOutputPort("tau_j", kinematics_, &ArmKinematics::tau_j);
   DeclareCacheOutputPort("x", kinematics_, &ArmKinematics::x);  // views of the cache entry
   DeclareCacheOutputPort("xd", kinematics_, &ArmKinematics::xd);
   DeclareCacheOutputPort("xdd", acceleration_, &ArmAcceleration::xdd);
@@ -82,7 +82,8 @@ void FlexibleJointArm::CalcKinematics(const Context& c, ArmKinematics& k) const 
   // M is symmetric positive definite for every q (det = m2 l1² l2² (m1 + m2 s2²) > 0);
   // Eigen's fixed-size 2×2 inverse is closed form and does not allocate.
   k.M_inv = MassMatrix(g, q).inverse();
-  k.rhs_free = params_.Kj.cwiseProduct(Theta(c) - q) - CoriolisMatrix(g, q, qd) * qd - Gravity(g, q);
+  k.tau_j = params_.Kj.cwiseProduct(Theta(c) - q);
+  k.rhs_free = k.tau_j - CoriolisMatrix(g, q, qd) * qd - Gravity(g, q);
 }
 
 void FlexibleJointArm::CalcAcceleration(const Context& c, ArmAcceleration& a) const {
@@ -92,7 +93,7 @@ void FlexibleJointArm::CalcAcceleration(const Context& c, ArmAcceleration& a) co
 }
 
 void FlexibleJointArm::DoCalcTimeDerivatives(const Context& c, VectorRef xdot) const {
-  const Vec2 tau_j = params_.Kj.cwiseProduct(Theta(c) - Q(c));
+  const Vec2& tau_j = c.cache<ArmKinematics>(kinematics_).tau_j;
   const Vec2 u = c.input(u_);
   xdot.segment<2>(0) = Qd(c);
   xdot.segment<2>(2) = c.cache<ArmAcceleration>(acceleration_).qdd;
@@ -100,8 +101,5 @@ void FlexibleJointArm::DoCalcTimeDerivatives(const Context& c, VectorRef xdot) c
   xdot.segment<2>(6) = (u - tau_j).cwiseQuotient(params_.Hm);
 }
 
-void FlexibleJointArm::CalcTauJ(const Context& c, VectorRef y) const {
-  y = params_.Kj.cwiseProduct(Theta(c) - Q(c));
-}
 
 }  // namespace blockwork::robot

@@ -11,9 +11,9 @@
 //          Only qdd and xdd read an input (F_s); all others are functions of
 //          the state. q̈ does not read u: u acts on θ̈, and q̈ sees the motors
 //          only through τ_j, which is state. q, qd, theta, thetad are views
-//          of the state; x, xd, qdd, xdd views of the cache entries.
-// Cache:   "kinematics" (state only, once per evaluation): x, ẋ, J, J̇q̇, M⁻¹
-//          and τ_j − C q̇ − G; "acceleration" (reads F_s): q̈ = M⁻¹(τ_j − C q̇
+//          of the state; tau_j, x, xd, qdd, xdd views of the cache entries.
+// Cache:   "kinematics" (state only, once per evaluation): x, ẋ, J, J̇q̇, M⁻¹,
+//          τ_j and τ_j − C q̇ − G; "acceleration" (reads F_s): q̈ = M⁻¹(τ_j − C q̇
 //          − G − Jᵀ F_s) and ẍ, shared by the ports and the derivatives.
 // State:   [q (2), q̇ (2), θ (2), θ̇ (2)].
 // Params:  FlexibleJointArmParams (geometry, H_m, K_j diagonals, initial state);
@@ -45,6 +45,7 @@ struct ArmKinematics {
   Mat2 J{Mat2::Zero()};                    // tool Jacobian
   Vec2 Jdot_qd{Vec2::Zero()};              // J̇ q̇
   Mat2 M_inv{Mat2::Zero()};                // M(q)⁻¹
+  Vec2 tau_j{Vec2::Zero()};                // K_j (θ − q)
   Vec2 rhs_free{Vec2::Zero()};             // τ_j − C(q, q̇) q̇ − G(q): link torques without the contact force
 };
 
@@ -76,7 +77,6 @@ class FlexibleJointArm final : public LeafSystem {
   void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;
   void CalcKinematics(const Context& c, ArmKinematics& k) const;
   void CalcAcceleration(const Context& c, ArmAcceleration& a) const;  // reads F_s and "kinematics"
-  void CalcTauJ(const Context& c, VectorRef y) const;
 
   FlexibleJointArmParams params_;
   InputPortIndex u_;
