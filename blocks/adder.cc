@@ -35,17 +35,32 @@ Adder::Adder(const std::string& signs, int size, std::string name)
 Adder::Adder(int num_inputs, int size, std::string name)
     : Adder(AllPlus("Adder", name, num_inputs), size, name) {}
 
+namespace {
+// y = Σ ±u_i. V is Eigen::VectorXd, or a fixed-size vector for the small
+// sizes of typical diagrams: there Eigen unrolls the loop instead of running
+// its size-generic code (alignment peeling) for two or three numbers.
+template <class V>
+void SignedSum(const Context& context, const std::vector<char>& negative, int size, VectorRef y) {
+  using In = Eigen::Map<const V>;
+  using Out = Eigen::Map<V>;
+  Out out(y.data(), size);
+  const In u0(context.input(InputPortIndex(0)).data(), size);
+  if (negative[0]) out = -u0;
+  else out = u0;
+  for (size_t i = 1; i < negative.size(); ++i) {
+    const In u(context.input(InputPortIndex(static_cast<int>(i))).data(), size);
+    if (negative[i]) out -= u;
+    else out += u;
+  }
+}
+}  // namespace
+
 void Adder::CalcY(const Context& context, VectorRef y) const {
-  // The first term is assigned (not added to zero): one pass fewer.
-  if (negative_[0]) y = -context.input(InputPortIndex(0));
-  else y = context.input(InputPortIndex(0));
-  const int n = static_cast<int>(negative_.size());
-  for (int i = 1; i < n; ++i) {
-    if (negative_[i]) {
-      y -= context.input(InputPortIndex(i));
-    } else {
-      y += context.input(InputPortIndex(i));
-    }
+  switch (size_) {
+    case 1: return SignedSum<Eigen::Matrix<double, 1, 1>>(context, negative_, size_, y);
+    case 2: return SignedSum<Eigen::Vector2d>(context, negative_, size_, y);
+    case 3: return SignedSum<Eigen::Vector3d>(context, negative_, size_, y);
+    default: return SignedSum<Eigen::VectorXd>(context, negative_, size_, y);
   }
 }
 

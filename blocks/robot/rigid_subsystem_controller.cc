@@ -114,7 +114,7 @@ void RigidSubsystemController::CalcTauMd(const Context& c, VectorRef out) const 
   const Vec5 p_hat = c.continuous_state();
   const Vec2 f_task = -params_.r.cwiseProduct(err.s_prime) + Vec2(c.input(f_n_)) +
                       Vec2(c.input(ft_hat_));
-  out = r.Y * p_hat + err.J.transpose() * f_task;
+  out.head<2>() = r.Y * p_hat + err.J.transpose() * f_task;  // fixed size: unrolled
 }
 
 void RigidSubsystemController::CalcSHybrid(const Context& c, VectorRef out) const {
@@ -128,7 +128,7 @@ void RigidSubsystemController::DoCalcTimeDerivatives(const Context& c, VectorRef
   const RegressorValue& r = c.cache<RegressorValue>(regressor_);
   // J⁻¹ s'_r = q̇ − q̇_r exactly (s'_r = J q̇ − v_r); use the difference directly.
   const Vec2 sigma_q = Vec2(c.input(qd_)) - r.qd_r;
-  derivatives = -params_.gamma_r.cwiseProduct(r.Y.transpose() * sigma_q);
+  derivatives.head<5>() = -params_.gamma_r.cwiseProduct(r.Y.transpose() * sigma_q);
 }
 
 }  // namespace blockwork::robot

@@ -89,7 +89,10 @@ Vec2 SlidingObserver::Lambda1(double t) const {
 }
 
 Vec2 SlidingObserver::Lambda2(double t, const Vec2& u_minus_x1, const Vec2& qdd) const {
-  const Vec2 l1 = Lambda1(t);
+  return Lambda2Of(Lambda1(t), u_minus_x1, qdd);
+}
+
+Vec2 SlidingObserver::Lambda2Of(const Vec2& l1, const Vec2& u_minus_x1, const Vec2& qdd) const {
   Vec2 l2;
   for (int i = 0; i < 2; ++i) {
     const double du = std::min(std::abs(u_minus_x1(i)), params_.c_u);
@@ -112,7 +115,7 @@ void SlidingObserver::DoCalcTimeDerivatives(const Context& c, VectorRef derivati
   const Vec2 qdd = c.input(qdd_);
   const Vec2 u_minus_x1 = Vec2(c.input(u_)) - x1;
   const Vec2 l1 = Lambda1(c.time());
-  const Vec2 l2 = Lambda2(c.time(), u_minus_x1, qdd);
+  const Vec2 l2 = Lambda2Of(l1, u_minus_x1, qdd);  // one exp per evaluation, not two
   for (int i = 0; i < 2; ++i) {
     const double x1_err = x(i) - x1(i);
     const double sw = Sat(x1_err, params_.eps_o);

@@ -77,6 +77,7 @@ class SlidingObserver final : public LeafSystem {
  private:
   void StartOnMeasurement(Context& context) const;
   void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;
+  Vec2 Lambda2Of(const Vec2& l1, const Vec2& u_minus_x1, const Vec2& qdd) const;  // Λ₂ given Λ₁
 
   SlidingObserverParams params_;
   ObserverBounds bounds_;
