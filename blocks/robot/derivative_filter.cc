@@ -41,25 +41,38 @@ void DerivativeFilter::StartAtRest(Context& c) const {
   z.tail(n).setZero();
 }
 
-// Plain loops: n is small (2 here) and known only at run time, where Eigen's
-// size-generic expressions cost several times the arithmetic.
+namespace {
+// ẏ's and ÿ's arithmetic on views of size N: N = 2 (the paper's loop) is
+// unrolled; any other n runs Eigen's size-generic code.
+template <int N>
+struct FilterMath {
+  using V = Eigen::Matrix<double, N, 1>;
+  using In = Eigen::Map<const V>;
+  using Out = Eigen::Map<V>;
+  static void Ydd(double w, int n, const double* z, const double* u, double* out) {
+    Out(out, n) = w * w * (In(u, n) - In(z, n)) - 2.0 * w * In(z + n, n);
+  }
+  static void Derivatives(double w, int n, const double* z, const double* u, double* d) {
+    Out(d, n) = In(z + n, n);
+    Ydd(w, n, z, u, d + n);
+  }
+};
+}  // namespace
+
 void DerivativeFilter::CalcYdd(const Context& c, VectorRef out) const {
   const int n = params_.size;
-  const double w = params_.omega_f;
   const double* z = c.continuous_state().data();
   const double* u = c.input(u_).data();
-  for (int i = 0; i < n; ++i) out[i] = w * w * (u[i] - z[i]) - 2.0 * w * z[n + i];
+  if (n == 2) FilterMath<2>::Ydd(params_.omega_f, n, z, u, out.data());
+  else FilterMath<Eigen::Dynamic>::Ydd(params_.omega_f, n, z, u, out.data());
 }
 
 void DerivativeFilter::DoCalcTimeDerivatives(const Context& c, VectorRef derivatives) const {
   const int n = params_.size;
-  const double w = params_.omega_f;
   const double* z = c.continuous_state().data();
   const double* u = c.input(u_).data();
-  for (int i = 0; i < n; ++i) {
-    derivatives[i] = z[n + i];
-    derivatives[n + i] = w * w * (u[i] - z[i]) - 2.0 * w * z[n + i];
-  }
+  if (n == 2) FilterMath<2>::Derivatives(params_.omega_f, n, z, u, derivatives.data());
+  else FilterMath<Eigen::Dynamic>::Derivatives(params_.omega_f, n, z, u, derivatives.data());
 }
 
 }  // namespace blockwork::robot
