@@ -4,6 +4,7 @@
 
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/depth_first_search.hpp>
+#include <boost/graph/reverse_graph.hpp>
 #include <boost/graph/topological_sort.hpp>
 
 #include <algorithm>
@@ -12,7 +13,8 @@
 namespace blockwork {
 
 namespace {
-using PortGraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS>;
+// Bidirectional: the evaluation subsets follow the edges backwards.
+using PortGraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::bidirectionalS>;
 using Vertex = boost::graph_traits<PortGraph>::vertex_descriptor;
 using Edge = boost::graph_traits<PortGraph>::edge_descriptor;
 
@@ -33,6 +35,24 @@ struct CycleFinder : public boost::default_dfs_visitor {
   Vertex* from_;
   Vertex* to_;
 };
+
+// Marks every vertex a depth-first search reaches from `seeds` in `g` (the
+// port graph, or its reverse to find what the seeds depend on).
+template <class Graph>
+std::vector<char> Reachable(const Graph& g, const std::vector<Vertex>& seeds) {
+  struct Marker : public boost::default_dfs_visitor {
+    std::vector<char>* seen;
+    void discover_vertex(Vertex v, const Graph&) const { (*seen)[v] = 1; }
+  };
+  std::vector<char> seen(boost::num_vertices(g), 0);
+  std::vector<boost::default_color_type> color(boost::num_vertices(g), boost::white_color);
+  auto color_map = boost::make_iterator_property_map(color.begin(), boost::get(boost::vertex_index, g));
+  Marker marker;
+  marker.seen = &seen;
+  for (Vertex s : seeds)
+    if (!seen[s]) boost::depth_first_visit(g, s, marker, color_map);
+  return seen;
+}
 }  // namespace
 
 Diagram::Diagram(std::string name, Blueprint blueprint) : System(std::move(name)) {
@@ -157,6 +177,21 @@ void Diagram::ComputeSchedule() {
   auto cache_v = [&](int k, int c) {
     return static_cast<Vertex>(base[k] + leaves_[k]->num_input_ports() + leaves_[k]->num_output_ports() + c);
   };
+  // The inverse: which leaf a vertex belongs to, and what it is there.
+  struct Located {
+    int leaf, input = -1, output = -1, cache = -1;
+  };
+  auto locate = [&](Vertex v) {
+    const int k = static_cast<int>(std::upper_bound(base.begin(), base.end(), static_cast<int>(v)) - base.begin()) - 1;
+    const int local = static_cast<int>(v) - base[k];
+    const int nin = leaves_[k]->num_input_ports();
+    const int nout = leaves_[k]->num_output_ports();
+    Located l{k};
+    if (local < nin) l.input = local;
+    else if (local < nin + nout) l.output = local - nin;
+    else l.cache = local - nin - nout;
+    return l;
+  };
   PortGraph g(base[n_leaves]);
   for (int k = 0; k < n_leaves; ++k) {
     const LeafSystem& leaf = *leaves_[k];
@@ -183,15 +218,12 @@ void Diagram::ComputeSchedule() {
     return full.compare(0, prefix.size(), prefix) == 0 ? full.substr(prefix.size()) : full;
   };
   auto vertex_name = [&](Vertex v) {
-    const int k = static_cast<int>(std::upper_bound(base.begin(), base.end(), static_cast<int>(v)) - base.begin()) - 1;
-    const int local = static_cast<int>(v) - base[k];
-    const int nin = leaves_[k]->num_input_ports();
-    const int nout = leaves_[k]->num_output_ports();
-    const std::string port =
-        local < nin          ? leaves_[k]->get_input_port(InputPortIndex(local)).name()
-        : local < nin + nout ? leaves_[k]->get_output_port(OutputPortIndex(local - nin)).name()
-                             : "(cache entry '" + leaves_[k]->cache_entries()[local - nin - nout].name + "')";
-    return leaf_name(k) + "." + port;
+    const Located l = locate(v);
+    const LeafSystem& leaf = *leaves_[l.leaf];
+    const std::string port = l.input >= 0    ? leaf.get_input_port(InputPortIndex(l.input)).name()
+                             : l.output >= 0 ? leaf.get_output_port(OutputPortIndex(l.output)).name()
+                                             : "(cache entry '" + leaf.cache_entries()[l.cache].name + "')";
+    return leaf_name(l.leaf) + "." + port;
   };
 
   std::vector<Vertex> pred(boost::num_vertices(g));
@@ -218,16 +250,12 @@ void Diagram::ComputeSchedule() {
   std::vector<int> position(order.size());
   for (size_t p = 0; p < order.size(); ++p) position[order[p]] = static_cast<int>(p);
   for (Vertex v : order) {
-    const int k = static_cast<int>(std::upper_bound(base.begin(), base.end(), static_cast<int>(v)) - base.begin()) - 1;
-    const int local = static_cast<int>(v) - base[k];
-    const int nin = leaves_[k]->num_input_ports();
-    const int nout = leaves_[k]->num_output_ports();
-    if (local < nin) continue;
-    if (local >= nin + nout) {
-      evaluation_order_.push_back({k, -1, local - nin - nout, false});
-    } else if (!leaves_[k]->get_output_port(OutputPortIndex(local - nin)).is_view()) {
-      schedule_.push_back({k, local - nin});
-      evaluation_order_.push_back({k, local - nin, -1, false});
+    const Located l = locate(v);
+    if (l.cache >= 0) {
+      evaluation_order_.push_back({l.leaf, -1, l.cache, false, false});
+    } else if (l.output >= 0 && !leaves_[l.leaf]->get_output_port(OutputPortIndex(l.output)).is_view()) {
+      schedule_.push_back({l.leaf, l.output});
+      evaluation_order_.push_back({l.leaf, l.output, -1, false, false});
     }
   }
 
@@ -235,26 +263,17 @@ void Diagram::ComputeSchedule() {
   // inputs and cache entries (its DoCalcTimeDerivatives may read any of
   // them). What the witness guards need: the same for each leaf with
   // witness functions, and that leaf's own outputs.
-  std::vector<std::vector<Vertex>> upstream(boost::num_vertices(g));
-  for (auto [e, end] = boost::edges(g); e != end; ++e) upstream[boost::target(*e, g)].push_back(boost::source(*e, g));
+  const auto reversed = boost::make_reverse_graph(g);
   auto upstream_of = [&](auto&& leaf_filter, bool with_outputs) {
-    std::vector<char> needed(boost::num_vertices(g), 0);
-    std::vector<Vertex> stack;
+    std::vector<Vertex> seeds;
     for (int k = 0; k < n_leaves; ++k) {
       if (!leaf_filter(*leaves_[k])) continue;
-      for (int i = 0; i < leaves_[k]->num_input_ports(); ++i) stack.push_back(in_v(k, i));
-      for (int c = 0; c < static_cast<int>(leaves_[k]->cache_entries().size()); ++c) stack.push_back(cache_v(k, c));
+      for (int i = 0; i < leaves_[k]->num_input_ports(); ++i) seeds.push_back(in_v(k, i));
+      for (int c = 0; c < static_cast<int>(leaves_[k]->cache_entries().size()); ++c) seeds.push_back(cache_v(k, c));
       if (with_outputs)
-        for (int j = 0; j < leaves_[k]->num_output_ports(); ++j) stack.push_back(out_v(k, j));
+        for (int j = 0; j < leaves_[k]->num_output_ports(); ++j) seeds.push_back(out_v(k, j));
     }
-    while (!stack.empty()) {
-      const Vertex v = stack.back();
-      stack.pop_back();
-      if (needed[v]) continue;
-      needed[v] = 1;
-      for (Vertex u : upstream[v]) stack.push_back(u);
-    }
-    return needed;
+    return Reachable(reversed, seeds);
   };
   const std::vector<char> for_derivatives =
       upstream_of([](const LeafSystem& l) { return l.num_continuous_states() > 0; }, false);
@@ -279,16 +298,9 @@ void Diagram::ComputeSchedule() {
   // Feedthrough of the exported outputs: which exported inputs reach them.
   std::vector<std::vector<InputPortIndex>> ft(exported_outputs_.size());
   for (size_t e = 0; e < flat_exported_inputs_.size(); ++e) {
-    std::vector<char> seen(boost::num_vertices(g), 0);
-    std::vector<Vertex> stack;
-    for (const FlatPort& t : flat_exported_inputs_[e]) stack.push_back(in_v(t.leaf, t.port));
-    while (!stack.empty()) {
-      Vertex v = stack.back();
-      stack.pop_back();
-      if (seen[v]) continue;
-      seen[v] = 1;
-      for (auto [it, end] = boost::adjacent_vertices(v, g); it != end; ++it) stack.push_back(*it);
-    }
+    std::vector<Vertex> seeds;
+    for (const FlatPort& t : flat_exported_inputs_[e]) seeds.push_back(in_v(t.leaf, t.port));
+    const std::vector<char> seen = Reachable(g, seeds);
     for (size_t j = 0; j < flat_exported_outputs_.size(); ++j)
       if (seen[out_v(flat_exported_outputs_[j].leaf, flat_exported_outputs_[j].port)])
         ft[j].emplace_back(static_cast<int>(e));

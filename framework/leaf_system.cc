@@ -16,6 +16,10 @@ InputPortIndex LeafSystem::DeclareInputPort(std::string name, int size) {
   return AddInputPort(std::move(name), size);
 }
 
+std::string LeafSystem::OutputPortName(std::string name) const {
+  return name.empty() ? "y" + std::to_string(num_output_ports()) : name;
+}
+
 namespace {
 void AddUnique(std::vector<InputPortIndex>* v, InputPortIndex i) {
   if (std::find(v->begin(), v->end(), i) == v->end()) v->push_back(i);
@@ -56,7 +60,7 @@ void LeafSystem::ResolveCaches(const char* caller, const std::string& what, cons
 
 OutputPortIndex LeafSystem::DeclareVectorOutputPort(std::string name, int size, Feedthrough feedthrough,
                                                     OutputCalc calc, std::vector<CacheIndex> caches) {
-  if (name.empty()) name = "y" + std::to_string(num_output_ports());
+  name = OutputPortName(std::move(name));
   if (!calc) throw Error("DeclareVectorOutputPort: output port '" + name + "' of system '" + this->name() +
                          "' needs a calc function");
   const std::string what = "output port '" + name + "'";
@@ -73,7 +77,7 @@ void LeafSystem::SetMemberCalc(OutputPortIndex index, MemberOutputCalc calc) {
 }
 
 OutputPortIndex LeafSystem::DeclareStateOutputPort(std::string name, int start, int size) {
-  if (name.empty()) name = "y" + std::to_string(num_output_ports());
+  name = OutputPortName(std::move(name));
   if (start < 0 || size <= 0 || start + size > num_continuous_states())
     throw Error("DeclareStateOutputPort: output port '" + name + "' of system '" + this->name() +
                 "' shows continuous state [" + std::to_string(start) + ", " + std::to_string(start + size) +
@@ -87,7 +91,7 @@ OutputPortIndex LeafSystem::DeclareStateOutputPort(std::string name, int start, 
 }
 
 OutputPortIndex LeafSystem::DeclareParameterOutputPort(std::string name, ParameterIndex parameter) {
-  if (name.empty()) name = "y" + std::to_string(num_output_ports());
+  name = OutputPortName(std::move(name));
   if (parameter < 0 || parameter >= static_cast<int>(parameters_.size()))
     throw Error("DeclareParameterOutputPort: output port '" + name + "' of system '" + this->name() +
                 "' shows parameter index " + std::to_string(int(parameter)) + ", but the system has " +
@@ -104,7 +108,7 @@ OutputPortIndex LeafSystem::DeclareParameterOutputPort(std::string name, Paramet
 
 OutputPortIndex LeafSystem::AddCacheOutputPort(std::string name, CacheIndex cache, const void* type, int size,
                                                std::ptrdiff_t offset, OutputCalc copy) {
-  if (name.empty()) name = "y" + std::to_string(num_output_ports());
+  name = OutputPortName(std::move(name));
   if (cache < 0 || cache >= static_cast<int>(caches_.size()))
     throw Error("DeclareCacheOutputPort: output port '" + name + "' of system '" + this->name() +
                 "' shows cache entry index " + std::to_string(int(cache)) + ", but the system has " +

@@ -231,6 +231,8 @@ class LeafSystem : public System {
   CacheIndex AddCacheEntry(std::string name, Feedthrough inputs, std::vector<CacheIndex> caches, std::any model,
                            std::function<void(const Context&, void*)> calc, void* (*value_in)(std::any&),
                            const void* type);
+  /// `name`, or "y<k>" for the next port k when it is empty.
+  std::string OutputPortName(std::string name) const;
   void SetMemberCalc(OutputPortIndex index, MemberOutputCalc calc);
   OutputPortIndex AddCacheOutputPort(std::string name, CacheIndex cache, const void* type, int size,
                                      std::ptrdiff_t offset, OutputCalc copy);
