@@ -307,6 +307,9 @@ ClosedLoop BuildClosedLoop(const ClosedLoopOptions& options, const VariantRegist
   ClosedLoopOptions effective = options;
   if (variant.configure) variant.configure(effective);
   effective.CheckConsistency();
+  if (effective.observer_atol < 0.0 || !std::isfinite(effective.observer_atol))  // before building anything
+    throw Error("BuildClosedLoop: observer_atol must be a finite number >= 0 (0: use simulator.atol), got " +
+                std::to_string(effective.observer_atol));
 
   ClosedLoopAssembly a(effective);
   if (variant.rewire) variant.rewire(a);
@@ -367,9 +370,6 @@ ClosedLoop BuildClosedLoop(const ClosedLoopOptions& options, const VariantRegist
 
   // Per-state absolute tolerances: the observer's own, the rest simulator.atol.
   SimulatorConfig& sim = loop.options.simulator;
-  if (loop.options.observer_atol < 0.0 || !std::isfinite(loop.options.observer_atol))
-    throw Error("BuildClosedLoop: observer_atol must be a finite number >= 0 (0: use simulator.atol), got " +
-                std::to_string(loop.options.observer_atol));
   if (loop.observer != nullptr && loop.options.observer_atol > 0.0 && sim.atol_per_state.size() == 0) {
     const Diagram& d = *loop.diagram;
     sim.atol_per_state = Vector::Constant(d.num_continuous_states(), sim.atol);

@@ -170,5 +170,33 @@ TEST(PaperClosedLoop, UnknownVariantAndInconsistentOptionsThrow) {
   EXPECT_THROW(BuildClosedLoop(k), Error);
 }
 
+TEST(PaperClosedLoop, ObserverAtolBecomesThePerStateToleranceOfTheObserverOnly) {
+  const ClosedLoop loop = BuildClosedLoop(ClosedLoopOptions::Defaults());
+  const Diagram& d = *loop.diagram;
+  const SimulatorConfig& sim = loop.options.simulator;
+  ASSERT_EQ(sim.atol_per_state.size(), d.num_continuous_states());
+  const int begin = d.continuous_state_offset(d.leaf_index(*loop.observer));
+  for (int i = 0; i < d.num_continuous_states(); ++i) {
+    const bool observer = i >= begin && i < begin + 4;
+    EXPECT_EQ(sim.atol_per_state(i), observer ? 1e-6 : sim.atol) << "state " << i;
+  }
+  // 0 means one tolerance for every state; a tolerance vector the user set is kept.
+  ClosedLoopOptions uniform = ClosedLoopOptions::Defaults();
+  uniform.observer_atol = 0.0;
+  EXPECT_EQ(BuildClosedLoop(uniform).options.simulator.atol_per_state.size(), 0);
+  ClosedLoopOptions own = ClosedLoopOptions::Defaults();
+  own.simulator.atol_per_state = Vector::Constant(d.num_continuous_states(), 3e-9);
+  EXPECT_EQ(BuildClosedLoop(own).options.simulator.atol_per_state, own.simulator.atol_per_state);
+  ClosedLoopOptions bad = ClosedLoopOptions::Defaults();
+  bad.observer_atol = -1.0;
+  try {
+    BuildClosedLoop(bad);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("observer_atol must be a finite number >= 0"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace blockwork::diagrams
