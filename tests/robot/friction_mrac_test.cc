@@ -13,7 +13,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <memory>
 
 namespace blockwork::robot {
 namespace {
@@ -143,6 +145,32 @@ TEST(FrictionMRAC, UpdateLawMakesLyapunovDerivativeExact) {
   }
 }
 
+// An MRAC driven by synthetic sliding: ẋ = (ν(t), 0), ẍ = (ν̇(t), 0), a
+// sensor that reads the true friction F_s = [μ(|ν|) w sgn(ν), −w] for the
+// load w, and s'_r = 0.
+struct SlidingRig {
+  std::unique_ptr<Diagram> diagram;
+  const FrictionMRAC* mrac;
+};
+SlidingRig SyntheticSliding(const char* name, const FrictionMracParams& p, const StribeckFrictionParams& fp,
+                            std::function<double(double)> nu, std::function<double(double)> nu_dot, double w) {
+  DiagramBuilder b(name);
+  using WF = TimeFunctionSource::WritingFunction;
+  auto* xd = b.AddSystem<TimeFunctionSource>(2, WF([nu](double t, VectorRef y) { y = Vec2(nu(t), 0.0); }), "xd");
+  auto* xdd = b.AddSystem<TimeFunctionSource>(2, WF([nu_dot](double t, VectorRef y) { y = Vec2(nu_dot(t), 0.0); }), "xdd");
+  auto* fs = b.AddSystem<TimeFunctionSource>(2, WF([nu, fp, w](double t, VectorRef y) {
+    const double v = nu(t);
+    y = Vec2(FrictionCoefficient(fp, std::abs(v)) * w * SignFunction(fp.sign_mode, v, fp.eps_v), -w);
+  }), "F_s");
+  auto* sr = b.AddSystem<TimeFunctionSource>(2, WF([](double, VectorRef y) { y.setZero(); }), "s_r");
+  auto* m = b.AddSystem<FrictionMRAC>(p, "mrac");
+  b.Connect(xd->get_output_port(), m->get_input_port("xd"));
+  b.Connect(xdd->get_output_port(), m->get_input_port("xdd"));
+  b.Connect(fs->get_output_port(), m->get_input_port("F_s"));
+  b.Connect(sr->get_output_port(), m->get_input_port("s_r_prime"));
+  return {b.Build(), m};
+}
+
 // Synthetic sliding: ν(t) = 0.1 + 0.08 sin(3t) > 0 (no reversal), w = 2 N,
 // the sensor reads the true friction F_s = [μ(s) w sgn(ν), −w], s'_r = 0.
 // With μ_m = μ (tanh(ν/ε_v) = 1 to 1e-17 for s ≥ 0.02) the estimator's
@@ -153,23 +181,11 @@ TEST(FrictionMRAC, UpdateLawMakesLyapunovDerivativeExact) {
 TEST(FrictionMRAC, EstimateConvergesToTrueFrictionWithinLyapunovBound) {
   const StribeckFrictionParams fp;
   FrictionMracParams p;
-  DiagramBuilder b("mrac_test");
-  using WF = TimeFunctionSource::WritingFunction;
   auto nu_of = [](double t) { return 0.1 + 0.08 * std::sin(3.0 * t); };
-  auto* xd = b.AddSystem<TimeFunctionSource>(2, WF([nu_of](double t, VectorRef y) { y = Vec2(nu_of(t), 0.0); }), "xd");
-  auto* xdd = b.AddSystem<TimeFunctionSource>(
-      2, WF([](double t, VectorRef y) { y = Vec2(0.24 * std::cos(3.0 * t), 0.0); }), "xdd");
-  auto* fs = b.AddSystem<TimeFunctionSource>(2, WF([nu_of, fp](double t, VectorRef y) {
-    const double nu = nu_of(t), w = 2.0;
-    y = Vec2(FrictionCoefficient(fp, std::abs(nu)) * w * SignFunction(fp.sign_mode, nu, fp.eps_v), -w);
-  }), "F_s");
-  auto* sr = b.AddSystem<TimeFunctionSource>(2, WF([](double, VectorRef y) { y.setZero(); }), "s_r");
-  auto* m = b.AddSystem<FrictionMRAC>(p, "mrac");
-  b.Connect(xd->get_output_port(), m->get_input_port("xd"));
-  b.Connect(xdd->get_output_port(), m->get_input_port("xdd"));
-  b.Connect(fs->get_output_port(), m->get_input_port("F_s"));
-  b.Connect(sr->get_output_port(), m->get_input_port("s_r_prime"));
-  auto d = b.Build();
+  const SlidingRig rig =
+      SyntheticSliding("mrac_test", p, fp, nu_of, [](double t) { return 0.24 * std::cos(3.0 * t); }, 2.0);
+  const Diagram* d = rig.diagram.get();
+  const FrictionMRAC* m = rig.mrac;
 
   SimulatorConfig config;
   config.rtol = 1e-10;
@@ -239,21 +255,11 @@ namespace {
 TEST(FrictionMRAC, FreezesThroughVelocityReversals) {
   const StribeckFrictionParams fp;
   FrictionMracParams p;
-  DiagramBuilder b("mrac_reversal");
-  using WF = TimeFunctionSource::WritingFunction;
-  auto* xd = b.AddSystem<TimeFunctionSource>(2, WF([](double t, VectorRef y) { y = Vec2(0.2 * std::sin(2.0 * t), 0.0); }), "xd");
-  auto* xdd = b.AddSystem<TimeFunctionSource>(2, WF([](double t, VectorRef y) { y = Vec2(0.4 * std::cos(2.0 * t), 0.0); }), "xdd");
-  auto* fs = b.AddSystem<TimeFunctionSource>(2, WF([fp](double t, VectorRef y) {
-    const double nu = 0.2 * std::sin(2.0 * t), w = 1.5;
-    y = Vec2(FrictionCoefficient(fp, std::abs(nu)) * w * SignFunction(fp.sign_mode, nu, fp.eps_v), -w);
-  }), "F_s");
-  auto* sr = b.AddSystem<TimeFunctionSource>(2, WF([](double, VectorRef y) { y.setZero(); }), "s_r");
-  auto* m = b.AddSystem<FrictionMRAC>(p, "mrac");
-  b.Connect(xd->get_output_port(), m->get_input_port("xd"));
-  b.Connect(xdd->get_output_port(), m->get_input_port("xdd"));
-  b.Connect(fs->get_output_port(), m->get_input_port("F_s"));
-  b.Connect(sr->get_output_port(), m->get_input_port("s_r_prime"));
-  auto d = b.Build();
+  const SlidingRig rig = SyntheticSliding(
+      "mrac_reversal", p, fp, [](double t) { return 0.2 * std::sin(2.0 * t); },
+      [](double t) { return 0.4 * std::cos(2.0 * t); }, 1.5);
+  const Diagram* d = rig.diagram.get();
+  const FrictionMRAC* m = rig.mrac;
   SimulatorConfig config;
   config.max_step = 2e-3;
   Simulator sim(*d, config);

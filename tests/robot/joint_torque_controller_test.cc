@@ -53,7 +53,8 @@ struct Inputs {
       tau_md_ddot{-40.0, 25.0}, qdd{2.0, -3.0};
 };
 
-Vec2 EvalU(const JointTorqueController& ctrl, const Inputs& in) {
+/// The controller's own context with `in` on its inputs.
+std::unique_ptr<Context> ContextWith(const JointTorqueController& ctrl, const Inputs& in) {
   auto c = ctrl.CreateDefaultContext();
   c->FixInputPortValue(ctrl.tau_j_port(), in.tau_j);
   c->FixInputPortValue(ctrl.tau_j_dot_port(), in.tau_j_dot);
@@ -61,7 +62,11 @@ Vec2 EvalU(const JointTorqueController& ctrl, const Inputs& in) {
   c->FixInputPortValue(ctrl.tau_md_dot_port(), in.tau_md_dot);
   c->FixInputPortValue(ctrl.tau_md_ddot_port(), in.tau_md_ddot);
   c->FixInputPortValue(ctrl.qdd_port(), in.qdd);
-  return ctrl.get_output_port(ctrl.u_port()).Eval(*c);
+  return c;
+}
+
+Vec2 EvalU(const JointTorqueController& ctrl, const Inputs& in) {
+  return ctrl.get_output_port(ctrl.u_port()).Eval(*ContextWith(ctrl, in));
 }
 
 // The paper's law (30) with the spec's Â τ̈_md term and G_J of eq. (33),
@@ -212,14 +217,7 @@ using test::CountEvaluationAllocations;
 
 TEST(JointTorqueController, EvaluationDoesNotAllocate) {
   JointTorqueController ctrl;
-  const Inputs in;
-  auto c = ctrl.CreateDefaultContext();
-  c->FixInputPortValue(ctrl.tau_j_port(), in.tau_j);
-  c->FixInputPortValue(ctrl.tau_j_dot_port(), in.tau_j_dot);
-  c->FixInputPortValue(ctrl.tau_md_port(), in.tau_md);
-  c->FixInputPortValue(ctrl.tau_md_dot_port(), in.tau_md_dot);
-  c->FixInputPortValue(ctrl.tau_md_ddot_port(), in.tau_md_ddot);
-  c->FixInputPortValue(ctrl.qdd_port(), in.qdd);
+  auto c = ContextWith(ctrl, Inputs{});
   EXPECT_EQ(CountEvaluationAllocations(ctrl, *c), 0);
 }
 
