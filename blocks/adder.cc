@@ -29,39 +29,47 @@ Adder::Adder(const std::string& signs, int size, std::string name)
   }
   block_checks::CheckSize("Adder", this->name(), "size", size_);
   for (size_t i = 0; i < signs_.size(); ++i) DeclareInputPort("", size_);  // u0, u1, ...
-  y_ = DeclareVectorOutputPort("y", size_, Feedthrough::All(), &Adder::CalcY);
+  // Sizes 1–3 get their own fixed-size member: Eigen unrolls the sums, and the
+  // port calls it directly (no size switch, no size-generic register set-up).
+  using Calc = void (Adder::*)(const Context&, VectorRef) const;
+  const Calc calc = size_ == 1   ? &Adder::CalcFixed<1>
+                    : size_ == 2 ? &Adder::CalcFixed<2>
+                    : size_ == 3 ? &Adder::CalcFixed<3>
+                                 : &Adder::CalcY;
+  y_ = DeclareVectorOutputPort("y", size_, Feedthrough::All(), calc);
 }
 
 Adder::Adder(int num_inputs, int size, std::string name)
     : Adder(AllPlus("Adder", name, num_inputs), size, name) {}
 
 namespace {
-// y = Σ ±u_i. V is Eigen::VectorXd, or a fixed-size vector for the small
-// sizes of typical diagrams: there Eigen unrolls the loop instead of running
-// its size-generic code (alignment peeling) for two or three numbers.
+// y = Σ ±u_i with V = Eigen::VectorXd or a fixed-size vector. The signs and
+// the input count are read into locals once: the output writes could alias
+// the block's members as far as the compiler knows.
 template <class V>
-void SignedSum(const Context& context, const std::vector<char>& negative, int size, VectorRef y) {
+void SignedSum(const Context& context, const std::vector<char>& negative, int size, double* y) {
   using In = Eigen::Map<const V>;
-  using Out = Eigen::Map<V>;
-  Out out(y.data(), size);
+  Eigen::Map<V> out(y, size);
+  const char* neg = negative.data();
+  const int n = static_cast<int>(negative.size());
   const In u0(context.input(InputPortIndex(0)).data(), size);
-  if (negative[0]) out = -u0;
+  if (neg[0]) out = -u0;
   else out = u0;
-  for (size_t i = 1; i < negative.size(); ++i) {
-    const In u(context.input(InputPortIndex(static_cast<int>(i))).data(), size);
-    if (negative[i]) out -= u;
+  for (int i = 1; i < n; ++i) {
+    const In u(context.input(InputPortIndex(i)).data(), size);
+    if (neg[i]) out -= u;
     else out += u;
   }
 }
 }  // namespace
 
+template <int M>
+void Adder::CalcFixed(const Context& context, VectorRef y) const {
+  SignedSum<Eigen::Matrix<double, M, 1>>(context, negative_, M, y.data());
+}
+
 void Adder::CalcY(const Context& context, VectorRef y) const {
-  switch (size_) {
-    case 1: return SignedSum<Eigen::Matrix<double, 1, 1>>(context, negative_, size_, y);
-    case 2: return SignedSum<Eigen::Vector2d>(context, negative_, size_, y);
-    case 3: return SignedSum<Eigen::Vector3d>(context, negative_, size_, y);
-    default: return SignedSum<Eigen::VectorXd>(context, negative_, size_, y);
-  }
+  SignedSum<Eigen::VectorXd>(context, negative_, size_, y.data());
 }
 
 }  // namespace blockwork

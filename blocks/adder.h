@@ -30,7 +30,9 @@ class Adder final : public LeafSystem {
   int size() const { return size_; }
 
  private:
-  void CalcY(const Context& context, VectorRef y) const;
+  void CalcY(const Context& context, VectorRef y) const;  // any size
+  template <int M>
+  void CalcFixed(const Context& context, VectorRef y) const;  // size M (1–3)
 
   std::string signs_;
   int size_;

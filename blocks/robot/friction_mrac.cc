@@ -72,7 +72,7 @@ void FrictionMRAC::DoCalcTimeDerivatives(const Context& c, VectorRef derivatives
   if (!IsAdapting(c)) {
     // Frozen: no division by a vanishing load, no learning from a reading
     // that the sign regularization distorts.
-    derivatives.setZero();
+    derivatives.head<4>().setZero();  // fixed size: two stores, not a memset call
     return;
   }
   const ConstVectorMap x = c.continuous_state();

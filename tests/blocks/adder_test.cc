@@ -3,6 +3,9 @@
 #include "block_test_util.h"
 #include "support/allocation_counter.h"
 
+#include <cmath>
+#include <string>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -24,6 +27,25 @@ TEST(Adder, SignedSum) {
   ctx->FixInputPortValue(a.u(1), Vec({2.0, 20.0}));
   ctx->FixInputPortValue(a.u(2), Vec({4.0, 40.0}));
   EXPECT_EQ(a.get_output_port().Eval(*ctx), Vec({1.0 - 2.0 + 4.0, 10.0 - 20.0 + 40.0}));
+}
+
+// Sizes 1–3 run their own fixed-size code, larger ones the generic code:
+// every size and a first input with either sign give the same signed sums.
+TEST(Adder, EverySizePathAgreesWithTheDefinition) {
+  for (const std::string signs : {"+-+", "-+", "-", "++--"}) {
+    for (int m = 1; m <= 5; ++m) {
+      Adder a(signs, m, "sum");
+      auto ctx = a.CreateDefaultContext();
+      Vector expected = Vector::Zero(m);
+      for (size_t i = 0; i < signs.size(); ++i) {
+        Vector u(m);
+        for (int j = 0; j < m; ++j) u(j) = std::ldexp(1.0, static_cast<int>(i)) * (j + 1) + 0.25 * j;
+        ctx->FixInputPortValue(a.u(static_cast<int>(i)), u);
+        expected += (signs[i] == '-' ? -1.0 : 1.0) * u;
+      }
+      EXPECT_EQ(a.get_output_port().Eval(*ctx), expected) << "signs " << signs << ", size " << m;
+    }
+  }
 }
 
 TEST(Adder, AllPlusByCount) {
