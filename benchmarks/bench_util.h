@@ -10,6 +10,9 @@
 //   ratio = cpu_time(variant) / cpu_time(baseline)
 // and, when the run has a counter "units" (leaves, blocks, states), the
 // overhead per unit (cpu_time(variant) - cpu_time(flat)) / units in ns.
+// A benchmark that measures its baseline itself, interleaved with the
+// variant, reports the counters paired_ns, paired_base_ns and paired_ratio;
+// the summary shows those instead.
 //
 // CPU time, not wall time: the benchmark machine is shared, and CPU time is
 // far less disturbed by other processes being scheduled.
@@ -82,15 +85,21 @@ class RatioReporter : public benchmark::ConsoleReporter {
       // is still listed, with NaN for the ratio.
       const Entry none{};
       const double nan = std::numeric_limits<double>::quiet_NaN();
-      const double base_ns = base ? base->cpu_ns : nan;
-      const double ratio = e.cpu_ns / base_ns;
+      double cpu_ns = e.cpu_ns;
+      double base_ns = base ? base->cpu_ns : nan;
+      double ratio = cpu_ns / base_ns;
+      if (e.counters.count("paired_ratio") != 0) {  // measured against its own interleaved baseline
+        cpu_ns = e.counters.at("paired_ns");
+        base_ns = e.counters.at("paired_base_ns");
+        ratio = e.counters.at("paired_ratio");
+      }
       const auto u = e.counters.find("units");
       const double units = u == e.counters.end() ? 0.0 : u->second;
-      const double per_unit = units > 0 ? (e.cpu_ns - base_ns) / units : 0.0;
+      const double per_unit = units > 0 ? (cpu_ns - base_ns) / units : 0.0;
       std::printf("%-22s %-14s %-12s %14.1f %14.1f %8.3f %14.2f\n", e.family.c_str(), e.variant.c_str(),
-                  e.args.c_str(), e.cpu_ns, base_ns, ratio, per_unit);
+                  e.args.c_str(), cpu_ns, base_ns, ratio, per_unit);
       if (tsv.is_open())
-        tsv << e.family << '\t' << e.variant << '\t' << e.args << '\t' << e.cpu_ns << '\t' << base_ns << '\t'
+        tsv << e.family << '\t' << e.variant << '\t' << e.args << '\t' << cpu_ns << '\t' << base_ns << '\t'
             << ratio << '\t' << per_unit << '\t' << units << '\t' << Counters(e) << ';' << Counters(base ? *base : none, "base_")
             << '\n';
     }

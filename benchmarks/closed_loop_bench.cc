@@ -4,6 +4,13 @@
 // (benchmarks/closed_loop_flat.h).
 //
 //   RHS/<v>:     one evaluation of the 25 derivatives; v = flat, diagram.
+//   RHSPaired/diagram: the same two, interleaved in windows of 64 calls
+//                each (flat first in even windows, diagram first in odd
+//                ones); the ratio is the median over windows of diagram
+//                time / flat time, so both sides of every ratio ran within
+//                the same ~50 µs. This VM's cores are shared with other
+//                tenants, whose load changes from second to second; the two
+//                separate RHS runs can land in different loads.
 //   Run/<v>:     the 10 s scenario with the paper run's settings
 //                (ClosedLoopOptions::Defaults(): CVODE BDF, rtol 1e-7,
 //                atol 1e-9): steps, RHS and Jacobian evaluations, the
@@ -24,6 +31,7 @@
 #include "benchmarks/closed_loop_flat.h"
 #include "framework/simulator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <cmath>
@@ -92,6 +100,59 @@ void BM_RhsDiagram(benchmark::State& state) {
 
 BENCHMARK(BM_RhsFlat)->Name("RHS/flat")->MinTime(0.3);
 BENCHMARK(BM_RhsDiagram)->Name("RHS/diagram")->MinTime(0.3);
+
+double Median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+void BM_RhsPaired(benchmark::State& state) {
+  const diagrams::ClosedLoop loop = NominalLoop();
+  const FlatClosedLoop flat(loop);
+  const Vector x0 = InitialState(loop);
+  auto ctx = loop.diagram->CreateDefaultContext();
+  ctx->all_continuous_state() = x0;
+  const double t = 0.3;
+  ctx->SetTime(t);
+  Vector xdot_flat(25), xdot_diagram(25);
+  constexpr int kWindow = 64;
+  using Clock = std::chrono::steady_clock;
+  auto time_flat = [&] {
+    const auto start = Clock::now();
+    for (int k = 0; k < kWindow; ++k) {
+      flat.Derivatives(t, x0.data(), xdot_flat.data());
+      benchmark::DoNotOptimize(xdot_flat.data());
+      benchmark::ClobberMemory();
+    }
+    return std::chrono::duration<double, std::nano>(Clock::now() - start).count() / kWindow;
+  };
+  auto time_diagram = [&] {
+    const auto start = Clock::now();
+    for (int k = 0; k < kWindow; ++k) {
+      loop.diagram->CalcTimeDerivatives(*ctx, xdot_diagram);
+      benchmark::DoNotOptimize(xdot_diagram.data());
+      benchmark::ClobberMemory();
+    }
+    return std::chrono::duration<double, std::nano>(Clock::now() - start).count() / kWindow;
+  };
+  std::vector<double> f_ns, d_ns, ratio;
+  bool flat_first = true;
+  for (auto _ : state) {
+    double f, d;
+    if (flat_first) { f = time_flat(); d = time_diagram(); }
+    else { d = time_diagram(); f = time_flat(); }
+    flat_first = !flat_first;
+    f_ns.push_back(f);
+    d_ns.push_back(d);
+    ratio.push_back(d / f);
+  }
+  if ((xdot_flat - xdot_diagram).cwiseAbs().maxCoeff() > 1e-9 * (1.0 + xdot_flat.cwiseAbs().maxCoeff()))
+    state.SkipWithError("flat and diagram derivatives differ");
+  state.counters["paired_ns"] = Median(d_ns);
+  state.counters["paired_base_ns"] = Median(f_ns);
+  state.counters["paired_ratio"] = Median(ratio);
+}
+BENCHMARK(BM_RhsPaired)->Name("RHSPaired/diagram")->MinTime(1.0);
 
 // ---- whole run ---------------------------------------------------------------------
 
