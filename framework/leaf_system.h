@@ -182,10 +182,14 @@ class LeafSystem : public System {
   CacheIndex DeclareCacheEntry(std::string name, Feedthrough inputs,
                                void (S::*calc)(const Context&, T&) const,
                                std::vector<CacheIndex> caches = {}, T model = T{}) {
-    const S* self = static_cast<const S*>(this);
+    static_assert(std::is_base_of_v<LeafSystem, S>);
+    // The leaf is the context's system: capturing only the member pointer
+    // keeps the std::function's target in place (no heap block to chase).
     return AddCacheEntry(
         std::move(name), std::move(inputs), std::move(caches), std::any(std::move(model)),
-        [self, calc](const Context& c, void* value) { (self->*calc)(c, *static_cast<T*>(value)); },
+        [calc](const Context& c, void* value) {
+          (static_cast<const S&>(c.system()).*calc)(c, *static_cast<T*>(value));
+        },
         [](std::any& a) -> void* { return std::any_cast<T>(&a); }, internal::TypeTag<T>());
   }
 
