@@ -6,11 +6,13 @@
 //   RHS/<v>:     one evaluation of the 25 derivatives; v = flat, diagram.
 //   RHSPaired/diagram: the same two, interleaved in windows of 64 calls
 //                each (flat first in even windows, diagram first in odd
-//                ones); the ratio is the median over windows of diagram
-//                time / flat time, so both sides of every ratio ran within
-//                the same ~50 µs. This VM's cores are shared with other
-//                tenants, whose load changes from second to second; the two
-//                separate RHS runs can land in different loads.
+//                ones), so both are measured under the same load. This VM's
+//                cores are shared with other tenants whose load changes from
+//                second to second, and the diagram (more code, more branch
+//                targets) slows down more under it (RHS/* gave 1.02–1.24 for
+//                one build). The ratio is that of the fastest tenth of the
+//                windows of each (the core to itself); median_ratio is the
+//                median over all windows of diagram / flat.
 //   Run/<v>:     the 10 s scenario with the paper run's settings
 //                (ClosedLoopOptions::Defaults(): CVODE BDF, rtol 1e-7,
 //                atol 1e-9): steps, RHS and Jacobian evaluations, the
@@ -101,9 +103,11 @@ void BM_RhsDiagram(benchmark::State& state) {
 BENCHMARK(BM_RhsFlat)->Name("RHS/flat")->MinTime(0.3);
 BENCHMARK(BM_RhsDiagram)->Name("RHS/diagram")->MinTime(0.3);
 
-double Median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
+/// The q-quantile (0 <= q <= 1) of `v`, nearest rank.
+double Quantile(std::vector<double> v, double q) {
+  const size_t k = static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
 }
 
 void BM_RhsPaired(benchmark::State& state) {
@@ -148,9 +152,15 @@ void BM_RhsPaired(benchmark::State& state) {
   }
   if ((xdot_flat - xdot_diagram).cwiseAbs().maxCoeff() > 1e-9 * (1.0 + xdot_flat.cwiseAbs().maxCoeff()))
     state.SkipWithError("flat and diagram derivatives differ");
-  state.counters["paired_ns"] = Median(d_ns);
-  state.counters["paired_base_ns"] = Median(f_ns);
-  state.counters["paired_ratio"] = Median(ratio);
+  // The fastest tenth of the windows: the core not shared at that moment.
+  const double d_fast = Quantile(d_ns, 0.1), f_fast = Quantile(f_ns, 0.1);
+  state.counters["paired_ns"] = d_fast;
+  state.counters["paired_base_ns"] = f_fast;
+  state.counters["paired_ratio"] = d_fast / f_fast;
+  // All windows: the typical ratio, including the windows under load.
+  state.counters["median_ratio"] = Quantile(ratio, 0.5);
+  state.counters["median_ns"] = Quantile(d_ns, 0.5);
+  state.counters["median_base_ns"] = Quantile(f_ns, 0.5);
 }
 BENCHMARK(BM_RhsPaired)->Name("RHSPaired/diagram")->MinTime(1.0);
 
