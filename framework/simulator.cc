@@ -5,6 +5,7 @@
 
 #include "framework/diagram.h"
 #include "framework/eigen_dense_solver.h"
+#include "framework/eigen_nvector.h"
 #include "framework/leaf_system.h"
 
 #include <arkode/arkode_arkstep.h>
@@ -566,6 +567,11 @@ void Simulator::Impl::CreateIntegrator() {
   if (SUNContext_Create(nullptr, &sunctx) != 0) throw Error("Simulator: SUNContext_Create failed");
   y = N_VNew_Serial(nint, sunctx);
   dky = N_VNew_Serial(nint, sunctx);
+  // Debian's SUNDIALS is built without optimization: its vector operations
+  // were 43 % of a run. The integrator clones y (and the clones copy the
+  // operations), so these two reach every vector it works with.
+  UseCompiledVectorOps(y);
+  UseCompiledVectorOps(dky);
   double* yd = N_VGetArrayPointer(y);
   if (nx > 0) {
     ConstVectorMap x = static_cast<const Context&>(context).all_continuous_state();
