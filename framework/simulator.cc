@@ -5,7 +5,7 @@
 
 #include "framework/diagram.h"
 #include "framework/eigen_dense_solver.h"
-#include "framework/eigen_nvector.h"
+#include "framework/compiled_vector_ops.h"
 #include "framework/leaf_system.h"
 
 #include <arkode/arkode_arkstep.h>

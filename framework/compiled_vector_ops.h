@@ -19,7 +19,7 @@
 // operations (e.g. N_VLinearCombination = scale, then linearsum(c[i], X[i],
 // 1, z, z) for i >= 1), NOT the serial module's own fused kernels, which round
 // differently. Step counts and every figure of the docs are therefore
-// unchanged; tests/simulator/eigen_nvector_test.cc checks each generic
+// unchanged; tests/simulator/compiled_vector_ops_test.cc checks each generic
 // function against a stock vector with memcmp. No operation touches the heap.
 //
 // Vectors keep their stock clone/destroy/space/array-pointer operations; clones

@@ -9,7 +9,7 @@
 // No __restrict: the stock loops are well defined for overlapping data and so
 // must these be.
 
-#include "framework/eigen_nvector.h"
+#include "framework/compiled_vector_ops.h"
 
 #include "framework/types.h"
 
@@ -19,13 +19,8 @@
 #include <string>
 
 // Contracting a * x + y into an FMA would round differently from Debian's
-// library (built for baseline x86-64, no FMA); keep it off on FMA targets
-// (after the includes: it applies to the functions defined below).
-#if defined(__clang__)
-#pragma clang fp contract(off)
-#elif defined(__GNUC__) && defined(__FP_FAST_FMA)
-#pragma GCC optimize("fp-contract=off")
-#endif
+// library (built for baseline x86-64, no FMA): CMakeLists.txt compiles this
+// file with -ffp-contract=off, which matters on FMA targets (-march=native).
 
 namespace blockwork {
 
