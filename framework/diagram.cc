@@ -261,24 +261,31 @@ void Diagram::ComputeSchedule() {
 
   // What the derivatives need: every vertex upstream of a stateful leaf's
   // inputs and cache entries (its DoCalcTimeDerivatives may read any of
-  // them). What the witness guards need: the same for each leaf with
-  // witness functions, and that leaf's own outputs.
+  // them). What the witness guards need: what each guard declares it reads,
+  // or else the same for its leaf, and that leaf's own outputs.
   const auto reversed = boost::make_reverse_graph(g);
-  auto upstream_of = [&](auto&& leaf_filter, bool with_outputs) {
-    std::vector<Vertex> seeds;
-    for (int k = 0; k < n_leaves; ++k) {
-      if (!leaf_filter(*leaves_[k])) continue;
-      for (int i = 0; i < leaves_[k]->num_input_ports(); ++i) seeds.push_back(in_v(k, i));
-      for (int c = 0; c < static_cast<int>(leaves_[k]->cache_entries().size()); ++c) seeds.push_back(cache_v(k, c));
-      if (with_outputs)
-        for (int j = 0; j < leaves_[k]->num_output_ports(); ++j) seeds.push_back(out_v(k, j));
-    }
-    return Reachable(reversed, seeds);
+  auto add_leaf = [&](int k, bool with_outputs, std::vector<Vertex>* seeds) {
+    const LeafSystem& leaf = *leaves_[k];
+    for (int i = 0; i < leaf.num_input_ports(); ++i) seeds->push_back(in_v(k, i));
+    for (int c = 0; c < static_cast<int>(leaf.cache_entries().size()); ++c) seeds->push_back(cache_v(k, c));
+    if (with_outputs)
+      for (int j = 0; j < leaf.num_output_ports(); ++j) seeds->push_back(out_v(k, j));
   };
-  const std::vector<char> for_derivatives =
-      upstream_of([](const LeafSystem& l) { return l.num_continuous_states() > 0; }, false);
-  const std::vector<char> for_witnesses =
-      upstream_of([](const LeafSystem& l) { return !l.witness_functions().empty(); }, true);
+  std::vector<Vertex> derivative_seeds, witness_seeds;
+  for (int k = 0; k < n_leaves; ++k) {
+    const LeafSystem& leaf = *leaves_[k];
+    if (leaf.num_continuous_states() > 0) add_leaf(k, false, &derivative_seeds);
+    for (const LeafSystem::WitnessFunction& w : leaf.witness_functions()) {
+      if (!w.reads_declared) {
+        add_leaf(k, true, &witness_seeds);
+        continue;
+      }
+      for (InputPortIndex i : w.inputs) witness_seeds.push_back(in_v(k, i));
+      for (CacheIndex c : w.caches) witness_seeds.push_back(cache_v(k, c));
+    }
+  }
+  const std::vector<char> for_derivatives = Reachable(reversed, derivative_seeds);
+  const std::vector<char> for_witnesses = Reachable(reversed, witness_seeds);
   for (EvalNode& e : evaluation_order_) {
     const Vertex v = e.cache >= 0 ? cache_v(e.leaf, e.cache) : out_v(e.leaf, e.port);
     e.for_derivatives = for_derivatives[v] != 0;

@@ -223,7 +223,25 @@ void LeafSystem::DeclareWitnessFunction(std::string name, CrossingDirection dire
                                         ContextHandler handler) {
   if (!guard) throw Error("DeclareWitnessFunction: witness '" + name + "' of system '" + this->name() +
                           "' needs a guard function");
-  witnesses_.push_back({std::move(name), direction, std::move(guard), std::move(handler)});
+  WitnessFunction w;
+  w.name = std::move(name);
+  w.direction = direction;
+  w.guard = std::move(guard);
+  w.handler = std::move(handler);
+  witnesses_.push_back(std::move(w));
+}
+
+void LeafSystem::DeclareWitnessFunction(std::string name, CrossingDirection direction, Feedthrough reads,
+                                        WitnessGuard guard, ContextHandler handler, std::vector<CacheIndex> caches) {
+  const std::string what = "witness '" + name + "'";
+  std::vector<InputPortIndex> inputs = ResolveFeedthrough("DeclareWitnessFunction", what, reads);
+  std::vector<CacheIndex> all_caches;
+  ResolveCaches("DeclareWitnessFunction", what, caches, &inputs, &all_caches);
+  DeclareWitnessFunction(std::move(name), direction, std::move(guard), std::move(handler));
+  WitnessFunction& w = witnesses_.back();
+  w.reads_declared = true;
+  w.inputs = std::move(inputs);
+  w.caches = std::move(all_caches);
 }
 
 void LeafSystem::DeclareInitializationEvent(ContextHandler handler) { init_events_.push_back(std::move(handler)); }

@@ -80,6 +80,11 @@ class LeafSystem : public System {
     CrossingDirection direction;
     WitnessGuard guard;
     ContextHandler handler;  // may change discrete state or reset continuous state
+    // What the guard reads, if declared: these inputs and cache entries only.
+    // Undeclared: every input, cache entry and output of the block.
+    bool reads_declared{false};
+    std::vector<InputPortIndex> inputs;
+    std::vector<CacheIndex> caches;
   };
 
   ~LeafSystem() override;
@@ -220,6 +225,14 @@ class LeafSystem : public System {
   /// crosses zero in `direction` and then calls `handler`.
   void DeclareWitnessFunction(std::string name, CrossingDirection direction, WitnessGuard guard,
                               ContextHandler handler);
+  /// The same for a guard that reads only the inputs `reads` (and the cache
+  /// entries `caches`; Feedthrough::None() for a guard on state and time):
+  /// before calling the guards, the simulator then evaluates only what those
+  /// depend on, not everything upstream of the block (its guards run at every
+  /// step). As with a port's feedthrough, the declaration is trusted: an input
+  /// the guard reads but does not declare holds the last evaluation's value.
+  void DeclareWitnessFunction(std::string name, CrossingDirection direction, Feedthrough reads, WitnessGuard guard,
+                              ContextHandler handler, std::vector<CacheIndex> caches = {});
   /// Runs once before the first step, in schedule order (upstream blocks'
   /// outputs are already valid), e.g. to start a filter at rest on its input.
   void DeclareInitializationEvent(ContextHandler handler);

@@ -20,7 +20,7 @@ ContactForceSensor::ContactForceSensor(ContactForceSensorParams params, std::str
   DeclareVectorOutputPort("F_n", 2, Feedthrough::On({x_}), &ContactForceSensor::CalcFn);
   DeclareVectorOutputPort("contact", 1, Feedthrough::On({x_}), &ContactForceSensor::CalcContact);
   DeclareWitnessFunction(
-      "penetration", CrossingDirection::kBoth,
+      "penetration", CrossingDirection::kBoth, Feedthrough::On({x_}),
       [this](const Context& c) { return Penetration(c.input(x_)); },
       [](Context&) {});  // nothing to change: the stop and restart is the point
 }

@@ -47,10 +47,10 @@ FrictionMRAC::FrictionMRAC(FrictionMracParams params, std::string name)
     // The handlers do nothing: stopping there restarts the integrator on the
     // other side of the switch.
     DeclareWitnessFunction(
-        "adaptation_speed", CrossingDirection::kBoth,
+        "adaptation_speed", CrossingDirection::kBoth, Feedthrough::On({xd_}),
         [this](const Context& c) { return std::abs(c.input(xd_)(0)) - params_.v_min; }, [](Context&) {});
     DeclareWitnessFunction(
-        "adaptation_load", CrossingDirection::kBoth,
+        "adaptation_load", CrossingDirection::kBoth, Feedthrough::On({f_s_}),
         [this](const Context& c) { return std::abs(c.input(f_s_)(1)) - params_.f_min; }, [](Context&) {});
   }
 }

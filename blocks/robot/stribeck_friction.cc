@@ -45,7 +45,7 @@ StribeckFriction::StribeckFriction(StribeckFrictionParams params, std::string na
   DeclareVectorOutputPort("mu", 1, Feedthrough::On({xd_}), &StribeckFriction::CalcMu);
   if (params_.sign_mode == SignMode::kExact) {
     DeclareWitnessFunction(
-        "sliding_velocity", CrossingDirection::kBoth,
+        "sliding_velocity", CrossingDirection::kBoth, Feedthrough::On({xd_}),
         [this](const Context& c) { return c.input(xd_)(0); },
         [](Context&) {});  // the stop at the reversal is the point
   }

@@ -108,5 +108,61 @@ TEST(EvaluationPlan, WitnessesEvaluateOnlyWhatTheirLeavesRead) {
   EXPECT_DOUBLE_EQ(xdot(0), -3.0 + 6.0);
 }
 
+// A witness whose guard declares that it reads input u only (not v).
+class WatchU : public LeafSystem {
+ public:
+  WatchU() : LeafSystem("watch_u") {
+    u_ = DeclareInputPort("u", 1);
+    DeclareInputPort("v", 1);
+    DeclareWitnessFunction("crossing", CrossingDirection::kBoth, Feedthrough::On({u_}),
+                           [this](const Context& c) { return c.input(u_)(0) - 1.0; }, [](Context&) {});
+  }
+  InputPortIndex u_;
+};
+
+TEST(EvaluationPlan, AWitnessThatDeclaresItsInputsEvaluatesOnlyThose) {
+  // lag -> fed -> watch_u.u (read by the guard) ; lag -> side -> watch_u.v (not read)
+  DiagramBuilder b("w");
+  auto* lag = b.AddSystem<test::TestLag>("lag", 1, -1.0, 3.0);
+  auto* fed = b.AddSystem<CountingGain>("fed");
+  auto* side = b.AddSystem<CountingGain>("side");
+  auto* watch = b.AddSystem<WatchU>();
+  b.Connect(lag->get_output_port(), fed->get_input_port());
+  b.Connect(fed->get_output_port(), watch->get_input_port("u"));
+  b.Connect(lag->get_output_port(), side->get_input_port());
+  b.Connect(side->get_output_port(), watch->get_input_port("v"));
+  b.Connect(lag->get_output_port(), lag->get_input_port("u"));
+  auto d = b.Build();
+  auto ctx = d->CreateDefaultContext();
+  d->EvalOutputsNeededByWitnesses(*ctx);
+  EXPECT_EQ(fed->calls, 1);
+  EXPECT_EQ(side->calls, 0);  // upstream of the block, but not of what the guard reads
+  EXPECT_DOUBLE_EQ(watch->witness_functions()[0].guard(ctx->GetSubsystemContext(*watch)), 6.0 - 1.0);
+  EXPECT_TRUE(watch->witness_functions()[0].reads_declared);
+  ASSERT_EQ(watch->witness_functions()[0].inputs.size(), 1u);
+  EXPECT_EQ(watch->witness_functions()[0].inputs[0], watch->u_);
+}
+
+TEST(EvaluationPlan, AWitnessCannotDeclareAnInputTheBlockDoesNotHave) {
+  class Bad : public LeafSystem {
+   public:
+    Bad() : LeafSystem("bad") {
+      DeclareInputPort("u", 1);
+      DeclareWitnessFunction("crossing", CrossingDirection::kBoth, Feedthrough::On({InputPortIndex(1)}),
+                             [](const Context&) { return 0.0; }, [](Context&) {});
+    }
+  };
+  try {
+    Bad bad;
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("DeclareWitnessFunction: witness 'crossing' of system 'bad'"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("input index 1, but the system has 1 input ports"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace blockwork
