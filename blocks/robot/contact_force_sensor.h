@@ -9,7 +9,7 @@
 // Inputs:  x (2, tool position).
 // Outputs: F_n (2), contact (1); both read x directly.
 // State:   none.
-// Events:  witness "penetration" = δ (both directions, no-op handler): the
+// Events:  witness "penetration" = δ (reads x; both directions, no-op handler): the
 //          onset of contact is a kink in f_n, so the simulator stops there
 //          and restarts the integrator instead of stepping over it. The guard
 //          reads the input x (the simulator evaluates outputs first).

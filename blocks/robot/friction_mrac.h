@@ -17,8 +17,9 @@
 //          s_r_prime (2, s'_r from RigidSubsystemController).
 // Outputs: mu_hat (1, a view of the state), Ft_hat (2, reads xd and F_s).
 // State:   [μ̂, λ̂, ρ̂, k̂], initially [0.1, 1.0, 0.5, 5].
-// Events:  witnesses "adaptation_speed" = s − v_min and "adaptation_load" =
-//          w − f_min (both directions, no-op handlers), unless
+// Events:  witnesses "adaptation_speed" = s − v_min (reads xd) and
+//          "adaptation_load" = w − f_min (reads F_s; both directions, no-op
+//          handlers), unless
 //          locate_guard_switches is false: the guard is a jump of the
 //          right-hand side, and a multistep integrator that steps across it
 //          lets the frozen estimates drift (~1e-6 per reversal).

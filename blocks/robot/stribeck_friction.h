@@ -11,8 +11,8 @@
 // Inputs:  xd (2, tool velocity), F_n (2, normal force [0, f_n]).
 // Outputs: F_t (2, reads xd and F_n), mu (1, the true μ(s), reads xd).
 // State:   none (the closed form holds).
-// Events:  in SignMode::kExact, witness "sliding_velocity" = ν (both
-//          directions, no-op handler): velocity reversal is a jump of f_t.
+// Events:  in SignMode::kExact, witness "sliding_velocity" = ν (reads xd;
+//          both directions, no-op handler): velocity reversal is a jump of f_t.
 // Params:  StribeckFrictionParams {μ_s 0.2, μ_c 0.15, ρ 1, k 10, sign kTanh,
 //          ε_v 1e-3 m/s}.
 #pragma once
