@@ -78,20 +78,18 @@ void FlexibleJointArm::CalcKinematics(const Context& c, ArmKinematics& k) const 
   k.x = ForwardKinematics(g, q);
   k.J = Jacobian(g, q);
   k.xd = k.J * qd;
+  k.Jdot_qd = JacobianDot(g, q, qd) * qd;
+  // M is symmetric positive definite for every q (det = m2 l1² l2² (m1 + m2 s2²) > 0);
+  // Eigen's fixed-size 2×2 inverse is closed form and does not allocate.
+  k.M_inv = MassMatrix(g, q).inverse();
   k.tau_j = params_.Kj.cwiseProduct(Theta(c) - q);
+  k.rhs_free = k.tau_j - CoriolisMatrix(g, q, qd) * qd - Gravity(g, q);
 }
 
 void FlexibleJointArm::CalcAcceleration(const Context& c, ArmAcceleration& a) const {
   const ArmKinematics& k = c.cache<ArmKinematics>(kinematics_);
-  const ArmGeometry& g = params_.geometry;
-  const Vec2 q = Q(c), qd = Qd(c);
-  a.Jdot_qd = JacobianDot(g, q, qd) * qd;
-  // M is symmetric positive definite for every q (det = m2 l1² l2² (m1 + m2 s2²) > 0);
-  // Eigen's fixed-size 2×2 inverse is closed form and does not allocate.
-  a.M_inv = MassMatrix(g, q).inverse();
-  a.rhs_free = k.tau_j - CoriolisMatrix(g, q, qd) * qd - Gravity(g, q);
-  a.qdd = a.M_inv * (a.rhs_free - k.J.transpose() * Vec2(c.input(F_s_)));
-  a.xdd = k.J * a.qdd + a.Jdot_qd;
+  a.qdd = k.M_inv * (k.rhs_free - k.J.transpose() * Vec2(c.input(F_s_)));
+  a.xdd = k.J * a.qdd + k.Jdot_qd;
 }
 
 void FlexibleJointArm::DoCalcTimeDerivatives(const Context& c, VectorRef xdot) const {

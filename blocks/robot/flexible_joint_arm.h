@@ -12,12 +12,9 @@
 //          the state. q̈ does not read u: u acts on θ̈, and q̈ sees the motors
 //          only through τ_j, which is state. q, qd, theta, thetad are views
 //          of the state; tau_j, x, xd, qdd, xdd views of the cache entries.
-// Cache:   "kinematics" (state only, once per evaluation): x, ẋ, J and τ_j,
-//          all that the contact and friction blocks (and witness functions
-//          on them) need; "acceleration" (reads F_s): J̇q̇, M⁻¹, τ_j − C q̇ − G,
-//          q̈ = M⁻¹(τ_j − C q̇ − G − Jᵀ F_s) and ẍ, shared by the ports and the
-//          derivatives. The split keeps M, C, G and J̇ out of evaluations that
-//          need only the pose (the simulator's witness functions, every step).
+// Cache:   "kinematics" (state only, once per evaluation): x, ẋ, J, J̇q̇, M⁻¹,
+//          τ_j and τ_j − C q̇ − G; "acceleration" (reads F_s): q̈ = M⁻¹(τ_j − C q̇
+//          − G − Jᵀ F_s) and ẍ, shared by the ports and the derivatives.
 // State:   [q (2), q̇ (2), θ (2), θ̇ (2)].
 // Params:  FlexibleJointArmParams (geometry, H_m, K_j diagonals, initial state);
 //          SpecInitialCondition() gives the spec §9 start.
@@ -42,19 +39,18 @@ struct FlexibleJointArmParams {
   void Validate(const std::string& name) const;
 };
 
-/// The pose and τ_j, computed once per evaluation: what the ports x, ẋ, τ_j
-/// and the blocks reading them need.
+/// What every port and the derivatives share, computed once per evaluation.
 struct ArmKinematics {
   Vec2 x{Vec2::Zero()}, xd{Vec2::Zero()};  // tool position FK(q) and velocity J q̇
   Mat2 J{Mat2::Zero()};                    // tool Jacobian
+  Vec2 Jdot_qd{Vec2::Zero()};              // J̇ q̇
+  Mat2 M_inv{Mat2::Zero()};                // M(q)⁻¹
   Vec2 tau_j{Vec2::Zero()};                // K_j (θ − q)
+  Vec2 rhs_free{Vec2::Zero()};             // τ_j − C(q, q̇) q̇ − G(q): link torques without the contact force
 };
 
-/// The dynamics, q̈ and ẍ; q̈ reads the contact force (computed after "kinematics").
+/// q̈ and ẍ, which read the contact force (computed after "kinematics").
 struct ArmAcceleration {
-  Vec2 Jdot_qd{Vec2::Zero()};   // J̇ q̇
-  Mat2 M_inv{Mat2::Zero()};     // M(q)⁻¹
-  Vec2 rhs_free{Vec2::Zero()};  // τ_j − C(q, q̇) q̇ − G(q): link torques without the contact force
   Vec2 qdd{Vec2::Zero()};
   Vec2 xdd{Vec2::Zero()};  // J q̈ + J̇ q̇
 };
