@@ -316,8 +316,7 @@ void Diagram::ComputeSchedule() {
     AddOutputPort(exported_outputs_[j].name, exported_outputs_[j].source->size(), ft[j], nullptr);
 }
 
-template <class Plan>
-void Diagram::Run(const Plan& plan) {
+void Diagram::Run(const std::vector<Context::OutputStep>& plan) {
   for (const Context::OutputStep& s : plan) {
     if (s.member != nullptr) (s.leaf->*s.member)(*s.context, VectorMap(s.buffer, s.size));
     else if (s.calc != nullptr) (*s.calc)(*s.context, VectorMap(s.buffer, s.size));

@@ -91,8 +91,7 @@ class Diagram final : public System {
   void DoEvalAllOutputs(const Context& context) const override;
   void DoEvalOutputsNotNeededByDerivatives(const Context& context) const override;
   void DoEvalOutputsNeededByWitnesses(const Context& context) const override;
-  template <class Plan>
-  static void Run(const Plan& plan);  // one evaluation plan of a context
+  static void Run(const std::vector<Context::OutputStep>& plan);  // one evaluation plan of a context
   void DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const override;
   void DoCalcAllTimeDerivatives(const Context& context, VectorRef derivatives) const override;
 
@@ -117,7 +116,7 @@ class Diagram final : public System {
     int port;   // an output port, or -1
     int cache;  // a cache entry, or -1
     bool for_derivatives;  // some stateful leaf's input or cache entry depends on it
-    bool for_witnesses;    // some witness guard's leaf depends on it
+    bool for_witnesses;    // some witness guard reads it, directly or not
   };
   std::vector<EvalNode> evaluation_order_;  // schedule_ with the cache entries
   std::map<const System*, int> leaf_index_;

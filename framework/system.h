@@ -160,9 +160,10 @@ class System {
   /// EvalAllOutputs would make it. For a lone leaf, all its outputs.
   void EvalOutputsNotNeededByDerivatives(const Context& context) const;
 
-  /// The outputs and cache entries that the leaves with witness functions
-  /// read (their inputs, cache entries and own outputs, and all upstream of
-  /// them): enough to evaluate every witness guard. For a lone leaf, all.
+  /// The outputs and cache entries that the witness guards read, and all
+  /// upstream of them: the inputs and cache entries a guard declares, or, for
+  /// a guard that declares nothing, its leaf's inputs, cache entries and own
+  /// outputs. Enough to evaluate every witness guard. For a lone leaf, all.
   void EvalOutputsNeededByWitnesses(const Context& context) const;
 
   /// Throws a clear error if `context` was not created by this system.
