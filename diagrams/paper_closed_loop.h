@@ -101,6 +101,9 @@ struct ClosedLoopOptions {
   /// simulator.atol_per_state unless that is already set. See
   /// docs/performance.md §3: these states limit BDF's step.
   double observer_atol{0.0};
+  /// The observer's states' absolute tolerance in effect: observer_atol, or
+  /// simulator.atol when it is 0.
+  double effective_observer_atol() const { return observer_atol > 0.0 ? observer_atol : simulator.atol; }
   std::string variant{"nominal"};
   double log_period{1e-3};            // trace rate (1 kHz)
   bool log{true};                     // add the trace logger

@@ -201,7 +201,7 @@ std::string MetricsJson(const RunResult& r, const ClosedLoopOptions& o, double t
     << "  \"max_abs_u_1_10\": " << Num(m.max_abs_u_1_10) << ",\n"
     << "  \"solver\": {\"integrator\": \"" << to_string(o.simulator.integrator) << "\", \"rtol\": "
     << Num(o.simulator.rtol) << ", \"atol\": " << Num(o.simulator.atol)
-    << ", \"observer_atol\": " << Num(o.observer_atol > 0 ? o.observer_atol : o.simulator.atol)
+    << ", \"observer_atol\": " << Num(o.effective_observer_atol())
     << ", \"max_nonlinear_iterations\": " << o.simulator.max_nonlinear_iterations << ", \"steps\": " << r.stats.steps
     << ", \"rhs_evals\": " << r.stats.rhs_evals << ", \"jacobian_evals\": " << r.stats.jacobian_evals
     << ", \"events\": " << r.stats.events() << ", \"error_test_failures\": " << r.stats.error_test_failures
@@ -254,7 +254,7 @@ std::string MetricsMarkdown(const RunResult& r, const ClosedLoopOptions& o, cons
     << "| integrator | rtol | atol | observer atol | Newton iterations | steps | rhs evals | Jacobian evals | events | wall time [s] |\n"
     << "|---|---|---|---|---|---|---|---|---|---|\n"
     << "| " << to_string(o.simulator.integrator) << " | " << Num(o.simulator.rtol) << " | "
-    << Num(o.simulator.atol) << " | " << Num(o.observer_atol > 0 ? o.observer_atol : o.simulator.atol) << " | "
+    << Num(o.simulator.atol) << " | " << Num(o.effective_observer_atol()) << " | "
     << (o.simulator.max_nonlinear_iterations > 0 ? std::to_string(o.simulator.max_nonlinear_iterations)
                                                  : std::string("method default"))
     << " | " << r.stats.steps << " | " << r.stats.rhs_evals << " | "
