@@ -3,9 +3,9 @@
 // below follows it step by step (AdvanceTo, ProcessEventsAt).
 #include "framework/simulator.h"
 
+#include "framework/compiled_vector_ops.h"
 #include "framework/diagram.h"
 #include "framework/eigen_dense_solver.h"
-#include "framework/compiled_vector_ops.h"
 #include "framework/leaf_system.h"
 
 #include <arkode/arkode_arkstep.h>

@@ -101,5 +101,4 @@ void FlexibleJointArm::DoCalcTimeDerivatives(const Context& c, VectorRef xdot) c
   xdot.segment<2>(6) = (u - tau_j).cwiseQuotient(params_.Hm);
 }
 
-
 }  // namespace blockwork::robot

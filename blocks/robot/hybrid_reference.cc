@@ -93,5 +93,4 @@ void HybridReference::CalcValue(const Context& c, HybridReferenceValue& v) const
   v = EvaluateHybridReference(params_, c.time());
 }
 
-
 }  // namespace blockwork::robot
