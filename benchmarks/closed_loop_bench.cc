@@ -121,23 +121,25 @@ void BM_RhsPaired(benchmark::State& state) {
   Vector xdot_flat(25), xdot_diagram(25);
   constexpr int kWindow = 64;
   using Clock = std::chrono::steady_clock;
-  auto time_flat = [&] {
+  // ns per call of `call` over one window.
+  auto window_ns = [](auto&& call) {
     const auto start = Clock::now();
-    for (int k = 0; k < kWindow; ++k) {
+    for (int k = 0; k < kWindow; ++k) call();
+    return std::chrono::duration<double, std::nano>(Clock::now() - start).count() / kWindow;
+  };
+  auto time_flat = [&] {
+    return window_ns([&] {
       flat.Derivatives(t, x0.data(), xdot_flat.data());
       benchmark::DoNotOptimize(xdot_flat.data());
       benchmark::ClobberMemory();
-    }
-    return std::chrono::duration<double, std::nano>(Clock::now() - start).count() / kWindow;
+    });
   };
   auto time_diagram = [&] {
-    const auto start = Clock::now();
-    for (int k = 0; k < kWindow; ++k) {
+    return window_ns([&] {
       loop.diagram->CalcTimeDerivatives(*ctx, xdot_diagram);
       benchmark::DoNotOptimize(xdot_diagram.data());
       benchmark::ClobberMemory();
-    }
-    return std::chrono::duration<double, std::nano>(Clock::now() - start).count() / kWindow;
+    });
   };
   std::vector<double> f_ns, d_ns, ratio;
   bool flat_first = true;
