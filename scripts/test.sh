@@ -15,9 +15,12 @@ cmake --build build -j"$jobs"
 (cd build && ctest --output-on-failure -j"$jobs")
 
 if [ "$fast" -eq 0 ]; then
-  # Sanitized build: tests only (no benchmarks/examples), optimized so the
-  # simulation tests stay fast; any report fails the run.
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBLOCKWORK_SANITIZE=ON \
+  # Sanitized build: tests only (no benchmarks/examples); any report fails
+  # the run. -O1 -g1: half the compile time of RelWithDebInfo's -O2 -g (UBSan's
+  # checks are costly to optimize), the same test time, and stack traces with
+  # file and line.
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+        -DBLOCKWORK_SANITIZE=ON \
         -DBLOCKWORK_BUILD_BENCHMARKS=OFF -DBLOCKWORK_BUILD_EXAMPLES=OFF
   cmake --build build-asan -j"$jobs"
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
