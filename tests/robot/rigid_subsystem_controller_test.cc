@@ -7,7 +7,7 @@
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include "support/allocation_counter.h"
 #include "support/evaluation_allocations.h"
@@ -270,7 +270,9 @@ LoopResult RunIdealTorqueLoop(const RigidSubsystemControllerParams& params, doub
     }
     const Mat2 J_inv = Jacobian(g, q).inverse();
     const Mat2 h_r = J_inv.transpose() * MassMatrix(g, q) * J_inv;
-    r.max_hr_eig = std::max(r.max_hr_eig, Eigen::SelfAdjointEigenSolver<Mat2>(h_r).eigenvalues()(1));
+    // Largest eigenvalue of the symmetric 2x2 H_r, in closed form.
+    const double mean = 0.5 * (h_r(0, 0) + h_r(1, 1)), half_diff = 0.5 * (h_r(0, 0) - h_r(1, 1));
+    r.max_hr_eig = std::max(r.max_hr_eig, mean + std::hypot(half_diff, 0.5 * (h_r(0, 1) + h_r(1, 0))));
     const double power = sp.dot(params.r.cwiseProduct(sp));
     if (first) {
       r.v0 = v;
