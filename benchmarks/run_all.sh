@@ -9,11 +9,20 @@ ROOT=$(dirname "$HERE")
 BUILD=${1:-$ROOT/build-bench}
 OUT=${2:-$BUILD/perf}
 mkdir -p "$OUT"
+# All four, or the figure (which reads three of them) would be drawn from
+# missing data over the committed one.
 for p in framework_overhead scale vanderpol closed_loop; do
-  if [ -x "$BUILD/benchmarks/bench_$p" ]; then
-    echo "== bench_$p"
-    "$BUILD/benchmarks/bench_$p" --benchmark_counters_tabular=true --summary_tsv="$OUT/$p.tsv" | tee "$OUT/$p.txt"
+  if [ ! -x "$BUILD/benchmarks/bench_$p" ]; then
+    echo "run_all.sh: $BUILD/benchmarks/bench_$p is not built; build all four first:" >&2
+    echo "  cmake --build $BUILD -j2 --target bench_framework_overhead bench_scale bench_vanderpol bench_closed_loop" >&2
+    exit 1
   fi
+done
+for p in framework_overhead scale vanderpol closed_loop; do
+  echo "== bench_$p"
+  # No pipe into tee: sh has no pipefail, and a failed program must stop the script.
+  "$BUILD/benchmarks/bench_$p" --benchmark_counters_tabular=true --summary_tsv="$OUT/$p.tsv" > "$OUT/$p.txt"
+  cat "$OUT/$p.txt"
 done
 # Stiff chain: N, solver, cpu ns, steps (from the counters column).
 awk -F'\t' '$1 == "StiffChain" {
