@@ -9,16 +9,17 @@ ROOT=$(dirname "$HERE")
 BUILD=${1:-$ROOT/build-bench}
 OUT=${2:-$BUILD/perf}
 mkdir -p "$OUT"
-# All four, or the figure (which reads three of them) would be drawn from
+PROGRAMS="framework_overhead scale vanderpol closed_loop"
+# All of them, or the figure (which reads three) would be drawn from
 # missing data over the committed one.
-for p in framework_overhead scale vanderpol closed_loop; do
+for p in $PROGRAMS; do
   if [ ! -x "$BUILD/benchmarks/bench_$p" ]; then
-    echo "run_all.sh: $BUILD/benchmarks/bench_$p is not built; build all four first:" >&2
-    echo "  cmake --build $BUILD -j2 --target bench_framework_overhead bench_scale bench_vanderpol bench_closed_loop" >&2
+    echo "run_all.sh: $BUILD/benchmarks/bench_$p is not built; build all of them first:" >&2
+    echo "  cmake --build $BUILD -j2 --target$(printf ' bench_%s' $PROGRAMS)" >&2
     exit 1
   fi
 done
-for p in framework_overhead scale vanderpol closed_loop; do
+for p in $PROGRAMS; do
   echo "== bench_$p"
   # No pipe into tee: sh has no pipefail, and a failed program must stop the script.
   "$BUILD/benchmarks/bench_$p" --benchmark_counters_tabular=true --summary_tsv="$OUT/$p.tsv" > "$OUT/$p.txt"
