@@ -58,8 +58,9 @@ class FlatClosedLoop {
     const Vec2 q(x[arm_ + 0], x[arm_ + 1]), qd(x[arm_ + 2], x[arm_ + 3]);
     const Vec2 th(x[arm_ + 4], x[arm_ + 5]), thd(x[arm_ + 6], x[arm_ + 7]);
     const Vec2 tau_j = o_.arm.Kj.cwiseProduct(th - q);
-    const Mat2 J = Jacobian(g, q);
-    const Vec2 X = ForwardKinematics(g, q);
+    const ArmTrig trig(q);  // once for the plant's six kernels
+    const Mat2 J = Jacobian(g, trig);
+    const Vec2 X = ForwardKinematics(g, trig);
     const Vec2 Xd = J * qd;
     const double delta = o_.contact.y_s - X(1);
     const Vec2 F_n(0.0, delta > 0.0 ? -o_.contact.K_s * delta : 0.0);
@@ -69,9 +70,9 @@ class FlatClosedLoop {
                        SignFunction(o_.friction.sign_mode, nu, o_.friction.eps_v),
                    0.0);
     const Vec2 F_s = F_n + F_t;
-    const Vec2 rhs_free = tau_j - CoriolisMatrix(g, q, qd) * qd - Gravity(g, q);
-    const Vec2 qdd = MassMatrix(g, q).inverse() * (rhs_free - J.transpose() * F_s);
-    const Vec2 Xdd = J * qdd + JacobianDot(g, q, qd) * qd;
+    const Vec2 rhs_free = tau_j - CoriolisMatrix(g, trig, qd) * qd - Gravity(g, trig);
+    const Vec2 qdd = MassMatrix(g, trig).inverse() * (rhs_free - J.transpose() * F_s);
+    const Vec2 Xdd = J * qdd + JacobianDot(g, trig, qd) * qd;
     const Vec2 tau_j_meas = tau_j + Vec2::Zero();  // torque sensor, noise 0
 
     // ---- controller: reference, MRAC output, rigid controller (§4, §5, §8) --
@@ -83,16 +84,19 @@ class FlatClosedLoop {
 
     const RigidSubsystemControllerParams& rp = o_.rigid;
     const ArmGeometry& gr = rp.geometry;
-    const Mat2 Jr = Jacobian(gr, q);  // the controller's model of J (its own geometry)
-    const Vec2 e = ForwardKinematics(gr, q) - ref.x;
+    // The controller works on the measured q (here the same numbers) with its
+    // own model, as the block does: its own sines and cosines and its own J.
+    const ArmTrig trig_r(q);
+    const Mat2 Jr = Jacobian(gr, trig_r);
+    const Vec2 e = ForwardKinematics(gr, trig_r) - ref.x;
     const Vec2 ed = Jr * qd - ref.xd;
     const Vec2 s_prime = ed + rp.lambda_r.cwiseProduct(e);
     const Mat2 J_inv = Jr.inverse();
     const Vec2 v_r = ref.xd - rp.lambda_r.cwiseProduct(e);
     const Vec2 vd_r = ref.xdd - rp.lambda_r.cwiseProduct(ed);
     const Vec2 qd_r = J_inv * v_r;
-    const Vec2 qdd_r = J_inv * (vd_r - JacobianDot(gr, q, qd) * qd_r);
-    const Mat25 Y = Regressor(gr, q, qd, qd_r, qdd_r);
+    const Vec2 qdd_r = J_inv * (vd_r - JacobianDot(gr, trig_r, qd) * qd_r);
+    const Mat25 Y = Regressor(trig_r, qd, qd_r, qdd_r);
     Vec5 p_hat;
     for (int i = 0; i < 5; ++i) p_hat(i) = x[rigid_ + i];
     const Vec2 f_task = -rp.r.cwiseProduct(s_prime) + F_n + Ft_hat;

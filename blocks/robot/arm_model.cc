@@ -37,70 +37,60 @@ Vec5 LinkParameters(const ArmGeometry& g) {
   return p;
 }
 
-Mat2 MassMatrix(const ArmGeometry& g, const Vec2& q) {
-  const double c2 = std::cos(q(1));
+ArmTrig::ArmTrig(const Vec2& q)
+    : s1(std::sin(q(0))), c1(std::cos(q(0))), s2(std::sin(q(1))), c2(std::cos(q(1))),
+      s12(std::sin(q(0) + q(1))), c12(std::cos(q(0) + q(1))) {}
+
+Mat2 MassMatrix(const ArmGeometry& g, const ArmTrig& t) {
   const double a = (g.m1 + g.m2) * g.l1 * g.l1;
   const double b = g.m2 * g.l2 * g.l2;
   const double h = g.m2 * g.l1 * g.l2;
   Mat2 M;
-  M << a + b + 2.0 * h * c2, b + h * c2,
-       b + h * c2, b;
+  M << a + b + 2.0 * h * t.c2, b + h * t.c2,
+       b + h * t.c2, b;
   return M;
 }
 
-Mat2 CoriolisMatrix(const ArmGeometry& g, const Vec2& q, const Vec2& qd) {
+Mat2 CoriolisMatrix(const ArmGeometry& g, const ArmTrig& t, const Vec2& qd) {
   // Christoffel form: C = h s2 [[−q̇2, −(q̇1+q̇2)], [q̇1, 0]], h = m2 l1 l2.
-  const double hs = g.m2 * g.l1 * g.l2 * std::sin(q(1));
+  const double hs = g.m2 * g.l1 * g.l2 * t.s2;
   Mat2 C;
   C << -hs * qd(1), -hs * (qd(0) + qd(1)),
         hs * qd(0), 0.0;
   return C;
 }
 
-Vec2 Gravity(const ArmGeometry& g, const Vec2& q) {
-  const double c1 = std::cos(q(0));
-  const double c12 = std::cos(q(0) + q(1));
-  return Vec2((g.m1 + g.m2) * g.g0 * g.l1 * c1 + g.m2 * g.g0 * g.l2 * c12,
-              g.m2 * g.g0 * g.l2 * c12);
+Vec2 Gravity(const ArmGeometry& g, const ArmTrig& t) {
+  return Vec2((g.m1 + g.m2) * g.g0 * g.l1 * t.c1 + g.m2 * g.g0 * g.l2 * t.c12,
+              g.m2 * g.g0 * g.l2 * t.c12);
 }
 
-Vec2 ForwardKinematics(const ArmGeometry& g, const Vec2& q) {
-  const double q12 = q(0) + q(1);
-  return Vec2(g.l1 * std::cos(q(0)) + g.l2 * std::cos(q12),
-              g.l1 * std::sin(q(0)) + g.l2 * std::sin(q12));
+Vec2 ForwardKinematics(const ArmGeometry& g, const ArmTrig& t) {
+  return Vec2(g.l1 * t.c1 + g.l2 * t.c12, g.l1 * t.s1 + g.l2 * t.s12);
 }
 
-Mat2 Jacobian(const ArmGeometry& g, const Vec2& q) {
-  const double q12 = q(0) + q(1);
-  const double s1 = std::sin(q(0)), c1 = std::cos(q(0));
-  const double s12 = std::sin(q12), c12 = std::cos(q12);
+Mat2 Jacobian(const ArmGeometry& g, const ArmTrig& t) {
   Mat2 J;
-  J << -g.l1 * s1 - g.l2 * s12, -g.l2 * s12,
-        g.l1 * c1 + g.l2 * c12,  g.l2 * c12;
+  J << -g.l1 * t.s1 - g.l2 * t.s12, -g.l2 * t.s12,
+        g.l1 * t.c1 + g.l2 * t.c12,  g.l2 * t.c12;
   return J;
 }
 
-Mat2 JacobianDot(const ArmGeometry& g, const Vec2& q, const Vec2& qd) {
-  const double q12 = q(0) + q(1);
+Mat2 JacobianDot(const ArmGeometry& g, const ArmTrig& t, const Vec2& qd) {
   const double w12 = qd(0) + qd(1);
-  const double s1 = std::sin(q(0)), c1 = std::cos(q(0));
-  const double s12 = std::sin(q12), c12 = std::cos(q12);
   Mat2 Jd;
-  Jd << -g.l1 * c1 * qd(0) - g.l2 * c12 * w12, -g.l2 * c12 * w12,
-        -g.l1 * s1 * qd(0) - g.l2 * s12 * w12, -g.l2 * s12 * w12;
+  Jd << -g.l1 * t.c1 * qd(0) - g.l2 * t.c12 * w12, -g.l2 * t.c12 * w12,
+        -g.l1 * t.s1 * qd(0) - g.l2 * t.s12 * w12, -g.l2 * t.s12 * w12;
   return Jd;
 }
 
-Mat25 Regressor(const ArmGeometry& /*g*/, const Vec2& q, const Vec2& qd, const Vec2& a,
-                const Vec2& b) {
+Mat25 Regressor(const ArmTrig& t, const Vec2& qd, const Vec2& a, const Vec2& b) {
   // Columns multiply p = [(m1+m2)l1², m2 l2², m2 l1 l2, (m1+m2) l1 g0, m2 l2 g0];
-  // the geometry enters only through p, hence g is unused.
-  const double c2 = std::cos(q(1)), s2 = std::sin(q(1));
-  const double c1 = std::cos(q(0)), c12 = std::cos(q(0) + q(1));
+  // the geometry enters only through p, so Y takes none.
   Mat25 Y;
-  Y << b(0), b(0) + b(1), c2 * (2.0 * b(0) + b(1)) - s2 * (qd(1) * a(0) + (qd(0) + qd(1)) * a(1)),
-           c1, c12,
-       0.0, b(0) + b(1), c2 * b(0) + s2 * qd(0) * a(0), 0.0, c12;
+  Y << b(0), b(0) + b(1), t.c2 * (2.0 * b(0) + b(1)) - t.s2 * (qd(1) * a(0) + (qd(0) + qd(1)) * a(1)),
+           t.c1, t.c12,
+       0.0, b(0) + b(1), t.c2 * b(0) + t.s2 * qd(0) * a(0), 0.0, t.c12;
   return Y;
 }
 

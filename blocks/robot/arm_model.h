@@ -29,15 +29,39 @@ struct ArmGeometry {
 /// p = [(m1+m2) l1², m2 l2², m2 l1 l2, (m1+m2) l1 g0, m2 l2 g0].
 Vec5 LinkParameters(const ArmGeometry& g);
 
-Mat2 MassMatrix(const ArmGeometry& g, const Vec2& q);
+/// The sines and cosines every kernel below needs: of q1, q2 and q1 + q2.
+/// The libm calls are most of a kernel's cost, so a block that evaluates
+/// several kernels at one q computes these once and passes them to each.
+struct ArmTrig {
+  explicit ArmTrig(const Vec2& q);
+  double s1, c1, s2, c2, s12, c12;
+};
+
+Mat2 MassMatrix(const ArmGeometry& g, const ArmTrig& t);
 /// Christoffel-form C(q, q̇) (Ṁ − 2C skew-symmetric).
-Mat2 CoriolisMatrix(const ArmGeometry& g, const Vec2& q, const Vec2& qd);
-Vec2 Gravity(const ArmGeometry& g, const Vec2& q);
-Vec2 ForwardKinematics(const ArmGeometry& g, const Vec2& q);
-Mat2 Jacobian(const ArmGeometry& g, const Vec2& q);
-Mat2 JacobianDot(const ArmGeometry& g, const Vec2& q, const Vec2& qd);
-/// Y such that M(q) b + C(q,q̇) a + G(q) = Y p (closed form, 2×5).
-Mat25 Regressor(const ArmGeometry& g, const Vec2& q, const Vec2& qd, const Vec2& a, const Vec2& b);
+Mat2 CoriolisMatrix(const ArmGeometry& g, const ArmTrig& t, const Vec2& qd);
+Vec2 Gravity(const ArmGeometry& g, const ArmTrig& t);
+Vec2 ForwardKinematics(const ArmGeometry& g, const ArmTrig& t);
+Mat2 Jacobian(const ArmGeometry& g, const ArmTrig& t);
+Mat2 JacobianDot(const ArmGeometry& g, const ArmTrig& t, const Vec2& qd);
+/// Y such that M(q) b + C(q,q̇) a + G(q) = Y p (closed form, 2×5); the
+/// geometry enters only through p = LinkParameters(g).
+Mat25 Regressor(const ArmTrig& t, const Vec2& qd, const Vec2& a, const Vec2& b);
+
+// The same kernels at q, for single uses (tests, set-up, plots).
+inline Mat2 MassMatrix(const ArmGeometry& g, const Vec2& q) { return MassMatrix(g, ArmTrig(q)); }
+inline Mat2 CoriolisMatrix(const ArmGeometry& g, const Vec2& q, const Vec2& qd) {
+  return CoriolisMatrix(g, ArmTrig(q), qd);
+}
+inline Vec2 Gravity(const ArmGeometry& g, const Vec2& q) { return Gravity(g, ArmTrig(q)); }
+inline Vec2 ForwardKinematics(const ArmGeometry& g, const Vec2& q) {
+  return ForwardKinematics(g, ArmTrig(q));
+}
+inline Mat2 Jacobian(const ArmGeometry& g, const Vec2& q) { return Jacobian(g, ArmTrig(q)); }
+inline Mat2 JacobianDot(const ArmGeometry& g, const Vec2& q, const Vec2& qd) {
+  return JacobianDot(g, ArmTrig(q), qd);
+}
+
 /// Elbow-up (q2 > 0) inverse kinematics of tool position x; throws if out of reach.
 Vec2 InverseKinematicsElbowUp(const ArmGeometry& g, const Vec2& x);
 

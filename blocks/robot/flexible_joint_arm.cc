@@ -75,15 +75,16 @@ double FlexibleJointArm::Energy(const Eigen::Ref<const Vector>& x) const {
 void FlexibleJointArm::CalcKinematics(const Context& c, ArmKinematics& k) const {
   const ArmGeometry& g = params_.geometry;
   const Vec2 q = Q(c), qd = Qd(c);
-  k.x = ForwardKinematics(g, q);
-  k.J = Jacobian(g, q);
+  const ArmTrig t(q);  // once for all six kernels
+  k.x = ForwardKinematics(g, t);
+  k.J = Jacobian(g, t);
   k.xd = k.J * qd;
-  k.Jdot_qd = JacobianDot(g, q, qd) * qd;
+  k.Jdot_qd = JacobianDot(g, t, qd) * qd;
   // M is symmetric positive definite for every q (det = m2 l1² l2² (m1 + m2 s2²) > 0);
   // Eigen's fixed-size 2×2 inverse is closed form and does not allocate.
-  k.M_inv = MassMatrix(g, q).inverse();
+  k.M_inv = MassMatrix(g, t).inverse();
   k.tau_j = params_.Kj.cwiseProduct(Theta(c) - q);
-  k.rhs_free = k.tau_j - CoriolisMatrix(g, q, qd) * qd - Gravity(g, q);
+  k.rhs_free = k.tau_j - CoriolisMatrix(g, t, qd) * qd - Gravity(g, t);
 }
 
 void FlexibleJointArm::CalcAcceleration(const Context& c, ArmAcceleration& a) const {

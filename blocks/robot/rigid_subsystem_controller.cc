@@ -82,23 +82,22 @@ void RigidSubsystemController::CalcErrors(const Context& c, Errors& err) const {
   const Vec2 q = c.input(q_);
   const Vec2 qd = c.input(qd_);
   const ArmGeometry& g = params_.geometry;
-  err.J = Jacobian(g, q);
-  err.e = ForwardKinematics(g, q) - Vec2(c.input(x_d_));
+  err.trig = ArmTrig(q);
+  err.J = Jacobian(g, err.trig);
+  err.e = ForwardKinematics(g, err.trig) - Vec2(c.input(x_d_));
   err.ed = err.J * qd - Vec2(c.input(xd_d_));
   err.s_prime = err.ed + params_.lambda_r.cwiseProduct(err.e);
 }
 
 void RigidSubsystemController::CalcRegressor(const Context& c, RegressorValue& r) const {
   const Errors& err = c.cache<Errors>(errors_);
-  const Vec2 q = c.input(q_);
   const Vec2 qd = c.input(qd_);
-  const ArmGeometry& g = params_.geometry;
   const Mat2 J_inv = err.J.inverse();  // closed-form 2×2 inverse, no allocation
   const Vec2 v_r = Vec2(c.input(xd_d_)) - params_.lambda_r.cwiseProduct(err.e);
   const Vec2 vd_r = Vec2(c.input(xdd_d_)) - params_.lambda_r.cwiseProduct(err.ed);
   r.qd_r = J_inv * v_r;
-  const Vec2 qdd_r = J_inv * (vd_r - JacobianDot(g, q, qd) * r.qd_r);
-  r.Y = Regressor(g, q, qd, r.qd_r, qdd_r);
+  const Vec2 qdd_r = J_inv * (vd_r - JacobianDot(params_.geometry, err.trig, qd) * r.qd_r);
+  r.Y = Regressor(err.trig, qd, r.qd_r, qdd_r);
 }
 
 Vec2 RigidSubsystemController::CalcReferenceJointVelocity(const Context& c) const {

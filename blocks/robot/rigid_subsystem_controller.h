@@ -17,8 +17,9 @@
 //   tau_md (2)     desired joint torque; reads every input.
 //   s_r_prime (2)  s'_r; reads q, qd, x_d, xd_d only (not xdd_d, F_n, Ft_hat).
 //   s_r (2)        hybrid s_r = (Σ + T K_s) s'_r, for plots; same feedthrough.
-// Caches: "errors" (e, ė, s'_r, J; reads q, qd, x_d, xd_d) and "regressor"
-//   (Y, q̇_r; also reads xdd_d), computed once per evaluation for the three
+// Caches: "errors" (e, ė, s'_r, J and the sines and cosines of q; reads q,
+//   qd, x_d, xd_d) and "regressor" (Y, q̇_r; also reads xdd_d), computed
+//   once per evaluation for the three
 //   ports and dp̂/dt.
 // State: p̂ (5), the link-parameter estimate; p̂(0) = p_hat0_scale · p (or
 //   p_hat0 if given), p = LinkParameters(geometry).
@@ -71,6 +72,7 @@ class RigidSubsystemController final : public LeafSystem {
 
  private:
   struct Errors {
+    ArmTrig trig{Vec2::Zero()};  // of q, reused by the regressor entry
     Vec2 e{Vec2::Zero()}, ed{Vec2::Zero()}, s_prime{Vec2::Zero()};
     Mat2 J{Mat2::Zero()};
   };

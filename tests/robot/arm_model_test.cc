@@ -36,6 +36,21 @@ TEST_F(ArmModelTest, LinkParametersMatchSpecValues) {
   for (int i = 0; i < 5; ++i) EXPECT_NEAR(p(i), expected[i], 1e-12 * expected[i]) << i;
 }
 
+// The kernels' shared sines and cosines are libm's own values, bit for bit,
+// so computing them once changes no result.
+TEST_F(ArmModelTest, TrigIsExactlyLibmOfTheThreeAngles) {
+  for (int n = 0; n < 50; ++n) {
+    const Vec2 q = RandomVec(4.0);
+    const ArmTrig t(q);
+    EXPECT_EQ(t.s1, std::sin(q(0)));
+    EXPECT_EQ(t.c1, std::cos(q(0)));
+    EXPECT_EQ(t.s2, std::sin(q(1)));
+    EXPECT_EQ(t.c2, std::cos(q(1)));
+    EXPECT_EQ(t.s12, std::sin(q(0) + q(1)));
+    EXPECT_EQ(t.c12, std::cos(q(0) + q(1)));
+  }
+}
+
 TEST_F(ArmModelTest, MassMatrixMatchesSpecEntriesAndIsPositiveDefinite) {
   for (int n = 0; n < 50; ++n) {
     const Vec2 q = RandomVec(M_PI);
@@ -54,7 +69,7 @@ TEST_F(ArmModelTest, MassMatrixMatchesSpecEntriesAndIsPositiveDefinite) {
 TEST_F(ArmModelTest, RegressorTimesParametersEqualsDynamics) {
   for (int n = 0; n < 200; ++n) {
     const Vec2 q = RandomVec(M_PI), qd = RandomVec(5.0), a = RandomVec(5.0), b = RandomVec(50.0);
-    const Vec2 lhs = Regressor(g_, q, qd, a, b) * LinkParameters(g_);
+    const Vec2 lhs = Regressor(ArmTrig(q), qd, a, b) * LinkParameters(g_);
     const Vec2 Mb = MassMatrix(g_, q) * b, Ca = CoriolisMatrix(g_, q, qd) * a, G = Gravity(g_, q);
     const Vec2 rhs = Mb + Ca + G;
     const double scale = Mb.norm() + Ca.norm() + G.norm();
@@ -68,7 +83,7 @@ TEST_F(ArmModelTest, RegressorHoldsForOtherGeometries) {
   for (int n = 0; n < 50; ++n) {
     const Vec2 q = RandomVec(M_PI), qd = RandomVec(5.0), a = RandomVec(5.0), b = RandomVec(50.0);
     const Vec2 rhs = MassMatrix(g, q) * b + CoriolisMatrix(g, q, qd) * a + Gravity(g, q);
-    EXPECT_LE((Regressor(g, q, qd, a, b) * LinkParameters(g) - rhs).norm(), 1e-12 * (1 + rhs.norm()));
+    EXPECT_LE((Regressor(ArmTrig(q), qd, a, b) * LinkParameters(g) - rhs).norm(), 1e-12 * (1 + rhs.norm()));
   }
 }
 

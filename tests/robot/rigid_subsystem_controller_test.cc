@@ -158,7 +158,7 @@ TEST(RigidSubsystemController, AdaptiveLawIsMinusGammaYTransposeVelocityError) {
   const Vec2 vd_r = s.xdd_d - params.lambda_r.cwiseProduct(ed);
   const Vec2 qd_r = J.inverse() * v_r;
   const Vec2 qdd_r = J.inverse() * (vd_r - JacobianDot(g, s.q, s.qd) * qd_r);
-  const Mat25 Y = Regressor(g, s.q, s.qd, qd_r, qdd_r);
+  const Mat25 Y = Regressor(ArmTrig(s.q), s.qd, qd_r, qdd_r);
   const Vec5 expected_joint = -params.gamma_r.cwiseProduct(Y.transpose() * (s.qd - qd_r));
   // The paper's form, through the s'_r output: −Γ Yᵀ J⁻¹ s'_r.
   const Vec2 sp = ctrl.get_output_port(ctrl.s_r_prime_port()).Eval(*c);
