@@ -152,6 +152,13 @@ struct Simulator::Impl {
     int leaf;
     const LeafSystem::WitnessFunction* event;
   };
+  // Zeno guard bookkeeping, one per witness (SimulatorConfig::zeno_relative_interval).
+  struct WitnessHistory {
+    long count{0};        // crossings located since Initialize
+    double last{0.0};     // time of the last one
+    double previous_interval{0.0};
+    int short_run{0};     // consecutive intervals below the guard's threshold
+  };
   // Integrator counters as SUNDIALS reports them for the current segment
   // (they restart at every reinitialization).
   struct Counters {
@@ -179,6 +186,8 @@ struct Simulator::Impl {
   int Step(double t_stop, double* t_ret);
   void DensePublishes(double t_prev, double t_cur);
   bool ProcessEventsAt(double t, bool root_found);
+  void CheckWitnessEvents(double t);
+  bool GuardChangeAtRoot(std::size_t j, double t, double interval, double* change, double* d);
   void RunInitializationEvents();
   void RunPublishesAt(double t);
   void DetectExternalChanges();
@@ -237,6 +246,9 @@ struct Simulator::Impl {
   Vector x_accepted;  // continuous state before the current step
   double t_last{0.0};
   std::vector<int> root_dir, roots_found;
+  std::vector<WitnessHistory> witness_history;  // sized once (Flatten); the guard never allocates
+  Vector zeno_xdot;                             // derivative at a root (direction check)
+  double t_init{0.0};                           // time of the last Initialize
 
   // SUNDIALS objects, one SUNContext per simulator
   SUNContext sunctx{nullptr};
@@ -251,6 +263,7 @@ struct Simulator::Impl {
   std::vector<std::vector<int>> jac_groups;
   Vector jac_delta;
   long own_rhs_evals{0};  // RHS evaluations SUNDIALS does not count (ours)
+  long own_root_evals{0};  // witness evaluations SUNDIALS does not count (the Zeno direction check)
 
   bool initialized{false};
   bool integrating{false};
@@ -271,6 +284,7 @@ Simulator::Impl::Impl(Simulator& s)
   xd_scratch = Vector::Zero(system.num_discrete_states());
   xd_last = xd_scratch;
   x_accepted = Vector::Zero(nx);
+  zeno_xdot = Vector::Zero(nx);
 }
 
 void Simulator::Impl::Validate() const {
@@ -308,6 +322,9 @@ void Simulator::Impl::Validate() const {
         c.nonlinear_convergence_coefficient <= 1))
     bad("nonlinear_convergence_coefficient", Num(c.nonlinear_convergence_coefficient),
         "must be 0 (the method's default) or in (0, 1] (a fraction of the local error tolerance)");
+  if (!(std::isfinite(c.zeno_relative_interval) && c.zeno_relative_interval >= 0 && c.zeno_relative_interval < 1))
+    bad("zeno_relative_interval", Num(c.zeno_relative_interval),
+        "must be 0 (no Zeno guard) or in (0, 1) (a fraction of the simulated time)");
   if (c.linear_solver == LinearSolverKind::kBanded) {
     for (auto [name, w] : {std::pair<const char*, int>{"band_upper", c.band_upper},
                            std::pair<const char*, int>{"band_lower", c.band_lower}}) {
@@ -363,6 +380,7 @@ void Simulator::Impl::Flatten() {
   breakpoints.erase(std::unique(breakpoints.begin(), breakpoints.end()), breakpoints.end());
   root_dir.resize(witnesses.size());
   roots_found.assign(witnesses.size(), 0);
+  witness_history.assign(witnesses.size(), WitnessHistory{});
   for (std::size_t j = 0; j < witnesses.size(); ++j) {
     switch (witnesses[j].event->direction) {
       case CrossingDirection::kRising: root_dir[j] = 1; break;
@@ -855,7 +873,7 @@ void Simulator::Impl::SyncStats() {
   stats.nonlinear_iterations = base.nli + c.nli;
   stats.nonlinear_convergence_failures = base.ncf + c.ncf;
   stats.error_test_failures = base.etf + c.etf;
-  stats.root_function_evals = base.roots + c.roots;
+  stats.root_function_evals = base.roots + c.roots + own_root_evals;
 }
 
 // ---- errors -------------------------------------------------------------------
@@ -988,6 +1006,9 @@ void Simulator::Impl::Initialize() {
   stats = SimulatorStats{};
   base = Counters{};
   own_rhs_evals = 0;
+  own_root_evals = 0;
+  std::fill(witness_history.begin(), witness_history.end(), WitnessHistory{});
+  t_init = t0;
   pending = nullptr;
   sundials_message.clear();
   ResetSampleCounters(t0);
@@ -1057,6 +1078,117 @@ void Simulator::Impl::RunPublishesAt(double t) {
   }
 }
 
+// ---- Zeno guard (docs/simulator.md, "Zeno guard") ------------------------------
+//
+// Evidence (bouncing ball, docs/simulator.md): once the events of a witness
+// accumulate, the integrator cannot locate them any more. CVODE then reports
+// a false crossing inside its own integration error (a "falling" impact
+// while the ball rises); the handler turns the ball downwards below the
+// floor and it falls through. ARKODE takes a first step after the restart
+// longer than the next flight and misses the crossing. Both were silent.
+// Two checks, on the crossings just located, before any handler runs:
+//  - direction (check_crossing_direction, witnesses with a direction): the
+//    guard's rate along the trajectory at the root must have the declared
+//    sign;
+//  - accumulation (zeno_relative_interval > 0): three events of one witness
+//    with both intervals below tau = zeno_relative_interval * (t - t0).
+
+namespace {
+std::string Short(double v) {
+  std::ostringstream os;
+  os.precision(3);
+  os << v;
+  return os.str();
+}
+}  // namespace
+
+// The change of witness j's guard across the root at t along the
+// trajectory, g(t + d, x + d xdot) - g(t - d, x - d xdot), xdot the
+// derivative at the root and d a quarter of the last step (or of the interval
+// since the witness's previous event, if shorter). Costs one derivative and
+// two witness evaluations, counted in the statistics, and puts the context
+// back at the root. False when an evaluation throws (no verdict then).
+bool Simulator::Impl::GuardChangeAtRoot(std::size_t j, double t, double interval, double* change, double* d) {
+  const Witness& w = witnesses[j];
+  const ConstVectorMap x(N_VGetArrayPointer(y), nx);  // the state at the root (the context holds it too)
+  double h_last = 0.0;
+  if (is_cvode()) CVodeGetLastStep(mem, &h_last);
+  else ARKStepGetLastStep(mem, &h_last);
+  *d = std::max(0.25 * std::min(std::abs(h_last), interval), 64 * kEps * std::max(std::abs(t), 1.0));
+  bool ok = true;
+  try {
+    if (nx > 0) {
+      system.CalcTimeDerivatives(context, zeno_xdot);  // the context is at the root
+      ++own_rhs_evals;
+    }
+    auto guard_at = [&](double s) {
+      if (nx > 0) context.all_continuous_state() = x + s * zeno_xdot;
+      context.SetTime(t + s);
+      system.EvalOutputsNeededByWitnesses(context);
+      ++own_root_evals;
+      return w.event->guard(context.leaf_context(w.leaf));
+    };
+    const double g_plus = guard_at(*d), g_minus = guard_at(-*d);
+    *change = g_plus - g_minus;
+    // Below this the difference is roundoff, not a direction.
+    ok = std::isfinite(*change) && std::abs(*change) > 8 * kEps * std::max(std::abs(g_plus), std::abs(g_minus));
+  } catch (...) {
+    ok = false;
+  }
+  if (nx > 0) context.all_continuous_state() = x;
+  context.SetTime(t);
+  return ok;
+}
+
+void Simulator::Impl::CheckWitnessEvents(double t) {
+  const double tau = config.zeno_relative_interval * (t - t_init);
+  for (std::size_t j = 0; j < witnesses.size(); ++j) {
+    if (roots_found[j] == 0) continue;
+    WitnessHistory& h = witness_history[j];
+    const bool first = h.count == 0;
+    const double interval = first ? t - t_init : t - h.last;
+    const double previous = h.previous_interval;
+    ++h.count;
+    h.last = t;
+    h.previous_interval = interval;
+    h.short_run = (!first && interval < tau) ? h.short_run + 1 : 0;
+    const Witness& w = witnesses[j];
+    auto who = [&] {
+      return "Simulator: witness '" + w.event->name + "' of block '" + system.leaves()[w.leaf]->path_name() + "'";
+    };
+    const char* ends_it =
+        "give the model a mode that ends the accumulation (e.g. a resting state when the impact speed is below "
+        "a threshold)";
+    if (h.short_run >= 2) {
+      SyncStats();
+      throw Error(who() + " fired 3 times within " + Short(previous + interval) + " s up to t = " + Num(t) +
+                  " (intervals " + Short(previous) + " s and " + Short(interval) +
+                  " s, both below SimulatorConfig.zeno_relative_interval = " + Short(config.zeno_relative_interval) +
+                  " times the " + Short(t - t_init) + " s simulated = " + Short(tau) + " s; crossing " +
+                  std::to_string(h.count) + " of this witness since t = " + Num(t_init) +
+                  "): the events accumulate (Zeno behaviour) faster than the integrator can locate them, and past "
+                  "this point it misses crossings or reports false ones. To simulate on, " + ends_it +
+                  "; else stop before this time (zeno_relative_interval = 0 disables this check)");
+    }
+    if (config.check_crossing_direction && root_dir[j] != 0) {
+      double change = 0.0, d = 0.0;
+      if (GuardChangeAtRoot(j, t, interval, &change, &d) && root_dir[j] * change < 0) {
+        const bool falling = root_dir[j] < 0;
+        SyncStats();
+        throw Error(who() + " reported a " + (falling ? "falling" : "rising") + " crossing at t = " + Num(t) +
+                    ", but its guard is " + (falling ? "rising" : "falling") + " there (rate " +
+                    Short(change / (2 * d)) + " per s along the trajectory): the crossing is an artifact of the "
+                    "integration error, not an event (crossing " + std::to_string(h.count) +
+                    " of this witness since t = " + Num(t_init) +
+                    (first ? "" : ", " + Short(interval) + " s after the previous one") +
+                    "). The guard moves less between its events than the integrator "
+                    "resolves. If the events accumulate (Zeno behaviour), " + ends_it +
+                    "; else tighten atol/rtol (check_crossing_direction = false disables this check)");
+      }
+    }
+  }
+}
+
 // The events at time t, in the documented order. Returns whether the state
 // or the integrator restart changed (some event happened).
 bool Simulator::Impl::ProcessEventsAt(double t, bool root_found) {
@@ -1072,6 +1204,8 @@ bool Simulator::Impl::ProcessEventsAt(double t, bool root_found) {
   if (root_found) {
     if (is_cvode()) CVodeGetRootInfo(mem, roots_found.data());
     else ARKStepGetRootInfo(mem, roots_found.data());
+    // The Zeno guard, before any handler changes the state.
+    if (config.zeno_relative_interval > 0 || config.check_crossing_direction) CheckWitnessEvents(t);
     eval_outputs();
     for (std::size_t j = 0; j < witnesses.size(); ++j) {
       if (roots_found[j] == 0) continue;

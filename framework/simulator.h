@@ -93,6 +93,21 @@ struct SimulatorConfig {
   double nonlinear_convergence_coefficient{0.0};
   /// Throws (naming block and port/state) when a derivative or output is NaN/Inf.
   bool check_finite{true};
+  /// Zeno guard (docs/simulator.md, "Zeno guard"): checks on every located
+  /// witness crossing, before its handler runs, that throw a blockwork::Error
+  /// naming the witness and the block when the events of a witness
+  /// accumulate faster than the integrator can locate them (once they do,
+  /// crossings are missed or false ones reported, silently).
+  ///   Accumulation: three events of one witness with both intervals below
+  ///   zeno_relative_interval * (t - t0), t0 the time of Initialize(); a
+  ///   witness firing at a steady rate trips it only after ~1/zeno_relative_interval
+  ///   events. 0 disables it. Valid: 0 or in (0, 1).
+  double zeno_relative_interval{1e-6};
+  ///   Direction (witnesses declared kRising or kFalling): the guard's rate
+  ///   along the trajectory at the root, from one derivative and two witness
+  ///   evaluations, must have the declared sign; a "falling" crossing where
+  ///   the guard rises is an artifact of the integration error.
+  bool check_crossing_direction{true};
 };
 
 struct SimulatorStats {

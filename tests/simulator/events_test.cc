@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
 
 namespace blockwork::simtest {
 namespace {
@@ -103,6 +105,160 @@ TEST(SimulatorEvents, BouncingBallImpactTimesMatchAnalytic) {
     const double energy = 0.5 * x[1] * x[1] + g * x[0];
     EXPECT_NEAR(energy, g * h0 * std::pow(e, 12), 1e-7) << to_string(kind);
   }
+}
+
+// The Zeno ball of docs/simulator.md ("Zeno guard"): h0 = 1 m, e = 0.5.
+// Impact k (0-based) at t_k = t* - 2 t0 e^(k+1) / (1 - e), t0 = sqrt(2 h0 / g),
+// accumulating at t* = t0 (1 + e) / (1 - e) = 1.35457 s; impact k comes
+// d_k = t_k - t_(k-1) = 2 t0 e^k after the one before.
+struct ZenoBall {
+  static constexpr double h0 = 1.0, g = 9.81, e = 0.5;
+  static double t0() { return std::sqrt(2 * h0 / g); }
+  static double t_star() { return t0() * (1 + e) / (1 - e); }
+  static double impact(int k) { return t_star() - 2 * t0() * std::pow(e, k + 1) / (1 - e); }
+};
+
+// The number after `key` in `message` (e.g. "up to t = 1.35457046815").
+double NumberAfter(const std::string& message, const std::string& key) {
+  const auto pos = message.find(key);
+  if (pos == std::string::npos) return std::nan("");
+  return std::stod(message.substr(pos + key.size()));
+}
+
+TEST(SimulatorEvents, ZenoBallPastTheAccumulationTimeThrowsNamingWitnessAndBlock) {
+  // Without the guard this run locates 25 impacts (BDF), the last two 4.9e-11 s
+  // apart, and the ball then falls through the floor without an error.
+  for (IntegratorKind kind : kAllIntegrators) {
+    BouncingBall ball(ZenoBall::h0, ZenoBall::g, ZenoBall::e);
+    SimulatorConfig config;
+    config.integrator = kind;
+    config.rtol = 1e-10;
+    config.atol = 1e-14;
+    Simulator sim(ball, config);
+    std::string message;
+    try {
+      sim.AdvanceTo(ZenoBall::t_star() + 0.5);
+    } catch (const Error& e) {
+      message = e.what();
+    }
+    ASSERT_THAT(message, testing::HasSubstr("Simulator: witness 'ground' of block 'ball' fired 3 times within "))
+        << to_string(kind);
+    EXPECT_THAT(message, testing::HasSubstr("the events accumulate (Zeno behaviour)")) << to_string(kind);
+    EXPECT_THAT(message, testing::HasSubstr("SimulatorConfig.zeno_relative_interval = 1e-06")) << to_string(kind);
+    EXPECT_THAT(message, testing::HasSubstr("crossing 22 of this witness since t = 0")) << to_string(kind);
+    // tau = 1e-6 * t = 1.35e-6 s: d_19 = 1.7e-6 s is above it, d_20 = 8.6e-7 s and
+    // d_21 = 4.3e-7 s below, so the guard stops at the crossing of impact 21
+    // (the 22nd), 4.3e-7 s before t*, before its handler runs.
+    const double t_reported = NumberAfter(message, "up to t = ");
+    EXPECT_NEAR(t_reported, ZenoBall::impact(21), 5e-8) << to_string(kind) << ": " << message;
+    EXPECT_LT(t_reported, ZenoBall::t_star()) << to_string(kind);
+    EXPECT_GT(t_reported, ZenoBall::t_star() - 1e-6) << to_string(kind);
+    EXPECT_NEAR(sim.get_context().time(), t_reported, 1e-10) << to_string(kind);  // the context is at the crossing
+    ASSERT_EQ(ball.impacts().size(), 21u) << to_string(kind);             // its handler did not run
+    EXPECT_EQ(sim.stats().witness_events, 21) << to_string(kind);
+    EXPECT_GT(sim.get_context().continuous_state()[0], -1e-12) << to_string(kind);  // not below the floor
+    // The intervals the message quotes are d_20 and d_21.
+    EXPECT_NEAR(NumberAfter(message, "(intervals "), 2 * ZenoBall::t0() * std::pow(ZenoBall::e, 20), 2e-8)
+        << to_string(kind);
+  }
+}
+
+TEST(SimulatorEvents, ZenoBallBeforeTheAccumulationMatchesAnalyticImpacts) {
+  // The same ball to 1 ms before t*: impacts 0..9 (t* - t_9 = 1.8e-3 s,
+  // t* - t_10 = 8.8e-4 s), all located, the guard silent.
+  for (IntegratorKind kind : kAllIntegrators) {
+    BouncingBall ball(ZenoBall::h0, ZenoBall::g, ZenoBall::e);
+    SimulatorConfig config;
+    config.integrator = kind;
+    config.rtol = 1e-10;
+    config.atol = 1e-14;
+    Simulator sim(ball, config);
+    sim.AdvanceTo(ZenoBall::t_star() - 1e-3);
+    ASSERT_EQ(ball.impacts().size(), 10u) << to_string(kind);
+    for (int k = 0; k < 10; ++k)
+      EXPECT_NEAR(ball.impacts()[k], ZenoBall::impact(k), 1e-8) << to_string(kind) << " impact " << k;
+    EXPECT_EQ(sim.stats().witness_events, 10) << to_string(kind);
+  }
+}
+
+TEST(SimulatorEvents, ZenoGuardDisabledLetsTheBallFallThroughSilently) {
+  // The behaviour before the guard, kept behind the switches: no error, and
+  // the ball ends 1.2 m below the floor.
+  BouncingBall ball(ZenoBall::h0, ZenoBall::g, ZenoBall::e);
+  SimulatorConfig config;
+  config.rtol = 1e-10;
+  config.atol = 1e-14;
+  config.zeno_relative_interval = 0;
+  config.check_crossing_direction = false;
+  Simulator sim(ball, config);
+  EXPECT_NO_THROW(sim.AdvanceTo(ZenoBall::t_star() + 0.5));
+  EXPECT_GT(ball.impacts().size(), 21u);
+  EXPECT_LT(sim.get_context().continuous_state()[0], -1.0);
+}
+
+TEST(SimulatorEvents, ZenoFalseCrossingAgainstTheWitnessDirectionThrows) {
+  // At the default atol 1e-8 CVODE resolves h only to ~1e-8 m: 14 impacts
+  // later the bounces are lower than that, and it reports a "falling"
+  // crossing while the ball rises, 1e-8 s after the last impact (previous
+  // interval 6.4e-5 s: no accumulation of short intervals to see). The
+  // handler would turn the ball downwards below the floor.
+  for (IntegratorKind kind : {IntegratorKind::kCvodeBdf, IntegratorKind::kCvodeAdams}) {
+    BouncingBall ball(ZenoBall::h0, ZenoBall::g, ZenoBall::e);
+    SimulatorConfig config;
+    config.integrator = kind;
+    config.rtol = 1e-10;
+    Simulator sim(ball, config);
+    std::string message;
+    try {
+      sim.AdvanceTo(ZenoBall::t_star() + 0.5);
+    } catch (const Error& e) {
+      message = e.what();
+    }
+    ASSERT_THAT(message, testing::HasSubstr("Simulator: witness 'ground' of block 'ball' reported a falling crossing "
+                                            "at t = "))
+        << to_string(kind);
+    EXPECT_THAT(message, testing::HasSubstr("but its guard is rising there (rate ")) << to_string(kind);
+    EXPECT_THAT(message, testing::HasSubstr("Zeno behaviour")) << to_string(kind);
+    const double t_reported = NumberAfter(message, "crossing at t = ");
+    EXPECT_LT(t_reported, ZenoBall::t_star()) << to_string(kind);
+    EXPECT_GT(t_reported, ZenoBall::t_star() - 1e-3) << to_string(kind);
+    // The rate is the ball's (upward) speed there: positive, and far below
+    // the 4.4 m/s of the first impact.
+    const double rate = NumberAfter(message, "(rate ");
+    EXPECT_GT(rate, 0) << to_string(kind);
+    EXPECT_LT(rate, 1e-3) << to_string(kind);
+    EXPECT_NEAR(sim.get_context().time(), t_reported, 1e-10) << to_string(kind);
+    EXPECT_GT(sim.get_context().continuous_state()[1], 0) << to_string(kind);  // rising, handler not run
+  }
+}
+
+TEST(SimulatorEvents, ZenoGuardSettingIsValidated) {
+  BouncingBall ball(1.0, 9.81, 0.5);
+  for (double bad : {-1e-6, 1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    SimulatorConfig config;
+    config.zeno_relative_interval = bad;
+    try {
+      Simulator sim(ball, config);
+      ADD_FAILURE() << "zeno_relative_interval = " << bad << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), testing::HasSubstr("SimulatorConfig.zeno_relative_interval = "));
+      EXPECT_THAT(e.what(), testing::HasSubstr(" is invalid: must be 0 (no Zeno guard) or in (0, 1) (a fraction of "
+                                               "the simulated time)"));
+    }
+  }
+  SimulatorConfig config;
+  config.zeno_relative_interval = -1e-6;
+  EXPECT_THROW(
+      {
+        try {
+          Simulator sim(ball, config);
+        } catch (const Error& e) {
+          EXPECT_STREQ(e.what(), "SimulatorConfig.zeno_relative_interval = -1e-06 is invalid: must be 0 (no Zeno "
+                                 "guard) or in (0, 1) (a fraction of the simulated time)");
+          throw;
+        }
+      },
+      Error);
 }
 
 TEST(SimulatorEvents, WitnessOnTimeWithoutContinuousState) {
