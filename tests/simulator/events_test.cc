@@ -1,6 +1,7 @@
 // Hybrid semantics: periodic discrete updates, witness functions, time
 // breakpoints, initialization events, publishes and the monitor.
 #include "simulator/test_systems.h"
+#include "support/error_of.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -118,6 +119,15 @@ struct ZenoBall {
   static double impact(int k) { return t_star() - 2 * t0() * std::pow(e, k + 1) / (1 - e); }
 };
 
+// The settings of the Zeno tests: rtol 1e-10, atol as given.
+SimulatorConfig ZenoConfig(IntegratorKind kind, double atol) {
+  SimulatorConfig config;
+  config.integrator = kind;
+  config.rtol = 1e-10;
+  config.atol = atol;
+  return config;
+}
+
 // The number after `key` in `message` (e.g. "up to t = 1.35457046815").
 double NumberAfter(const std::string& message, const std::string& key) {
   const auto pos = message.find(key);
@@ -130,17 +140,8 @@ TEST(SimulatorEvents, ZenoBallPastTheAccumulationTimeThrowsNamingWitnessAndBlock
   // apart, and the ball then falls through the floor without an error.
   for (IntegratorKind kind : kAllIntegrators) {
     BouncingBall ball(ZenoBall::h0, ZenoBall::g, ZenoBall::e);
-    SimulatorConfig config;
-    config.integrator = kind;
-    config.rtol = 1e-10;
-    config.atol = 1e-14;
-    Simulator sim(ball, config);
-    std::string message;
-    try {
-      sim.AdvanceTo(ZenoBall::t_star() + 0.5);
-    } catch (const Error& e) {
-      message = e.what();
-    }
+    Simulator sim(ball, ZenoConfig(kind, 1e-14));
+    const std::string message = test::ErrorOf([&] { sim.AdvanceTo(ZenoBall::t_star() + 0.5); });
     ASSERT_THAT(message, testing::HasSubstr("Simulator: witness 'ground' of block 'ball' fired 3 times within "))
         << to_string(kind);
     EXPECT_THAT(message, testing::HasSubstr("the events accumulate (Zeno behaviour)")) << to_string(kind);
@@ -168,11 +169,7 @@ TEST(SimulatorEvents, ZenoBallBeforeTheAccumulationMatchesAnalyticImpacts) {
   // t* - t_10 = 8.8e-4 s), all located, the guard silent.
   for (IntegratorKind kind : kAllIntegrators) {
     BouncingBall ball(ZenoBall::h0, ZenoBall::g, ZenoBall::e);
-    SimulatorConfig config;
-    config.integrator = kind;
-    config.rtol = 1e-10;
-    config.atol = 1e-14;
-    Simulator sim(ball, config);
+    Simulator sim(ball, ZenoConfig(kind, 1e-14));
     sim.AdvanceTo(ZenoBall::t_star() - 1e-3);
     ASSERT_EQ(ball.impacts().size(), 10u) << to_string(kind);
     for (int k = 0; k < 10; ++k)
@@ -185,9 +182,7 @@ TEST(SimulatorEvents, ZenoGuardDisabledLetsTheBallFallThroughSilently) {
   // The behaviour before the guard, kept behind the switches: no error, and
   // the ball ends 1.2 m below the floor.
   BouncingBall ball(ZenoBall::h0, ZenoBall::g, ZenoBall::e);
-  SimulatorConfig config;
-  config.rtol = 1e-10;
-  config.atol = 1e-14;
+  SimulatorConfig config = ZenoConfig(IntegratorKind::kCvodeBdf, 1e-14);
   config.zeno_relative_interval = 0;
   config.check_crossing_direction = false;
   Simulator sim(ball, config);
@@ -204,16 +199,8 @@ TEST(SimulatorEvents, ZenoFalseCrossingAgainstTheWitnessDirectionThrows) {
   // handler would turn the ball downwards below the floor.
   for (IntegratorKind kind : {IntegratorKind::kCvodeBdf, IntegratorKind::kCvodeAdams}) {
     BouncingBall ball(ZenoBall::h0, ZenoBall::g, ZenoBall::e);
-    SimulatorConfig config;
-    config.integrator = kind;
-    config.rtol = 1e-10;
-    Simulator sim(ball, config);
-    std::string message;
-    try {
-      sim.AdvanceTo(ZenoBall::t_star() + 0.5);
-    } catch (const Error& e) {
-      message = e.what();
-    }
+    Simulator sim(ball, ZenoConfig(kind, SimulatorConfig{}.atol));  // the default atol
+    const std::string message = test::ErrorOf([&] { sim.AdvanceTo(ZenoBall::t_star() + 0.5); });
     ASSERT_THAT(message, testing::HasSubstr("Simulator: witness 'ground' of block 'ball' reported a falling crossing "
                                             "at t = "))
         << to_string(kind);
@@ -237,28 +224,17 @@ TEST(SimulatorEvents, ZenoGuardSettingIsValidated) {
   for (double bad : {-1e-6, 1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
     SimulatorConfig config;
     config.zeno_relative_interval = bad;
-    try {
-      Simulator sim(ball, config);
-      ADD_FAILURE() << "zeno_relative_interval = " << bad << " was accepted";
-    } catch (const Error& e) {
-      EXPECT_THAT(e.what(), testing::HasSubstr("SimulatorConfig.zeno_relative_interval = "));
-      EXPECT_THAT(e.what(), testing::HasSubstr(" is invalid: must be 0 (no Zeno guard) or in (0, 1) (a fraction of "
-                                               "the simulated time)"));
-    }
+    EXPECT_THAT(test::ErrorOf([&] { Simulator sim(ball, config); }),
+                testing::AllOf(testing::HasSubstr("SimulatorConfig.zeno_relative_interval = "),
+                               testing::HasSubstr(" is invalid: must be 0 (no Zeno guard) or in (0, 1) (a fraction of "
+                                                  "the simulated time)")))
+        << bad;
   }
   SimulatorConfig config;
   config.zeno_relative_interval = -1e-6;
-  EXPECT_THROW(
-      {
-        try {
-          Simulator sim(ball, config);
-        } catch (const Error& e) {
-          EXPECT_STREQ(e.what(), "SimulatorConfig.zeno_relative_interval = -1e-06 is invalid: must be 0 (no Zeno "
-                                 "guard) or in (0, 1) (a fraction of the simulated time)");
-          throw;
-        }
-      },
-      Error);
+  EXPECT_EQ(test::ErrorOf([&] { Simulator sim(ball, config); }),
+            "SimulatorConfig.zeno_relative_interval = -1e-06 is invalid: must be 0 (no Zeno guard) or in (0, 1) (a "
+            "fraction of the simulated time)");
 }
 
 TEST(SimulatorEvents, WitnessOnTimeWithoutContinuousState) {
