@@ -11,8 +11,9 @@
 //                second to second, and the diagram (more code, more branch
 //                targets) slows down more under it (RHS/* gave 1.02–1.24 for
 //                one build). The ratio is that of the fastest tenth of the
-//                windows of each (the core to itself); median_ratio is the
-//                median over all windows of diagram / flat.
+//                windows of each (the core to itself), paired_extra_ns
+//                their difference; median_ratio is the median over all
+//                windows of diagram / flat.
 //   Run/<v>:     the 10 s scenario with the paper run's settings
 //                (ClosedLoopOptions::Defaults(): CVODE BDF, rtol 1e-7,
 //                atol 1e-9): steps, RHS and Jacobian evaluations, the
@@ -159,6 +160,8 @@ void BM_RhsPaired(benchmark::State& state) {
   state.counters["paired_ns"] = d_fast;
   state.counters["paired_base_ns"] = f_fast;
   state.counters["paired_ratio"] = d_fast / f_fast;
+  // The framework's share in time, which the ratio hides when the kernels change.
+  state.counters["paired_extra_ns"] = d_fast - f_fast;
   // All windows: the typical ratio, including the windows under load.
   state.counters["median_ratio"] = Quantile(ratio, 0.5);
   state.counters["median_ns"] = Quantile(d_ns, 0.5);
