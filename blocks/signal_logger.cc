@@ -5,11 +5,11 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 
 namespace blockwork {
 
@@ -67,15 +67,25 @@ void SignalLog::WriteCsv(const std::string& path, const std::vector<std::string>
       throw Error("SignalLog::WriteCsv: cannot write '" + path + "': cannot create a file in folder '" +
                   folder.string() + "' (" + std::strerror(err) + ")");
     }
-    out.precision(std::numeric_limits<double>::max_digits10);
-    for (size_t j = 0; j < header.size(); ++j) out << (j ? "," : "") << header[j];
-    out << '\n';
+    // Numbers as printf's %.17g (round trip) by std::to_chars: the text an
+    // ostream writes at max_digits10, several times faster.
+    std::string text;
+    char buf[32];
+    auto append = [&](double x) {
+      text.append(buf, std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 17).ptr);
+    };
+    for (size_t j = 0; j < header.size(); ++j) text += (j ? "," : "") + header[j];
+    text += '\n';
     for (int k = 0; k < num_samples(); ++k) {
-      out << times_[static_cast<size_t>(k)];
+      append(times_[static_cast<size_t>(k)]);
       const double* v = data_.data() + static_cast<size_t>(k) * static_cast<size_t>(size_);
-      for (int i = 0; i < size_; ++i) out << ',' << v[i];
-      out << '\n';
+      for (int i = 0; i < size_; ++i) {
+        text += ',';
+        append(v[i]);
+      }
+      text += '\n';
     }
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
     out.close();
     if (!out) {
       std::error_code ignored;

@@ -1,6 +1,7 @@
 #include "diagrams/paper_run.h"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -51,19 +52,26 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
 }
 
 void Trace::WriteCsv(const std::string& path) const {
-  std::ostringstream s;
-  s << std::setprecision(17);
-  for (size_t i = 0; i < columns.size(); ++i) s << (i ? "," : "") << columns[i];
-  s << "\n";
+  std::string s;
+  for (size_t i = 0; i < columns.size(); ++i) s += (i ? "," : "") + columns[i];
+  s += '\n';
+  // Each number as printf's %.17g (round trip), written by std::to_chars:
+  // the same text as an ostream at precision 17, without the locale and
+  // stream machinery that made this half of the paper run's instructions.
+  char buf[32];
   for (const auto& row : rows) {
     for (size_t i = 0; i < row.size(); ++i) {
-      if (i) s << ",";
-      if (std::isnan(row[i])) s << "nan";
-      else s << row[i];
+      if (i) s += ',';
+      if (std::isnan(row[i])) {
+        s += "nan";
+      } else {
+        const auto r = std::to_chars(buf, buf + sizeof buf, row[i], std::chars_format::general, 17);
+        s.append(buf, r.ptr);
+      }
     }
-    s << "\n";
+    s += '\n';
   }
-  WriteFileAtomically(path, s.str());
+  WriteFileAtomically(path, s);
 }
 
 std::vector<std::string> TraceColumns() {
