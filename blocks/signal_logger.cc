@@ -1,15 +1,9 @@
 #include "blocks/signal_logger.h"
 
 #include "blocks/block_checks.h"
+#include "framework/atomic_file.h"
 
-#include <unistd.h>
-
-#include <cerrno>
 #include <charconv>
-#include <cstdint>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 
 namespace blockwork {
 
@@ -35,7 +29,6 @@ void SignalLog::Reserve(int num_samples) {
 }
 
 void SignalLog::WriteCsv(const std::string& path, const std::vector<std::string>& column_names) const {
-  namespace fs = std::filesystem;
   std::vector<std::string> header;
   if (column_names.empty()) {
     header.push_back("time");
@@ -53,55 +46,25 @@ void SignalLog::WriteCsv(const std::string& path, const std::vector<std::string>
   }
   if (path.empty()) throw Error("SignalLog::WriteCsv: empty path");
 
-  // Write next to the target, then rename: readers never see a half file,
-  // and rename within one folder is atomic on POSIX file systems.
-  const fs::path target(path);
-  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  const fs::path tmp =
-      folder / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
-                std::to_string(reinterpret_cast<std::uintptr_t>(this)));
-  {
-    std::ofstream out(tmp, std::ios::out | std::ios::trunc);
-    if (!out) {
-      const int err = errno;
-      throw Error("SignalLog::WriteCsv: cannot write '" + path + "': cannot create a file in folder '" +
-                  folder.string() + "' (" + std::strerror(err) + ")");
+  // Numbers as printf's %.17g (round trip) by std::to_chars: the text an
+  // ostream writes at max_digits10, several times faster.
+  std::string text;
+  char buf[32];
+  auto append = [&](double x) {
+    text.append(buf, std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 17).ptr);
+  };
+  for (size_t j = 0; j < header.size(); ++j) text += (j ? "," : "") + header[j];
+  text += '\n';
+  for (int k = 0; k < num_samples(); ++k) {
+    append(times_[static_cast<size_t>(k)]);
+    const double* v = data_.data() + static_cast<size_t>(k) * static_cast<size_t>(size_);
+    for (int i = 0; i < size_; ++i) {
+      text += ',';
+      append(v[i]);
     }
-    // Numbers as printf's %.17g (round trip) by std::to_chars: the text an
-    // ostream writes at max_digits10, several times faster.
-    std::string text;
-    char buf[32];
-    auto append = [&](double x) {
-      text.append(buf, std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 17).ptr);
-    };
-    for (size_t j = 0; j < header.size(); ++j) text += (j ? "," : "") + header[j];
     text += '\n';
-    for (int k = 0; k < num_samples(); ++k) {
-      append(times_[static_cast<size_t>(k)]);
-      const double* v = data_.data() + static_cast<size_t>(k) * static_cast<size_t>(size_);
-      for (int i = 0; i < size_; ++i) {
-        text += ',';
-        append(v[i]);
-      }
-      text += '\n';
-    }
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(tmp, ignored);
-      throw Error("SignalLog::WriteCsv: cannot write '" + path + "': writing '" + tmp.string() +
-                  "' failed");
-    }
   }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw Error("SignalLog::WriteCsv: cannot write '" + path + "': rename from '" + tmp.string() +
-                "' failed (" + ec.message() + ")");
-  }
+  WriteFileAtomically(path, text, "SignalLog::WriteCsv");  // readers never see a half file
 }
 
 // ---- SignalLogger ----------------------------------------------------------

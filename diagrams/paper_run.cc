@@ -1,5 +1,7 @@
 #include "diagrams/paper_run.h"
 
+#include "framework/atomic_file.h"
+
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -36,21 +38,6 @@ bool Trace::has_column(const std::string& name) const {
   return std::find(columns.begin(), columns.end(), name) != columns.end();
 }
 
-void WriteFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("WriteFileAtomically: cannot open '" + tmp + "' for writing");
-    out << text;
-    out.flush();
-    if (!out) throw Error("WriteFileAtomically: writing '" + tmp + "' failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw Error("WriteFileAtomically: cannot rename '" + tmp + "' to '" + path + "'");
-  }
-}
-
 void Trace::WriteCsv(const std::string& path) const {
   std::string s;
   for (size_t i = 0; i < columns.size(); ++i) s += (i ? "," : "") + columns[i];
@@ -71,7 +58,7 @@ void Trace::WriteCsv(const std::string& path) const {
     }
     s += '\n';
   }
-  WriteFileAtomically(path, s);
+  WriteFileAtomically(path, s, "Trace::WriteCsv");
 }
 
 std::vector<std::string> TraceColumns() {

@@ -78,8 +78,4 @@ struct Metrics {
 };
 Metrics ComputeMetrics(const Trace& trace);
 
-/// Writes `text` to `path` atomically (temporary file in the same folder,
-/// then rename); throws blockwork::Error naming the path on failure.
-void WriteFileAtomically(const std::string& path, const std::string& text);
-
 }  // namespace blockwork::diagrams

@@ -14,6 +14,7 @@
 // that diverges says so in its metrics ("status"), never "completed".
 #include "diagrams/paper_closed_loop.h"
 #include "diagrams/paper_run.h"
+#include "framework/atomic_file.h"
 #include "framework/graphviz.h"
 
 #include <sys/stat.h>

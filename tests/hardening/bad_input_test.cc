@@ -14,18 +14,23 @@
 #include "blocks/robot/joint_torque_controller.h"
 #include "blocks/robot/sliding_observer.h"
 #include "blocks/robot/stribeck_friction.h"
+#include "framework/atomic_file.h"
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <string>
+#include <thread>
+#include <vector>
 
 namespace blockwork {
 namespace {
@@ -404,22 +409,59 @@ TEST(BadInput, AtomicFileWriterOfTheRunsReportsUnwritablePathsAndLeavesNoTempora
   const auto blocker = dir.path() / "file";
   std::ofstream(blocker) << "x\n";
   const std::string under_file = (blocker / "metrics.json").string();
-  EXPECT_THAT(ErrorOf([&] { diagrams::WriteFileAtomically(under_file, "{}"); }),
-              HasSubstr("WriteFileAtomically: cannot open '" + under_file));
+  EXPECT_THAT(ErrorOf([&] { WriteFileAtomically(under_file, "{}"); }),
+              HasSubstr("WriteFileAtomically: cannot write '" + under_file + "': cannot create a file in folder '" +
+                        blocker.string() + "' (Not a directory)"));
   // Onto a folder: the rename fails, the temporary file is removed.
   const auto folder = dir.path() / "metrics.json";
   std::filesystem::create_directories(folder / "x");
-  EXPECT_THAT(ErrorOf([&] { diagrams::WriteFileAtomically(folder.string(), "{}"); }),
-              HasSubstr("cannot rename"));
+  EXPECT_THAT(ErrorOf([&] { WriteFileAtomically(folder.string(), "{}", "Trace::WriteCsv"); }),
+              HasSubstr("Trace::WriteCsv: cannot write '" + folder.string() + "': rename from '"));
   EXPECT_TRUE(std::filesystem::is_directory(folder / "x"));
   for (const auto& e : std::filesystem::directory_iterator(dir.path()))
     EXPECT_THAT(e.path().filename().string(), Not(HasSubstr(".tmp"))) << "temporary file left behind";
   // And a normal write replaces an old file whole.
   const auto ok = dir.path() / "ok.json";
   std::ofstream(ok) << std::string(1000, 'z');
-  diagrams::WriteFileAtomically(ok.string(), "{\"ok\": true}\n");
+  WriteFileAtomically(ok.string(), "{\"ok\": true}\n");
   std::ifstream in(ok);
   EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), "{\"ok\": true}\n");
+}
+
+TEST(BadInput, AtomicFileWritersOfOneFileNeverShareATemporary) {
+  // Four threads (standing in for the processes of a sweep) replace one file
+  // 50 times each: every read sees one writer's text whole, and nothing else
+  // is left in the folder.
+  TempDir dir;
+  const std::string path = (dir.path() / "trace.csv").string();
+  std::vector<std::string> texts;
+  for (char c : {'a', 'b', 'c', 'd'}) texts.push_back(std::string(200000, c) + "\n");
+  std::vector<std::thread> writers;
+  std::vector<std::string> errors(texts.size());  // one slot per writer: no shared writes
+  for (size_t w = 0; w < texts.size(); ++w)
+    writers.emplace_back([&, w] {
+      errors[w] = ErrorOf([&] {
+        for (int k = 0; k < 50; ++k) WriteFileAtomically(path, texts[w]);
+      });
+    });
+  int reads = 0, whole = 0;
+  while (reads < 200) {
+    std::ifstream in(path);
+    if (!in) continue;  // before the first rename
+    const std::string got((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ++reads;
+    whole += std::find(texts.begin(), texts.end(), got) != texts.end();
+  }
+  for (auto& w : writers) w.join();
+  for (const std::string& e : errors) EXPECT_EQ(e, "(no error)");
+  EXPECT_EQ(whole, reads);
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) names.push_back(e.path().filename().string());
+  EXPECT_EQ(names, std::vector<std::string>{"trace.csv"});
+  // A new file gets the permissions of any new file (the umask decides).
+  const auto plain = dir.path() / "plain.txt";
+  std::ofstream(plain) << "x";
+  EXPECT_EQ(std::filesystem::status(path).permissions(), std::filesystem::status(plain).permissions());
 }
 
 }  // namespace
