@@ -54,10 +54,10 @@ constexpr bool kHaveKlu = true;
 constexpr bool kHaveKlu = false;
 #endif
 
-std::string Num(double v) {
+std::string Num(double v, int precision = 12) {
   if (std::isnan(v)) return "nan";  // the sign of a NaN means nothing
   std::ostringstream os;
-  os.precision(12);
+  os.precision(precision);
   os << v;
   return os.str();
 }
@@ -1094,12 +1094,7 @@ void Simulator::Impl::RunPublishesAt(double t) {
 //    with both intervals below tau = zeno_relative_interval * (t - t0).
 
 namespace {
-std::string Short(double v) {
-  std::ostringstream os;
-  os.precision(3);
-  os << v;
-  return os.str();
-}
+std::string Short(double v) { return Num(v, 3); }  // intervals and rates in messages
 }  // namespace
 
 // The change of witness j's guard across the root at t along the
