@@ -49,11 +49,9 @@ void WriteFileAtomically(const std::string& path, const std::string& text, const
     if (n <= 0) fail("writing '" + tmp + "' failed", n < 0 ? errno : EIO);
     done += static_cast<size_t>(n);
   }
-  if (::close(fd) != 0) {
-    fd = -1;
-    fail("writing '" + tmp + "' failed", errno);
-  }
-  fd = -1;
+  const int closed = ::close(fd);
+  fd = -1;  // closed either way
+  if (closed != 0) fail("writing '" + tmp + "' failed", errno);
   if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("rename from '" + tmp + "' failed", errno);
 }
 
