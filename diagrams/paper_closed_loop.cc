@@ -169,6 +169,7 @@ void AddControllerSide(ClosedLoopAssembly& a) {
   b.ExportOutput(a.observer->get_output_port("x2_hat"), "x2_hat");
   b.ExportOutput(a.mrac->get_output_port("mu_hat"), "mu_hat");
   b.ExportOutput(a.mrac->get_output_port("Ft_hat"), "Ft_hat");
+  b.ExportOutput(a.rigid->get_output_port("p_hat"), "p_hat");  // for the trace
 }
 
 }  // namespace
@@ -347,7 +348,7 @@ ClosedLoop BuildClosedLoop(const ClosedLoopOptions& options, const VariantRegist
         {p, "q"},      {p, "qd"},     {p, "theta"},  {p, "thetad"}, {p, "tau_j"},  {p, "tau_j_meas"},
         {p, "x"},      {p, "xd"},     {p, "F_n"},    {p, "F_t"},    {p, "mu"},     {p, "contact"},
         {c, "x_d"},    {c, "F_d"},    {c, "x1_hat"}, {c, "x2_hat"}, {c, "u"},      {c, "tau_md"},
-        {c, "mu_hat"}};
+        {c, "mu_hat"}, {c, "p_hat"}};
     std::vector<int> sizes;
     std::vector<const OutputPort*> sources;
     int offset = 0;

@@ -85,12 +85,11 @@ std::string StateName(const Diagram& d, int i) {
 
 // The column layout: for each trace column, (signal name, entry) or a derived value.
 struct ColumnSource {
-  std::string signal;  // logged signal name; empty for t, p_hat, tau_j_dot
+  std::string signal;  // logged signal name (t and tau_j_dot are not logged)
   int entry{0};
 };
 
-Trace AssembleTrace(const ClosedLoop& loop, const SignalLog& log, const std::vector<double>& p_t,
-                    const std::vector<robot::Vec5>& p_v) {
+Trace AssembleTrace(const ClosedLoop& loop, const SignalLog& log) {
   Trace trace;
   trace.columns = TraceColumns();
   const std::map<std::string, ColumnSource> sources = {
@@ -104,7 +103,9 @@ Trace AssembleTrace(const ClosedLoop& loop, const SignalLog& log, const std::vec
       {"mu", {"mu", 0}},          {"mu_hat", {"mu_hat", 0}},  {"qd1", {"qd", 0}},
       {"qd2", {"qd", 1}},         {"xd", {"xd", 0}},          {"yd", {"xd", 1}},
       {"tau_j_meas1", {"tau_j_meas", 0}}, {"tau_j_meas2", {"tau_j_meas", 1}},
-      {"tau_md1", {"tau_md", 0}}, {"tau_md2", {"tau_md", 1}}, {"contact", {"contact", 0}}};
+      {"tau_md1", {"tau_md", 0}}, {"tau_md2", {"tau_md", 1}}, {"contact", {"contact", 0}},
+      {"p_hat1", {"p_hat", 0}},   {"p_hat2", {"p_hat", 1}},   {"p_hat3", {"p_hat", 2}},
+      {"p_hat4", {"p_hat", 3}},   {"p_hat5", {"p_hat", 4}}};
   std::map<std::string, int> offset;
   for (const TraceSignal& s : loop.trace_signals) offset[s.name] = s.offset;
   // Per column: offset in the logged vector, or -1 (not logged / derived).
@@ -115,13 +116,12 @@ Trace AssembleTrace(const ClosedLoop& loop, const SignalLog& log, const std::vec
     auto o = offset.find(it->second.signal);
     if (o != offset.end()) index[i] = o->second + it->second.entry;
   }
-  const int c_t = trace.column("t"), c_p1 = trace.column("p_hat1");
+  const int c_t = trace.column("t");
   const int c_td1 = trace.column("tau_j_dot1"), c_td2 = trace.column("tau_j_dot2");
   const int c_th1 = trace.column("thetadot1"), c_th2 = trace.column("thetadot2");
   const int c_qd1 = trace.column("qd1"), c_qd2 = trace.column("qd2");
   const robot::Vec2 Kj = loop.options.arm.Kj;
 
-  size_t seg = 0;
   trace.rows.reserve(log.num_samples());
   for (int k = 0; k < log.num_samples(); ++k) {
     const double t = log.times()[k];
@@ -133,17 +133,6 @@ Trace AssembleTrace(const ClosedLoop& loop, const SignalLog& log, const std::vec
     // True τ̇_j = K_j (θ̇ − q̇), from the plant state (spec §10).
     row[c_td1] = Kj(0) * (row[c_th1] - row[c_qd1]);
     row[c_td2] = Kj(1) * (row[c_th2] - row[c_qd2]);
-    // p̂ is the rigid controller's state, recorded after every integrator
-    // step; linear interpolation onto the trace time (p̂ moves slowly).
-    if (!p_t.empty()) {
-      while (seg + 1 < p_t.size() && p_t[seg + 1] <= t) ++seg;
-      robot::Vec5 p = p_v[seg];
-      if (seg + 1 < p_t.size() && p_t[seg + 1] > p_t[seg] && t > p_t[seg]) {
-        const double w = (t - p_t[seg]) / (p_t[seg + 1] - p_t[seg]);
-        p = (1.0 - w) * p_v[seg] + w * p_v[seg + 1];
-      }
-      for (int j = 0; j < 5; ++j) row[c_p1 + j] = p(j);
-    }
     trace.rows.push_back(std::move(row));
   }
   return trace;
@@ -160,9 +149,6 @@ RunResult RunClosedLoop(const ClosedLoopOptions& options, const RunOptions& run,
   ClosedLoop loop = BuildClosedLoop(options, registry);  // build errors are programming errors: they throw
 
   Simulator sim(*loop.diagram, loop.options.simulator);
-  std::vector<double> p_t;
-  std::vector<robot::Vec5> p_v;
-  const System* rigid = loop.rigid;
   std::string guard_reason;
   auto last_print = wall0;
   bool printed = false;
@@ -174,10 +160,6 @@ RunResult RunClosedLoop(const ClosedLoopOptions& options, const RunOptions& run,
   sim.set_monitor([&](const Context& context) {
     const double t = context.time();
     ++steps;
-    if (rigid) {
-      p_t.push_back(t);
-      p_v.push_back(context.GetSubsystemContext(*rigid).continuous_state());
-    }
     const auto x = context.all_continuous_state();
     for (int i = 0; i < x.size(); ++i) {
       if (!std::isfinite(x(i)) || std::abs(x(i)) > limit) {
@@ -204,10 +186,6 @@ RunResult RunClosedLoop(const ClosedLoopOptions& options, const RunOptions& run,
 
   try {
     sim.Initialize();
-    if (rigid) {
-      p_t.push_back(sim.get_context().time());
-      p_v.push_back(sim.get_context().GetSubsystemContext(*rigid).continuous_state());
-    }
     const SimulationResult r = sim.AdvanceTo(t_final);
     result.t_reached = r.t_final;
     if (r.stopped_early) {
@@ -224,7 +202,7 @@ RunResult RunClosedLoop(const ClosedLoopOptions& options, const RunOptions& run,
   }
   result.stats = sim.stats();
   if (printed && run.progress) *run.progress << "\n";
-  if (loop.logger) result.trace = AssembleTrace(loop, loop.logger->GetLog(sim.get_context()), p_t, p_v);
+  if (loop.logger) result.trace = AssembleTrace(loop, loop.logger->GetLog(sim.get_context()));
   result.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   if (run.progress && (printed || !result.completed))
     *run.progress << "[" << label << "] " << result.status << " (" << result.stats.steps << " steps, "

@@ -76,6 +76,7 @@ RigidSubsystemController::RigidSubsystemController(RigidSubsystemControllerParam
                                      {errors_});
 
   DeclareContinuousState(Vector(p_hat0_), {"p_hat0", "p_hat1", "p_hat2", "p_hat3", "p_hat4"});
+  p_hat_out_ = DeclareStateOutputPort("p_hat", 0, 5);  // a view of the state
 }
 
 void RigidSubsystemController::CalcErrors(const Context& c, Errors& err) const {

@@ -17,6 +17,7 @@
 //   tau_md (2)     desired joint torque; reads every input.
 //   s_r_prime (2)  s'_r; reads q, qd, x_d, xd_d only (not xdd_d, F_n, Ft_hat).
 //   s_r (2)        hybrid s_r = (Σ + T K_s) s'_r, for plots; same feedthrough.
+//   p_hat (5)      p̂, a view of the state (no feedthrough), for plots.
 // Caches: "errors" (e, ė, s'_r, J and the sines and cosines of q; reads q,
 //   qd, x_d, xd_d) and "regressor" (Y, q̇_r; also reads xdd_d), computed
 //   once per evaluation for the three
@@ -66,6 +67,7 @@ class RigidSubsystemController final : public LeafSystem {
   OutputPortIndex tau_md_port() const { return tau_md_out_; }
   OutputPortIndex s_r_prime_port() const { return s_r_prime_out_; }
   OutputPortIndex s_r_port() const { return s_r_out_; }
+  OutputPortIndex p_hat_port() const { return p_hat_out_; }
 
   /// The joint-space reference q̇_r = J⁻¹ v_r of the current context (tests, plots).
   Vec2 CalcReferenceJointVelocity(const Context& context) const;
@@ -91,7 +93,7 @@ class RigidSubsystemController final : public LeafSystem {
   Vec5 p_true_;
   Vec5 p_hat0_;
   InputPortIndex q_, qd_, x_d_, xd_d_, xdd_d_, f_n_, ft_hat_;
-  OutputPortIndex tau_md_out_, s_r_prime_out_, s_r_out_;
+  OutputPortIndex tau_md_out_, s_r_prime_out_, s_r_out_, p_hat_out_;
   CacheIndex errors_, regressor_;
 };
 

@@ -83,6 +83,18 @@ TEST(RigidSubsystemController, PortsStateAndFeedthrough) {
   const Vec5 p = LinkParameters(ArmGeometry{});
   for (int i = 0; i < 5; ++i) EXPECT_DOUBLE_EQ(c->continuous_state()(i), 0.8 * p(i));
   EXPECT_NEAR(p(3), 178.26732, 1e-9);
+
+  // p_hat shows the state itself: no inputs, nothing computed, a new state seen at once.
+  const OutputPort& p_hat = ctrl.get_output_port("p_hat");
+  EXPECT_EQ(p_hat.index(), ctrl.p_hat_port());
+  EXPECT_EQ(p_hat.size(), 5);
+  EXPECT_TRUE(p_hat.is_state_view());
+  EXPECT_TRUE(p_hat.feedthrough().empty());
+  const Vec5 state(1.5, -2.0, 0.25, 150.0, 40.0);
+  c->get_mutable_continuous_state() = state;
+  const Vector shown = p_hat.Eval(*c);  // no input is fixed: a view needs none
+  ASSERT_EQ(shown.size(), 5);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(shown(i), state(i));
 }
 
 // A smooth joint trajectory and desired task trajectory, to test the
