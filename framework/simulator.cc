@@ -158,7 +158,15 @@ struct Simulator::Impl {
     double last{0.0};     // time of the last one
     double previous_interval{0.0};
     int short_run{0};     // consecutive intervals below the guard's threshold
+    // Times of its crossings number kZenoWindow * m (newer) and
+    // kZenoWindow * (m - 1) (older), m = count / kZenoWindow: the older one
+    // starts the span the threshold is a fraction of, once count >= 2 kZenoWindow.
+    double mark_new{0.0}, mark_old{0.0};
   };
+  // The accumulation threshold is a fraction of the time a witness's last
+  // kZenoWindow to 2 kZenoWindow crossings took (of the time since t0 before
+  // that), so that a witness firing at a steady rate never trips it.
+  static constexpr long kZenoWindow = 1000;
   // Integrator counters as SUNDIALS reports them for the current segment
   // (they restart at every reinitialization).
   struct Counters {
@@ -324,7 +332,7 @@ void Simulator::Impl::Validate() const {
         "must be 0 (the method's default) or in (0, 1] (a fraction of the local error tolerance)");
   if (!(std::isfinite(c.zeno_relative_interval) && c.zeno_relative_interval >= 0 && c.zeno_relative_interval < 1))
     bad("zeno_relative_interval", Num(c.zeno_relative_interval),
-        "must be 0 (no Zeno guard) or in (0, 1) (a fraction of the simulated time)");
+        "must be 0 (no Zeno guard) or in (0, 1) (a fraction of the time a witness's recent crossings took)");
   if (c.linear_solver == LinearSolverKind::kBanded) {
     for (auto [name, w] : {std::pair<const char*, int>{"band_upper", c.band_upper},
                            std::pair<const char*, int>{"band_lower", c.band_lower}}) {
@@ -1091,7 +1099,12 @@ void Simulator::Impl::RunPublishesAt(double t) {
 //    guard's rate along the trajectory at the root must have the declared
 //    sign;
 //  - accumulation (zeno_relative_interval > 0): three events of one witness
-//    with both intervals below tau = zeno_relative_interval * (t - t0).
+//    with both intervals below tau = zeno_relative_interval * (t - t_ref),
+//    t_ref = t0 for its first 2 kZenoWindow crossings, afterwards the time of
+//    its crossing kZenoWindow * (count / kZenoWindow - 1): the span of its
+//    last kZenoWindow to 2 kZenoWindow crossings. Against t - t0 alone, a
+//    witness firing at a steady rate would trip it after
+//    1 / zeno_relative_interval crossings.
 
 namespace {
 std::string Short(double v) { return Num(v, 3); }  // intervals and rates in messages
@@ -1136,7 +1149,6 @@ bool Simulator::Impl::GuardChangeAtRoot(std::size_t j, double t, double interval
 }
 
 void Simulator::Impl::CheckWitnessEvents(double t) {
-  const double tau = config.zeno_relative_interval * (t - t_init);
   for (std::size_t j = 0; j < witnesses.size(); ++j) {
     if (roots_found[j] == 0) continue;
     WitnessHistory& h = witness_history[j];
@@ -1146,6 +1158,13 @@ void Simulator::Impl::CheckWitnessEvents(double t) {
     ++h.count;
     h.last = t;
     h.previous_interval = interval;
+    if (h.count % kZenoWindow == 0) {
+      h.mark_old = h.mark_new;
+      h.mark_new = t;
+    }
+    const bool windowed = h.count >= 2 * kZenoWindow;
+    const double t_ref = windowed ? h.mark_old : t_init;
+    const double tau = config.zeno_relative_interval * (t - t_ref);
     h.short_run = (!first && interval < tau) ? h.short_run + 1 : 0;
     const Witness& w = witnesses[j];
     auto who = [&] {
@@ -1159,7 +1178,11 @@ void Simulator::Impl::CheckWitnessEvents(double t) {
       throw Error(who() + " fired 3 times within " + Short(previous + interval) + " s up to t = " + Num(t) +
                   " (intervals " + Short(previous) + " s and " + Short(interval) +
                   " s, both below SimulatorConfig.zeno_relative_interval = " + Short(config.zeno_relative_interval) +
-                  " times the " + Short(t - t_init) + " s simulated = " + Short(tau) + " s; crossing " +
+                  " times the " + Short(t - t_ref) + " s since " +
+                  (windowed ? "its crossing " + std::to_string(h.count - (h.count / kZenoWindow - 1) * kZenoWindow) +
+                                  " back, at t = " + Num(t_ref)
+                            : "t = " + Num(t_init)) +
+                  " (" + Short(tau) + " s); crossing " +
                   std::to_string(h.count) + " of this witness since t = " + Num(t_init) +
                   "): the events accumulate (Zeno behaviour) faster than the integrator can locate them, and past "
                   "this point it misses crossings or reports false ones. To simulate on, " + ends_it +

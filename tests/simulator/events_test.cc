@@ -227,14 +227,71 @@ TEST(SimulatorEvents, ZenoGuardSettingIsValidated) {
     EXPECT_THAT(test::ErrorOf([&] { Simulator sim(ball, config); }),
                 testing::AllOf(testing::HasSubstr("SimulatorConfig.zeno_relative_interval = "),
                                testing::HasSubstr(" is invalid: must be 0 (no Zeno guard) or in (0, 1) (a fraction of "
-                                                  "the simulated time)")))
+                                                  "the time a witness's recent crossings took)")))
         << bad;
   }
   SimulatorConfig config;
   config.zeno_relative_interval = -1e-6;
   EXPECT_EQ(test::ErrorOf([&] { Simulator sim(ball, config); }),
             "SimulatorConfig.zeno_relative_interval = -1e-06 is invalid: must be 0 (no Zeno guard) or in (0, 1) (a "
-            "fraction of the simulated time)");
+            "fraction of the time a witness's recent crossings took)");
+}
+
+// A sawtooth: x' = rate, and witness "wrap" resets x to 0 at x = 1, so it
+// fires every 1 / rate s. From crossing `speed_up_after` on, each crossing
+// doubles the rate: the crossings then accumulate geometrically.
+class Sawtooth : public LeafSystem {
+ public:
+  Sawtooth(double rate, long speed_up_after) : LeafSystem("saw"), speed_up_after_(speed_up_after) {
+    DeclareContinuousState(Vector::Zero(1));
+    DeclareDiscreteState((Vector(2) << rate, 0.0).finished());  // rate, crossings so far
+    DeclareWitnessFunction(
+        "wrap", CrossingDirection::kRising, [](const Context& c) { return c.continuous_state()[0] - 1.0; },
+        [this](Context& c) {
+          auto xd = c.get_mutable_discrete_state();
+          xd[1] += 1.0;
+          if (xd[1] >= static_cast<double>(speed_up_after_)) xd[0] *= 2.0;
+          c.get_mutable_continuous_state()[0] = 0.0;
+        });
+  }
+
+ private:
+  void DoCalcTimeDerivatives(const Context& c, VectorRef xdot) const override { xdot[0] = c.discrete_state()[0]; }
+  long speed_up_after_;
+};
+
+TEST(SimulatorEvents, ZenoGuardLetsASteadyRateWitnessFireIndefinitely) {
+  // 5,000 crossings 1 ms apart at zeno_relative_interval = 4e-4. Measured
+  // against the whole simulated time (4e-4 t), 1 ms would count as short
+  // from t = 2.5 s on; the guard measures against the span of the witness's
+  // last 1,000 to 2,000 crossings instead (from its 2,000th on), at most
+  // 4e-4 * 2 s = 0.8 ms.
+  Sawtooth saw(1000.0, std::numeric_limits<long>::max());
+  SimulatorConfig config;
+  config.zeno_relative_interval = 4e-4;
+  Simulator sim(saw, config);
+  EXPECT_EQ(test::ErrorOf([&] { sim.AdvanceTo(5.0005); }), "(no error)");
+  EXPECT_EQ(sim.stats().witness_events, 5000);
+  EXPECT_EQ(sim.get_context().discrete_state()[1], 5000.0);
+}
+
+TEST(SimulatorEvents, ZenoGuardCatchesAnAccumulationAfterThousandsOfSteadyCrossings) {
+  // 3,000 crossings 1 ms apart, then the k-th next one d / 2^k after the one
+  // before (d = 1 ms). At crossing 3,000 + k the span of the witness's last
+  // 1,000 to 2,000 crossings is from crossing 2,000 on: 1,000 d plus the
+  // shortened intervals, just over 1.001 s, so tau = 1e-6 times that, 1.001e-6 s.
+  // d / 2^10 = 9.77e-7 s is the first interval below it, d / 2^11 the second:
+  // the guard stops at crossing 3,011. (Against the simulated time, tau
+  // = 3.0e-6 s, it would stop at 3,010.)
+  Sawtooth saw(1000.0, 3000);
+  Simulator sim(saw, SimulatorConfig{});
+  const std::string message = test::ErrorOf([&] { sim.AdvanceTo(4.0); });
+  EXPECT_THAT(message, testing::HasSubstr("Simulator: witness 'wrap' of block 'saw' fired 3 times within "));
+  EXPECT_THAT(message, testing::HasSubstr("crossing 3011 of this witness since t = 0"));
+  EXPECT_THAT(message, testing::HasSubstr("times the 1 s since its crossing 1011 back, at t = 2"));
+  const double t_reported = NumberAfter(message, "up to t = ");
+  EXPECT_NEAR(t_reported, 3.0 + 1e-3 * (1.0 - std::pow(0.5, 11)), 1e-9);
+  EXPECT_EQ(sim.stats().witness_events, 3010);  // the 3,011th handler did not run
 }
 
 TEST(SimulatorEvents, WitnessOnTimeWithoutContinuousState) {
