@@ -72,11 +72,15 @@ endif()
 include(cmake/Install.cmake OPTIONAL)
 
 # ---- examples, tests, benchmarks --------------------------------------------
+# enable_testing() first: examples/ registers tests too (the README's example,
+# the main job's figures), and add_test before it is silently ignored.
+if(BLOCKWORK_BUILD_TESTS)
+  enable_testing()
+endif()
 if(BLOCKWORK_BUILD_EXAMPLES AND EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
   add_subdirectory(examples)
 endif()
 if(BLOCKWORK_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(BLOCKWORK_BUILD_BENCHMARKS AND EXISTS ${PROJECT_SOURCE_DIR}/benchmarks/CMakeLists.txt)

@@ -21,6 +21,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -350,8 +351,17 @@ VariantOutcome RunVariant(const Args& a, const VariantRegistry& registry, const 
   out.result.trace.WriteCsv(dir + "/trace.csv");
   WriteFileAtomically(dir + "/metrics.json", MetricsJson(out.result, effective, a.t_final, out.metrics));
   WriteFileAtomically(dir + "/metrics.md", MetricsMarkdown(out.result, effective, out.metrics, out.description));
-  if (out.result.trace.rows.size() >= 2)
-    Figures(a, "plot_paper.gp", "trace='" + dir + "/trace.csv'; variant='" + variant + "'; ", dir);
+  if (out.result.trace.rows.size() >= 2) {
+    // Signals this variant does not have (no finite sample, e.g. x̂ without
+    // the observer): the script skips their figures and draws the rest.
+    const Trace& tr = out.result.trace;
+    std::string absent = " ";
+    for (std::size_t c = 0; c < tr.columns.size(); ++c)
+      if (std::none_of(tr.rows.begin(), tr.rows.end(), [c](const auto& row) { return std::isfinite(row[c]); }))
+        absent += tr.columns[c] + " ";
+    Figures(a, "plot_paper.gp", "trace='" + dir + "/trace.csv'; variant='" + variant + "'; absent='" + absent + "'; ",
+            dir);
+  }
   else
     std::cerr << "[" << variant << "] fewer than two trace samples (stopped at t = " << out.result.t_reached
               << " s): no figures\n";

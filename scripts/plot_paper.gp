@@ -5,6 +5,11 @@
 if (!exists("trace")) trace = 'results/paper/trace.csv'
 if (!exists("outdir")) outdir = 'results/paper/figures'
 if (!exists("variant")) variant = 'nominal'
+# Columns with no finite sample in this variant, space-separated with a space
+# on each side (' x1_hat1 x1_hat2 '; paper_reproduction passes them): their
+# figures are skipped, since gnuplot stops at a plot with no valid point.
+if (!exists("absent")) absent = ' '
+have(c) = strstrt(absent, ' ' . c . ' ') == 0
 
 set datafile separator ','
 set datafile columnheaders
@@ -55,24 +60,24 @@ set xlabel 't [s]'
 set title sprintf("Fig. 6 - joint 1 torque estimation error (%s)", variant) noenhanced
 set ylabel 'x̂_{1,1} - τ_{j,1} [N m]'
 P = "plot trace using 't':(column('x1_hat1') - column('tau_j1')) with lines ls 1 title 'x̂_1 - τ_j (joint 1)'"
-eval draw('fig06_torque_error_1')
+if (have('x1_hat1')) { eval draw('fig06_torque_error_1') }
 
 set title sprintf("Fig. 7 - joint 2 torque estimation error (%s)", variant) noenhanced
 set ylabel 'x̂_{1,2} - τ_{j,2} [N m]'
 P = "plot trace using 't':(column('x1_hat2') - column('tau_j2')) with lines ls 1 title 'x̂_1 - τ_j (joint 2)'"
-eval draw('fig07_torque_error_2')
+if (have('x1_hat2')) { eval draw('fig07_torque_error_2') }
 
 set title sprintf("Fig. 8 - joint 1 torque-derivative error (%s)", variant) noenhanced
 set ylabel 'x̂_{2,1} - dτ_{j,1}/dt [N m/s]'
 P = "plot trace using 't':(column('x2_hat1') - column('tau_j_dot1')) with lines ls 1 title 'x̂_2 - dτ_j/dt (joint 1)', " . \
     "0.1 with lines ls 3 title '±δ = ±0.1 N m/s', -0.1 with lines ls 3 notitle"
-eval draw('fig08_torque_derivative_error_1')
+if (have('x2_hat1')) { eval draw('fig08_torque_derivative_error_1') }
 
 set title sprintf("Fig. 9 - joint 2 torque-derivative error (%s)", variant) noenhanced
 set ylabel 'x̂_{2,2} - dτ_{j,2}/dt [N m/s]'
 P = "plot trace using 't':(column('x2_hat2') - column('tau_j_dot2')) with lines ls 1 title 'x̂_2 - dτ_j/dt (joint 2)', " . \
     "0.1 with lines ls 3 title '±δ = ±0.1 N m/s', -0.1 with lines ls 3 notitle"
-eval draw('fig09_torque_derivative_error_2')
+if (have('x2_hat2')) { eval draw('fig09_torque_derivative_error_2') }
 
 set title sprintf("Tool x tracking error (%s)", variant) noenhanced
 set ylabel 'x - x_d [mm]'
@@ -81,5 +86,6 @@ eval draw('fig10_x_tracking_error')
 
 set title sprintf("Friction coefficient: estimate vs true (%s)", variant) noenhanced
 set ylabel 'μ [1]'
-P = "plot trace using 't':'mu' with lines ls 2 title 'μ(s) (true)', '' using 't':'mu_hat' with lines ls 1 title 'μ̂ (MRAC)'"
+P = "plot trace using 't':'mu' with lines ls 2 title 'μ(s) (true)'" . \
+    (have('mu_hat') ? ", '' using 't':'mu_hat' with lines ls 1 title 'μ̂ (MRAC)'" : "")
 eval draw('fig11_friction_estimate')
