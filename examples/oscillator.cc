@@ -1,7 +1,7 @@
 // The README's example, compiled and run by the test suite (ctest
 // readme_example): a block written by hand, a position feedback gain from the block library,
 // a diagram, a simulation. Prints the final state; exits non-zero if it is
-// not the damped oscillator's closed form.
+// not the (undamped) oscillator's closed form.
 #include "blocks/gain.h"
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
@@ -39,7 +39,11 @@ int main() {
   Simulator sim(*diagram);                 // CVODE BDF by default
   sim.AdvanceTo(10.0);
   std::cout << sim.get_context().all_continuous_state().transpose() << "\n";
-  // The gain feeds back position (x'' = -4.5 x): x(t) = cos(sqrt(4.5) t).
-  const double expected = std::cos(std::sqrt(4.5) * 10.0);
-  return std::abs(sim.get_context().all_continuous_state()(0) - expected) < 1e-4 ? 0 : 1;
+  // The gain feeds back position (x'' = -4.5 x): x(t) = cos(w t), v(t) =
+  // -w sin(w t), w = sqrt(4.5). At the default rtol 1e-6 the errors at t = 10
+  // are 9e-6 and 5e-5; the bounds allow about twice that.
+  const double w = std::sqrt(4.5);
+  const auto x = sim.get_context().all_continuous_state();
+  const bool ok = std::abs(x(0) - std::cos(w * 10.0)) < 2e-5 && std::abs(x(1) + w * std::sin(w * 10.0)) < 1e-4;
+  return ok ? 0 : 1;
 }

@@ -30,7 +30,7 @@ Matrix SampleByUpdate(const GaussianNoiseSource& noise, int n) {
   return out;
 }
 
-TEST(GaussianNoiseSource, DeclaresADiscreteSourceHeldBetweenSamples) {
+TEST(GaussianNoiseSource, DeclaresAPeriodicSourceWithoutInputsStartingAtZero) {
   GaussianNoiseSource noise(Vec({0.05, 2.0}), 1e-3, 42, "noise");
   EXPECT_EQ(noise.num_input_ports(), 0);
   EXPECT_TRUE(noise.get_output_port().feedthrough().empty());

@@ -181,9 +181,9 @@ TEST(SignalLogger, PerStepLogsEveryStepInOrder) {
   ASSERT_GE(log.num_samples(), 2);
   EXPECT_EQ(log.times().front(), 0.0);
   EXPECT_EQ(log.times().back(), 2.0);
-  for (int k = 1; k < log.num_samples(); ++k) EXPECT_LE(log.times()[k - 1], log.times()[k]);
+  for (int k = 1; k < log.num_samples(); ++k) EXPECT_LT(log.times()[k - 1], log.times()[k]);  // no duplicates
   for (int k = 0; k < log.num_samples(); ++k) EXPECT_NEAR(log.value(k)[0], log.times()[k], 1e-9);
-  EXPECT_GE(log.num_samples(), sim.stats().steps);  // at least one record per step
+  EXPECT_EQ(log.num_samples(), sim.stats().steps + 1);  // t0, then one record per step
 }
 
 }  // namespace

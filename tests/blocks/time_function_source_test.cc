@@ -55,9 +55,8 @@ TEST(TimeFunctionSource, ReturningFunctionAllocatesItsResult) {
   auto ctx = src.CreateDefaultContext();
   Vector y(3);
   // Eigen allocates with malloc, which the counter sees only outside ASan.
-  if (test::kCountsMalloc) {
-    EXPECT_GE(test::CountAllocations([&] { src.CalcOutput(*ctx, src.y(), y); }), 1);
-  }
+  if (!test::kCountsMalloc) GTEST_SKIP() << "malloc is not counted under the sanitizers";
+  EXPECT_GE(test::CountAllocations([&] { src.CalcOutput(*ctx, src.y(), y); }), 1);
 }
 
 TEST(TimeFunctionSource, DeclaresBreakpoints) {

@@ -61,8 +61,14 @@ TEST(PaperClosedLoop, EveryAblationBuilds) {
     ASSERT_TRUE(registry.Has(o.variant)) << o.variant;
     ClosedLoop loop = BuildClosedLoop(o, registry);
     ASSERT_NE(loop.diagram, nullptr) << o.variant;
+    // 25 states: arm 8, rigid controller 5, tau_md filter 4, observer (or the
+    // derivative filter that replaces it) 4, MRAC 4; rigid_control_only drops
+    // the torque loop's filter and observer: 17. Outputs at the initial state
+    // are finite.
+    EXPECT_EQ(loop.diagram->num_continuous_states(), ab == Ablation::kRigidControlOnly ? 17 : 25) << o.variant;
     auto context = loop.diagram->CreateDefaultContext();
     EXPECT_NO_THROW(loop.diagram->EvalAllOutputs(*context)) << o.variant;
+    EXPECT_TRUE(context->all_output_values().allFinite()) << o.variant;
   }
   EXPECT_EQ(registry.names().size(), AllAblations().size());
 }

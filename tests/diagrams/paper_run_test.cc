@@ -56,8 +56,11 @@ TEST_F(NominalRun, CompletesWithTheTraceAt1kHz) {
   // Every nominal signal is present and finite.
   for (const auto& row : r.trace.rows)
     for (double v : row) ASSERT_TRUE(std::isfinite(v));
-  EXPECT_GT(r.stats.steps, 0);
-  EXPECT_GE(r.stats.events(), 0);
+  // The 2 s run's events: 6 witness crossings (contact, the friction
+  // estimator's guard switches), no breakpoint before t1 = 2.5 s; 10,104 steps.
+  EXPECT_EQ(r.stats.witness_events, 6);
+  EXPECT_EQ(r.stats.breakpoints, 0);
+  EXPECT_NEAR(static_cast<double>(r.stats.steps), 10104.0, 0.05 * 10104.0);
 }
 
 TEST_F(NominalRun, StartsAtTheSpecInitialCondition) {

@@ -245,7 +245,6 @@ TEST(Graphviz, TwoBuildsGiveIdenticalText) {
   const auto second = BuildLoop();
   EXPECT_EQ(GetGraphvizString(*first, o), GetGraphvizString(*second, o));
   EXPECT_EQ(GetGraphvizString(*first), GetGraphvizString(*second));
-  EXPECT_EQ(GetGraphvizString(*first), GetGraphvizString(*first));
 }
 
 TEST(Graphviz, MaxDepthCollapsesNestedDiagrams) {

@@ -286,7 +286,7 @@ TEST(FrictionMRAC, FreezesThroughVelocityReversals) {
   });
   const SimulationResult r = sim.AdvanceTo(5.0);  // three reversals
   ASSERT_FALSE(r.stopped_early) << r.stop_reason;
-  EXPECT_GT(frozen_steps, 3);
+  EXPECT_GT(frozen_steps, 50);  // 106 measured: every band is crossed in several steps
   // While frozen the derivative is exactly 0, and the witnesses restart the
   // integrator at the band's edges, so μ̂ stays put; what is left (~3e-8) is
   // the first step after the restart, taken from the edge point where the
@@ -294,7 +294,8 @@ TEST(FrictionMRAC, FreezesThroughVelocityReversals) {
   // carries ~2e-6 of drift into the band.
   EXPECT_LE(max_frozen_drift, 1e-7);
   EXPECT_GE(sim.stats().witness_events, 6);  // entering and leaving at 3 reversals
-  EXPECT_LE(max_err, mu_bound) << "bound " << mu_bound;
+  EXPECT_LE(max_err, mu_bound) << "bound " << mu_bound;  // the Lyapunov bound, 0.021
+  EXPECT_LT(max_err, 2.5e-3);  // and what it achieves (1.15e-3 measured), 18x inside it
 }
 
 

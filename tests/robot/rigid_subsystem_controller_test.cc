@@ -329,7 +329,7 @@ TEST(RigidSubsystemController, IdealTorqueExactParametersSlidingErrorDecays) {
   EXPECT_LT(r.e_end, 2.0 * r.s_end / 250.0 + 1e-9);
 }
 
-TEST(RigidSubsystemController, IdealTorqueAdaptiveLyapunovDecreasesAndTrackingConverges) {
+TEST(RigidSubsystemController, IdealTorqueAdaptiveLyapunovDecreasesAndSlidingErrorFalls) {
   RigidSubsystemControllerParams params;  // p̂(0) = 0.8 p, Γ_r = 0.1 I
   const double t_final = 4.0;
   const LoopResult r = RunIdealTorqueLoop(params, t_final);

@@ -137,8 +137,10 @@ TEST_F(StribeckFrictionBlockTest, ForceHasTheSignOfSlidingVelocity) {
     const double mu = FrictionCoefficient(p, std::abs(nu));
     EXPECT_NEAR(F(0), mu * 2.0 * (nu > 0 ? 1 : -1), 1e-15) << nu;
     EXPECT_EQ(F(1), 0.0);
-    EXPECT_GT(F(0) * nu, 0.0);   // tool on surface: along the motion
-    EXPECT_LT(-F(0) * nu, 0.0);  // surface on tool: dissipates
+    // Tool on surface: along the motion; so the surface's force on the tool,
+    // -F, dissipates power -F·ν = -μ |f_n| |ν|.
+    EXPECT_GT(F(0) * nu, 0.0);
+    EXPECT_NEAR(-F(0) * nu, -mu * 2.0 * std::abs(nu), 1e-15) << nu;
     EXPECT_NEAR(b.get_output_port("mu").Eval(*ctx)(0), mu, 1e-15);
   }
   // The normal load is |f_n|: the sign of f_n does not flip the friction.

@@ -54,9 +54,11 @@ TEST(SimulatorAllocation, EventsAllocateOnlyInsideSundialsRestarts) {
       EXPECT_EQ(allocations, 0) << to_string(kind);
     } else {
       // CVODE/ARKODE re-initialize their linear solver interface on every
-      // restart, cloning a matrix (a few small blocks); the event loop
-      // itself allocates nothing.
-      EXPECT_LE(allocations, 4 * restarts) << to_string(kind);
+      // restart, cloning a matrix: exactly 3 blocks per restart with Debian's
+      // SUNDIALS 6.4 (measured). The event loop itself allocates nothing, so
+      // one allocation more per event would fail this. (Under the sanitizers
+      // the counter sees operator new only, not SUNDIALS' malloc: 0.)
+      EXPECT_EQ(allocations, test::kCountsMalloc ? 3 * restarts : 0) << to_string(kind);
     }
   }
   // The counter does see what it must catch.
