@@ -13,9 +13,10 @@
 //
 // Primitive types: constant, gain, adder, integrator, mux, demux,
 // saturation, zero_order_hold, gaussian_noise, first_order_lag, product,
-// signal_logger (see DescribeBlockType or each type's description for
-// its parameters). Other libraries (robot blocks) add theirs with
-// RegisterBlock.
+// signal_logger (see BlockRegistry::Describe or each type's description for
+// its parameters). Other libraries add theirs with RegisterBlock (or
+// BlockRegistry::Register); the robot blocks with RegisterRobotBlockTypes
+// (blocks/robot/robot_block_types.h).
 //
 // The default registry is a function-local static: a registry of factories
 // is static configuration, not simulation state. Register at start-up,
