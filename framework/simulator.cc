@@ -186,6 +186,7 @@ struct Simulator::Impl {
   void CreateIntegrator();
   void FreeIntegrator();
   void DetectSparsity(std::vector<std::vector<int>>& rows_of_col);
+  void ResolveAbsoluteTolerances();
   static void Bandwidths(const std::vector<std::vector<int>>& rows_of_col, int* mu, int* ml);
   void Reinitialize();
 
@@ -256,6 +257,7 @@ struct Simulator::Impl {
   std::vector<int> root_dir, roots_found;
   std::vector<WitnessHistory> witness_history;  // sized once (Flatten); the guard never allocates
   Vector zeno_xdot;                             // derivative at a root (direction check)
+  Vector atol_effective;                        // per state: atol, atol_per_state, atol_by_system
   double t_init{0.0};                           // time of the last Initialize
 
   // SUNDIALS objects, one SUNContext per simulator
@@ -288,11 +290,43 @@ Simulator::Impl::Impl(Simulator& s)
       diagram(s.system_.is_diagram() ? static_cast<const Diagram*>(&s.system_) : nullptr) {
   nx = system.num_continuous_states();
   Validate();
+  ResolveAbsoluteTolerances();
   Flatten();
   xd_scratch = Vector::Zero(system.num_discrete_states());
   xd_last = xd_scratch;
   x_accepted = Vector::Zero(nx);
   zeno_xdot = Vector::Zero(nx);
+}
+
+// atol, then atol_per_state, then atol_by_system in order, into atol_effective.
+void Simulator::Impl::ResolveAbsoluteTolerances() {
+  atol_effective = config.atol_per_state.size() == nx ? config.atol_per_state : Vector::Constant(nx, config.atol);
+  for (const auto& [path, a] : config.atol_by_system) {
+    const std::string what = "SimulatorConfig.atol_by_system['" + path + "']";
+    const System* target = nullptr;
+    if (diagram != nullptr) {
+      try {
+        target = &diagram->GetSystemByPath(path);
+      } catch (const Error& e) {
+        throw Error(what + ": no such system in '" + system.name() + "' (" + e.what() + ")");
+      }
+    } else if (path == system.name()) {
+      target = &system;
+    } else {
+      throw Error(what + ": no such system; the simulated system is the leaf '" + system.name() + "'");
+    }
+    if (target->num_continuous_states() == 0)
+      throw Error(what + ": '" + target->path_name() + "' has no continuous state");
+    if (!(std::isfinite(a) && a >= 0)) throw Error(what + " = " + Num(a) + " is invalid: must be finite and >= 0");
+    if (config.rtol == 0 && a == 0)
+      throw Error(what + " = 0 is invalid: must be > 0 when rtol = 0 (the error weight would be infinite)");
+    for (const LeafSystem* leaf : target->leaves()) {
+      const int n = leaf->num_continuous_states();
+      if (n == 0) continue;
+      const int offset = diagram != nullptr ? diagram->continuous_state_offset(diagram->leaf_index(*leaf)) : 0;
+      atol_effective.segment(offset, n).setConstant(a);
+    }
+  }
 }
 
 void Simulator::Impl::Validate() const {
@@ -606,11 +640,11 @@ void Simulator::Impl::CreateIntegrator() {
     yd[0] = 0.0;
   }
   const double t0 = context.time();
-  const bool per_state_atol = config.atol_per_state.size() == nx && nx > 0;
+  // One tolerance for all unless some state has its own (atol_per_state, atol_by_system).
+  const bool per_state_atol = nx > 0 && (atol_effective.array() != config.atol).any();
   if (per_state_atol) {
     abstol = N_VNew_Serial(nint, sunctx);
-    std::copy(config.atol_per_state.data(), config.atol_per_state.data() + nx,
-              N_VGetArrayPointer(abstol));
+    std::copy(atol_effective.data(), atol_effective.data() + nx, N_VGetArrayPointer(abstol));
   }
 
   // Linear solver for the Newton iteration (BDF, ESDIRK).
@@ -1384,5 +1418,7 @@ void Simulator::Initialize() { impl_->Initialize(); }
 SimulationResult Simulator::AdvanceTo(double t_final) { return impl_->AdvanceTo(t_final); }
 
 std::optional<LinearSolverKind> Simulator::linear_solver() const { return impl_->linear_solver_used; }
+
+const Vector& Simulator::absolute_tolerances() const { return impl_->atol_effective; }
 
 }  // namespace blockwork

@@ -67,6 +67,15 @@ struct SimulatorConfig {
   double rtol{1e-6};
   double atol{1e-8};
   Vector atol_per_state;  // empty: use atol for every state; else one per state
+  /// Absolute tolerances by system, applied after atol / atol_per_state, in
+  /// order (a later entry overrides an earlier one): {path, a} gives every
+  /// continuous state of the system at `path` (a leaf or a sub-diagram, as
+  /// Diagram::GetSystemByPath takes it, e.g. "controller/observer"; for a
+  /// leaf simulated alone, its name) the absolute tolerance a. Unlike
+  /// atol_per_state it does not depend on the order of the leaves, so a
+  /// text-file description or a sweep can name the block. An unknown path,
+  /// a system without continuous state or a bad value throws at construction.
+  std::vector<std::pair<std::string, double>> atol_by_system;
   double max_step{0.0};   // 0: no limit
   double initial_step{0.0};  // 0: the integrator chooses
   /// Most integrator steps allowed between two events (or from the start of
@@ -160,6 +169,9 @@ class Simulator {
   /// integrator is created (Initialize or the first AdvanceTo); empty before,
   /// and for integrators or systems without one (Adams, ERK, no state).
   std::optional<LinearSolverKind> linear_solver() const;
+  /// The absolute tolerance of each continuous state, as the integrator gets
+  /// it (atol, atol_per_state and atol_by_system resolved).
+  const Vector& absolute_tolerances() const;
 
   /// Called after every integrator step (after the events at its end time)
   /// with the current context, whose output buffers are then valid.

@@ -511,6 +511,19 @@ TEST_F(PaperLoopByName, FlatSimulationInTheNestedLeafOrderIsBitIdentical) {
   EXPECT_EQ(fs.stats().steps, s_->nested_run->stats().steps);
 }
 
+// The loop's per-state tolerances (the observer's 1e-6) are positional in
+// BuildClosedLoop; by block name (SimulatorConfig::atol_by_system), as a text
+// file would give them, they are the same numbers in either state order.
+TEST_F(PaperLoopByName, ToleranceByBlockNameIsTheNestedOneInEitherOrder) {
+  const double observer_atol = NominalOptions().effective_observer_atol();
+  SimulatorConfig c = nested_config();
+  c.atol_per_state.resize(0);
+  c.atol_by_system = {{"controller/observer", observer_atol}};
+  EXPECT_TRUE(BitIdentical(Simulator(nested(), c).absolute_tolerances(), nested_config().atol_per_state));
+  c.atol_by_system = {{"observer", observer_atol}};  // the flat diagram has no "controller"
+  EXPECT_TRUE(BitIdentical(Simulator(flat(), c).absolute_tolerances(), ConfigFor(flat()).atol_per_state));
+}
+
 // In the description's own order (controller first) the simulation differs
 // by integration error only. Not bit-identical: the permuted state changes
 // the order of sums in CVODE's norms, the Jacobian's column order (LU
