@@ -12,6 +12,10 @@ option(BLOCKWORK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BLOCKWORK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(BLOCKWORK_BUILD_EXAMPLES "Build the examples" ON)
 option(BLOCKWORK_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+# Debian 12's SUNDIALS has KLU. Without it the KLU tests accept the "built
+# without KLU" error, so scripts/test.sh requires it: a broken detection
+# fails the configure step instead of passing those tests vacuously.
+option(BLOCKWORK_REQUIRE_KLU "Fail the configure step if SUNDIALS has no KLU linear solver" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED)
@@ -42,6 +46,8 @@ target_link_libraries(blockwork_framework
 if(TARGET SUNDIALS::sunlinsolklu)
   target_link_libraries(blockwork_framework PRIVATE SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse)
   target_compile_definitions(blockwork_framework PRIVATE BLOCKWORK_HAVE_KLU=1)
+elseif(BLOCKWORK_REQUIRE_KLU)
+  message(FATAL_ERROR "BLOCKWORK_REQUIRE_KLU: SUNDIALS was found without the KLU linear solver (SUNDIALS::sunlinsolklu)")
 endif()
 target_compile_options(blockwork_framework PRIVATE ${BLOCKWORK_WARNINGS})
 
