@@ -1,26 +1,17 @@
 #include "blocks/block_checks.h"
 
+#include <charconv>
 #include <cmath>
-#include <cstdlib>
-#include <limits>
-#include <sstream>
 
 namespace blockwork {
 namespace block_checks {
 
 std::string FormatDouble(double x) {
-  std::ostringstream s;
-  s.precision(std::numeric_limits<double>::max_digits10);
-  s << x;
-  // Prefer the short form when it round-trips ("0.1" rather than "0.10000000000000001").
-  for (int p = 1; p < std::numeric_limits<double>::max_digits10; ++p) {
-    std::ostringstream t;
-    t.precision(p);
-    t << x;
-    // strtod, not stod: stod throws on subnormals (ERANGE).
-    if (!std::isfinite(x) || std::strtod(t.str().c_str(), nullptr) == x) return t.str();
-  }
-  return s.str();
+  // The shortest text that reads back as x, fixed or scientific, whichever
+  // is shorter: "0.1", "100", "2.5e-07", "inf" (not %g's "1e+02" for 100).
+  char buffer[32];
+  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof(buffer), x);
+  return std::string(buffer, r.ptr);
 }
 
 std::string FormatVector(const Vector& v) {

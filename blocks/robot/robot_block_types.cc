@@ -1,6 +1,8 @@
 // Robot block types for the block registry. See robot_block_types.h.
 #include "blocks/robot/robot_block_types.h"
 
+#include "blocks/block_checks.h"
+
 #include "blocks/robot/contact_force_sensor.h"
 #include "blocks/robot/derivative_filter.h"
 #include "blocks/robot/flexible_joint_arm.h"
@@ -11,7 +13,6 @@
 #include "blocks/robot/sliding_observer.h"
 #include "blocks/robot/stribeck_friction.h"
 
-#include <charconv>
 #include <functional>
 #include <memory>
 #include <string>
@@ -33,13 +34,7 @@ Kind KindOf(const Vec2&) { return Kind::kNumbers; }
 Kind KindOf(const Vec5&) { return Kind::kNumbers; }
 Kind KindOf(SignMode) { return Kind::kString; }
 
-// Shortest round-trip text, fixed or scientific, whichever is shorter ("100",
-// "0.0022", "inf"); block_checks::FormatDouble writes 100 as "1e+02".
-std::string Text(double x) {
-  char buffer[32];
-  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof(buffer), x);
-  return std::string(buffer, r.ptr);
-}
+std::string Text(double x) { return block_checks::FormatDouble(x); }
 std::string Text(int x) { return std::to_string(x); }
 std::string Text(bool x) { return x ? "1" : "0"; }
 template <int N>
