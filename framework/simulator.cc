@@ -159,14 +159,16 @@ struct Simulator::Impl {
     double previous_interval{0.0};
     int short_run{0};     // consecutive intervals below the guard's threshold
     // Times of its crossings number kZenoWindow * m (newer) and
-    // kZenoWindow * (m - 1) (older), m = count / kZenoWindow: the older one
-    // starts the span the threshold is a fraction of, once count >= 2 kZenoWindow.
+    // kZenoWindow * (m - 1) (older), m = count / kZenoWindow: from the older
+    // one on, its last kZenoWindow to 2 kZenoWindow crossings, whose mean
+    // interval tells a steady rate from an accumulation.
     double mark_new{0.0}, mark_old{0.0};
   };
-  // The accumulation threshold is a fraction of the time a witness's last
-  // kZenoWindow to 2 kZenoWindow crossings took (of the time since t0 before
-  // that), so that a witness firing at a steady rate never trips it.
+  // A witness with at least 2 kZenoWindow crossings whose last two intervals
+  // sum to at least kZenoSteadyFraction of two mean intervals of that window
+  // is firing at a steady rate and does not trip the accumulation check.
   static constexpr long kZenoWindow = 1000;
+  static constexpr double kZenoSteadyFraction = 0.9;
   // Integrator counters as SUNDIALS reports them for the current segment
   // (they restart at every reinitialization).
   struct Counters {
@@ -366,7 +368,7 @@ void Simulator::Impl::Validate() const {
         "must be 0 (the method's default) or in (0, 1] (a fraction of the local error tolerance)");
   if (!(std::isfinite(c.zeno_relative_interval) && c.zeno_relative_interval >= 0 && c.zeno_relative_interval < 1))
     bad("zeno_relative_interval", Num(c.zeno_relative_interval),
-        "must be 0 (no Zeno guard) or in (0, 1) (a fraction of the time a witness's recent crossings took)");
+        "must be 0 (no Zeno guard) or in (0, 1) (a fraction of the simulated time)");
   if (c.linear_solver == LinearSolverKind::kBanded) {
     for (auto [name, w] : {std::pair<const char*, int>{"band_upper", c.band_upper},
                            std::pair<const char*, int>{"band_lower", c.band_lower}}) {
@@ -1133,12 +1135,17 @@ void Simulator::Impl::RunPublishesAt(double t) {
 //    guard's rate along the trajectory at the root must have the declared
 //    sign;
 //  - accumulation (zeno_relative_interval > 0): three events of one witness
-//    with both intervals below tau = zeno_relative_interval * (t - t_ref),
-//    t_ref = t0 for its first 2 kZenoWindow crossings, afterwards the time of
-//    its crossing kZenoWindow * (count / kZenoWindow - 1): the span of its
-//    last kZenoWindow to 2 kZenoWindow crossings. Against t - t0 alone, a
-//    witness firing at a steady rate would trip it after
-//    1 / zeno_relative_interval crossings.
+//    with both intervals below tau = zeno_relative_interval * (t - t0),
+//    unless the witness fires at a steady rate: at least 2 kZenoWindow
+//    crossings, and its last two intervals not shorter (by more than
+//    1 - kZenoSteadyFraction) than the mean of its last kZenoWindow to
+//    2 kZenoWindow. Without that exception a steady witness would trip it
+//    after 1 / zeno_relative_interval crossings. (A finite window as the
+//    reference instead of t - t0 would miss every accumulation that takes
+//    more crossings than the window holds.) The mean test misses only
+//    accumulations so slow that the window's mean interval is within 11 %
+//    of the latest one: a geometric ratio above ~0.9998, i.e. tens of
+//    thousands of crossings before they get short.
 
 namespace {
 std::string Short(double v) { return Num(v, 3); }  // intervals and rates in messages
@@ -1196,10 +1203,17 @@ void Simulator::Impl::CheckWitnessEvents(double t) {
       h.mark_old = h.mark_new;
       h.mark_new = t;
     }
-    const bool windowed = h.count >= 2 * kZenoWindow;
-    const double t_ref = windowed ? h.mark_old : t_init;
-    const double tau = config.zeno_relative_interval * (t - t_ref);
+    const double tau = config.zeno_relative_interval * (t - t_init);
     h.short_run = (!first && interval < tau) ? h.short_run + 1 : 0;
+    // A witness with a long history whose last two intervals are not shorter
+    // than its recent mean fires at a steady rate: short against t - t0, but
+    // not accumulating.
+    bool steady = false;
+    if (h.short_run >= 2 && h.count >= 2 * kZenoWindow) {
+      const long window = h.count - (h.count / kZenoWindow - 1) * kZenoWindow;  // crossings since mark_old
+      const double mean = (t - h.mark_old) / static_cast<double>(window);
+      steady = previous + interval >= kZenoSteadyFraction * 2.0 * mean;
+    }
     const Witness& w = witnesses[j];
     auto who = [&] {
       return "Simulator: witness '" + w.event->name + "' of block '" + system.leaves()[w.leaf]->path_name() + "'";
@@ -1207,16 +1221,12 @@ void Simulator::Impl::CheckWitnessEvents(double t) {
     const char* ends_it =
         "give the model a mode that ends the accumulation (e.g. a resting state when the impact speed is below "
         "a threshold)";
-    if (h.short_run >= 2) {
+    if (h.short_run >= 2 && !steady) {
       SyncStats();
       throw Error(who() + " fired 3 times within " + Short(previous + interval) + " s up to t = " + Num(t) +
                   " (intervals " + Short(previous) + " s and " + Short(interval) +
                   " s, both below SimulatorConfig.zeno_relative_interval = " + Short(config.zeno_relative_interval) +
-                  " times the " + Short(t - t_ref) + " s since " +
-                  (windowed ? "its crossing " + std::to_string(h.count - (h.count / kZenoWindow - 1) * kZenoWindow) +
-                                  " back, at t = " + Num(t_ref)
-                            : "t = " + Num(t_init)) +
-                  " (" + Short(tau) + " s); crossing " +
+                  " times the " + Short(t - t_init) + " s simulated = " + Short(tau) + " s; crossing " +
                   std::to_string(h.count) + " of this witness since t = " + Num(t_init) +
                   "): the events accumulate (Zeno behaviour) faster than the integrator can locate them, and past "
                   "this point it misses crossings or reports false ones. To simulate on, " + ends_it +

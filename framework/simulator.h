@@ -108,11 +108,11 @@ struct SimulatorConfig {
   /// accumulate faster than the integrator can locate them (once they do,
   /// crossings are missed or false ones reported, silently).
   ///   Accumulation: three events of one witness with both intervals below
-  ///   zeno_relative_interval * (t - t_ref): t_ref is t0, the time of
-  ///   Initialize(), for the witness's first 2,000 crossings, then the time
-  ///   of a crossing 1,000 to 2,000 crossings back. A witness firing at a
-  ///   steady rate therefore never trips it (for values below 5e-4). 0
-  ///   disables it. Valid: 0 or in (0, 1).
+  ///   zeno_relative_interval * (t - t0), t0 the time of Initialize(),
+  ///   unless the witness is firing at a steady rate (2,000 crossings or
+  ///   more, the last two intervals at least 0.9 of its mean over its last
+  ///   1,000 to 2,000), which therefore never trips it. 0 disables it.
+  ///   Valid: 0 or in (0, 1).
   double zeno_relative_interval{1e-6};
   ///   Direction (witnesses declared kRising or kFalling): the guard's rate
   ///   along the trajectory at the root, from one derivative and two witness

@@ -227,22 +227,24 @@ TEST(SimulatorEvents, ZenoGuardSettingIsValidated) {
     EXPECT_THAT(test::ErrorOf([&] { Simulator sim(ball, config); }),
                 testing::AllOf(testing::HasSubstr("SimulatorConfig.zeno_relative_interval = "),
                                testing::HasSubstr(" is invalid: must be 0 (no Zeno guard) or in (0, 1) (a fraction of "
-                                                  "the time a witness's recent crossings took)")))
+                                                  "the simulated time)")))
         << bad;
   }
   SimulatorConfig config;
   config.zeno_relative_interval = -1e-6;
   EXPECT_EQ(test::ErrorOf([&] { Simulator sim(ball, config); }),
             "SimulatorConfig.zeno_relative_interval = -1e-06 is invalid: must be 0 (no Zeno guard) or in (0, 1) (a "
-            "fraction of the time a witness's recent crossings took)");
+            "fraction of the simulated time)");
 }
 
 // A sawtooth: x' = rate, and witness "wrap" resets x to 0 at x = 1, so it
 // fires every 1 / rate s. From crossing `speed_up_after` on, each crossing
-// doubles the rate: the crossings then accumulate geometrically.
+// multiplies the rate by `growth`: the crossings then accumulate
+// geometrically (intervals shrinking by 1 / growth).
 class Sawtooth : public LeafSystem {
  public:
-  Sawtooth(double rate, long speed_up_after) : LeafSystem("saw"), speed_up_after_(speed_up_after) {
+  Sawtooth(double rate, long speed_up_after, double growth = 2.0)
+      : LeafSystem("saw"), speed_up_after_(speed_up_after), growth_(growth) {
     DeclareContinuousState(Vector::Zero(1));
     DeclareDiscreteState((Vector(2) << rate, 0.0).finished());  // rate, crossings so far
     DeclareWitnessFunction(
@@ -250,7 +252,7 @@ class Sawtooth : public LeafSystem {
         [this](Context& c) {
           auto xd = c.get_mutable_discrete_state();
           xd[1] += 1.0;
-          if (xd[1] >= static_cast<double>(speed_up_after_)) xd[0] *= 2.0;
+          if (xd[1] >= static_cast<double>(speed_up_after_)) xd[0] *= growth_;
           c.get_mutable_continuous_state()[0] = 0.0;
         });
   }
@@ -258,14 +260,13 @@ class Sawtooth : public LeafSystem {
  private:
   void DoCalcTimeDerivatives(const Context& c, VectorRef xdot) const override { xdot[0] = c.discrete_state()[0]; }
   long speed_up_after_;
+  double growth_;
 };
 
 TEST(SimulatorEvents, ZenoGuardLetsASteadyRateWitnessFireIndefinitely) {
-  // 5,000 crossings 1 ms apart at zeno_relative_interval = 4e-4. Measured
-  // against the whole simulated time (4e-4 t), 1 ms would count as short
-  // from t = 2.5 s on; the guard measures against the span of the witness's
-  // last 1,000 to 2,000 crossings instead (from its 2,000th on), at most
-  // 4e-4 * 2 s = 0.8 ms.
+  // 5,000 crossings 1 ms apart at zeno_relative_interval = 4e-4: from
+  // t = 2.5 s on, 1 ms is below 4e-4 t, but the witness has 2,000 crossings
+  // behind it and its last intervals are its mean: steady, not accumulating.
   Sawtooth saw(1000.0, std::numeric_limits<long>::max());
   SimulatorConfig config;
   config.zeno_relative_interval = 4e-4;
@@ -275,23 +276,62 @@ TEST(SimulatorEvents, ZenoGuardLetsASteadyRateWitnessFireIndefinitely) {
   EXPECT_EQ(sim.get_context().discrete_state()[1], 5000.0);
 }
 
+TEST(SimulatorEvents, ZenoGuardLetsAPwmWithADutyCycleFireIndefinitely) {
+  // A comparator on sin(2 pi 1000 t) at level 0.5 (kBoth): crossings
+  // alternate 1/3 ms and 2/3 ms apart. Each interval alone is below the
+  // window's mean half the time; the pair always sums to one period, twice
+  // the mean interval, so the witness counts as steady. 5,000 crossings at
+  // zeno_relative_interval = 4e-4 (the rule alone throws at t = 1.667 s,
+  // when both intervals are below 4e-4 t).
+  class Pwm : public LeafSystem {
+   public:
+    Pwm() : LeafSystem("pwm") {
+      DeclareDiscreteState(Vector::Zero(1));
+      DeclareWitnessFunction(
+          "comparator", CrossingDirection::kBoth,
+          [](const Context& c) { return std::sin(2.0 * 3.14159265358979323846 * 1000.0 * c.time()) - 0.5; },
+          [](Context& c) { c.get_mutable_discrete_state()[0] += 1; });
+    }
+  } pwm;
+  SimulatorConfig config;
+  config.zeno_relative_interval = 4e-4;
+  config.max_step = 1e-4;  // the stepper must not step over a period
+  Simulator sim(pwm, config);
+  EXPECT_EQ(test::ErrorOf([&] { sim.AdvanceTo(2.5); }), "(no error)");
+  EXPECT_EQ(sim.get_context().discrete_state()[0], 5000.0);
+}
+
 TEST(SimulatorEvents, ZenoGuardCatchesAnAccumulationAfterThousandsOfSteadyCrossings) {
   // 3,000 crossings 1 ms apart, then the k-th next one d / 2^k after the one
-  // before (d = 1 ms). At crossing 3,000 + k the span of the witness's last
-  // 1,000 to 2,000 crossings is from crossing 2,000 on: 1,000 d plus the
-  // shortened intervals, just over 1.001 s, so tau = 1e-6 times that, 1.001e-6 s.
-  // d / 2^10 = 9.77e-7 s is the first interval below it, d / 2^11 the second:
-  // the guard stops at crossing 3,011. (Against the simulated time, tau
-  // = 3.0e-6 s, it would stop at 3,010.)
+  // before (d = 1 ms). tau = 1e-6 t = 3.0e-6 s: d / 2^9 = 1.95e-6 s is the
+  // first interval below it, d / 2^10 the second, so the guard stops at
+  // crossing 3,010, as without the steady-rate exception: those two
+  // intervals are far below the window's mean (~1 ms).
   Sawtooth saw(1000.0, 3000);
   Simulator sim(saw, SimulatorConfig{});
   const std::string message = test::ErrorOf([&] { sim.AdvanceTo(4.0); });
   EXPECT_THAT(message, testing::HasSubstr("Simulator: witness 'wrap' of block 'saw' fired 3 times within "));
-  EXPECT_THAT(message, testing::HasSubstr("crossing 3011 of this witness since t = 0"));
-  EXPECT_THAT(message, testing::HasSubstr("times the 1 s since its crossing 1011 back, at t = 2"));
+  EXPECT_THAT(message, testing::HasSubstr("crossing 3010 of this witness since t = 0"));
+  EXPECT_THAT(message, testing::HasSubstr("times the 3 s simulated = 3e-06 s"));
   const double t_reported = NumberAfter(message, "up to t = ");
-  EXPECT_NEAR(t_reported, 3.0 + 1e-3 * (1.0 - std::pow(0.5, 11)), 1e-9);
-  EXPECT_EQ(sim.stats().witness_events, 3010);  // the 3,011th handler did not run
+  EXPECT_NEAR(t_reported, 3.0 + 1e-3 * (1.0 - std::pow(0.5, 10)), 1e-9);
+  EXPECT_EQ(sim.stats().witness_events, 3009);  // the 3,010th handler did not run
+}
+
+TEST(SimulatorEvents, ZenoGuardCatchesASlowAccumulationOfThousandsOfCrossings) {
+  // Intervals 1 ms, then each 0.998 of the one before: they accumulate at
+  // t* = 1 ms / 0.002 = 0.5 s and fall below 1e-6 t only at crossing 3,799
+  // (computed with the guard's rule). With 2,000 crossings behind it the
+  // witness is not steady: the window's mean interval is 3 to 13 times the
+  // latest one. (Measured against the span of a window of recent crossings
+  // instead of t - t0, this accumulation would never count as short.)
+  Sawtooth saw(1000.0, 0, 1.0 / 0.998);
+  Simulator sim(saw, SimulatorConfig{});
+  const std::string message = test::ErrorOf([&] { sim.AdvanceTo(1.0); });
+  EXPECT_THAT(message, testing::HasSubstr("Simulator: witness 'wrap' of block 'saw' fired 3 times within "));
+  const double crossing = NumberAfter(message, "; crossing ");
+  EXPECT_NEAR(crossing, 3799, 2) << message;
+  EXPECT_LT(NumberAfter(message, "up to t = "), 0.5);
 }
 
 TEST(SimulatorEvents, WitnessOnTimeWithoutContinuousState) {
