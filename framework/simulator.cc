@@ -300,6 +300,16 @@ Simulator::Impl::Impl(Simulator& s)
   zeno_xdot = Vector::Zero(nx);
 }
 
+namespace {
+// One absolute tolerance of one state or system, named `what`
+// ("atol_per_state[3]", "atol_by_system['solo']").
+void CheckAbsoluteTolerance(const std::string& what, double a, double rtol) {
+  const std::string head = "SimulatorConfig." + what + " = " + Num(a) + " is invalid: ";
+  if (!(std::isfinite(a) && a >= 0)) throw Error(head + "must be finite and >= 0");
+  if (rtol == 0 && a == 0) throw Error(head + "must be > 0 when rtol = 0 (the error weight would be infinite)");
+}
+}  // namespace
+
 // atol, then atol_per_state, then atol_by_system in order, into atol_effective.
 void Simulator::Impl::ResolveAbsoluteTolerances() {
   atol_effective = config.atol_per_state.size() == nx ? config.atol_per_state : Vector::Constant(nx, config.atol);
@@ -319,9 +329,7 @@ void Simulator::Impl::ResolveAbsoluteTolerances() {
     }
     if (target->num_continuous_states() == 0)
       throw Error(what + ": '" + target->path_name() + "' has no continuous state");
-    if (!(std::isfinite(a) && a >= 0)) throw Error(what + " = " + Num(a) + " is invalid: must be finite and >= 0");
-    if (config.rtol == 0 && a == 0)
-      throw Error(what + " = 0 is invalid: must be > 0 when rtol = 0 (the error weight would be infinite)");
+    CheckAbsoluteTolerance("atol_by_system['" + path + "']", a, config.rtol);
     for (const LeafSystem* leaf : target->leaves()) {
       const int n = leaf->num_continuous_states();
       if (n == 0) continue;
@@ -342,14 +350,8 @@ void Simulator::Impl::Validate() const {
     if (c.atol_per_state.size() != nx)
       bad("atol_per_state", "(a vector of size " + std::to_string(c.atol_per_state.size()) + ")",
           "must be empty or have one entry per continuous state (" + std::to_string(nx) + ")");
-    for (int i = 0; i < nx; ++i) {
-      const double a = c.atol_per_state[i];
-      if (!(std::isfinite(a) && a >= 0))
-        bad("atol_per_state[" + std::to_string(i) + "]", Num(a), "must be finite and >= 0");
-      if (c.rtol == 0 && a == 0)
-        bad("atol_per_state[" + std::to_string(i) + "]", Num(a),
-            "must be > 0 when rtol = 0 (the error weight would be infinite)");
-    }
+    for (int i = 0; i < nx; ++i)
+      CheckAbsoluteTolerance("atol_per_state[" + std::to_string(i) + "]", c.atol_per_state[i], c.rtol);
   } else if (c.rtol == 0 && c.atol == 0) {
     bad("atol", Num(c.atol), "must be > 0 when rtol = 0 (the error weight would be infinite)");
   }
