@@ -14,15 +14,6 @@
 namespace blockwork::simtest {
 namespace {
 
-// A leaf without state.
-class Source : public LeafSystem {
- public:
-  Source() : LeafSystem("source") { DeclareVectorOutputPort("y", 1, Feedthrough::None(), &Source::CalcY); }
-
- private:
-  void CalcY(const Context&, VectorRef y) const { y(0) = 1.0; }
-};
-
 // top = { pair = { fast (2 states), slow (1) }, solo (1), source (no state) };
 // leaf order fast, slow, solo, source: states 0-1 fast, 2 slow, 3 solo.
 std::unique_ptr<Diagram> Nested() {
@@ -34,7 +25,7 @@ std::unique_ptr<Diagram> Nested() {
   DiagramBuilder top("top");
   top.AddSystem(inner.Build());
   top.AddSystem<LinearOde>("solo", -0.5 * Matrix::Identity(1, 1), Vector::Constant(1, 1.0));
-  top.AddSystem<Source>();
+  top.AddSystem<TimeSource>("source", [](double) { return 1.0; });  // no state
   return top.Build();
 }
 
