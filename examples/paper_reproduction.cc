@@ -361,10 +361,10 @@ VariantOutcome RunVariant(const Args& a, const VariantRegistry& registry, const 
         absent += tr.columns[c] + " ";
     Figures(a, "plot_paper.gp", "trace='" + dir + "/trace.csv'; variant='" + variant + "'; absent='" + absent + "'; ",
             dir);
-  }
-  else
+  } else {
     std::cerr << "[" << variant << "] fewer than two trace samples (stopped at t = " << out.result.t_reached
               << " s): no figures\n";
+  }
   std::cerr << "[" << variant << "] " << out.result.status << "; wrote " << dir << "/\n";
   return out;
 }
