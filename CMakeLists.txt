@@ -29,6 +29,20 @@ endif()
 
 include(GNUInstallDirs)
 
+# Headers are included as <blockwork/framework/...>, <blockwork/blocks/...>,
+# <blockwork/diagrams/...>, in the source tree as for an installed package.
+# The build tree gets an include/blockwork/ folder whose entries link to the
+# library folders, so only the library headers resolve under that prefix
+# (never tests/ or benchmarks/), and the source root itself is on no
+# include path: `#include <framework/system.h>` does not compile anywhere.
+set(BLOCKWORK_BUILD_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${BLOCKWORK_BUILD_INCLUDE_DIR}/blockwork)
+foreach(dir framework blocks diagrams)
+  if(NOT EXISTS ${BLOCKWORK_BUILD_INCLUDE_DIR}/blockwork/${dir})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${dir} ${BLOCKWORK_BUILD_INCLUDE_DIR}/blockwork/${dir} SYMBOLIC)
+  endif()
+endforeach()
+
 # ---- libraries -------------------------------------------------------------
 file(GLOB BLOCKWORK_FRAMEWORK_SOURCES CONFIGURE_DEPENDS framework/*.cc)
 add_library(blockwork_framework ${BLOCKWORK_FRAMEWORK_SOURCES})
@@ -37,7 +51,7 @@ add_library(blockwork::framework ALIAS blockwork_framework)
 set_source_files_properties(framework/compiled_vector_ops.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 set_target_properties(blockwork_framework PROPERTIES EXPORT_NAME framework OUTPUT_NAME blockwork_framework)
 target_include_directories(blockwork_framework PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/blockwork>)
+  $<BUILD_INTERFACE:${BLOCKWORK_BUILD_INCLUDE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(blockwork_framework
   PUBLIC Eigen3::Eigen
   PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial
@@ -85,6 +99,9 @@ if(BLOCKWORK_BUILD_TESTS)
 endif()
 if(BLOCKWORK_BUILD_EXAMPLES AND EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
   add_subdirectory(examples)
+endif()
+if(BLOCKWORK_BUILD_TESTS OR BLOCKWORK_BUILD_BENCHMARKS)
+  add_subdirectory(tests/support)
 endif()
 if(BLOCKWORK_BUILD_TESTS)
   add_subdirectory(tests)

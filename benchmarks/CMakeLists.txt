@@ -3,7 +3,8 @@
 # docs/performance.md lists the command that reproduces every figure.
 find_package(benchmark 1.5 REQUIRED)
 
-set(BLOCKWORK_BENCH_LIBS blockwork::framework blockwork::blocks blockwork::robot benchmark::benchmark)
+set(BLOCKWORK_BENCH_LIBS blockwork::framework blockwork::blocks blockwork::robot blockwork_test_models
+    benchmark::benchmark)
 if(TARGET blockwork_diagrams)
   list(APPEND BLOCKWORK_BENCH_LIBS blockwork::diagrams)
 endif()

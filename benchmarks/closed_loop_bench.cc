@@ -30,9 +30,9 @@
 //                whose tolerance limits the step size shows as fewer steps.
 //   Defaults/<config>: candidate default settings (see RunDefaults), with
 //                their accuracy against the tight run.
-#include "benchmarks/bench_util.h"
-#include "benchmarks/closed_loop_flat.h"
-#include "framework/simulator.h"
+#include "bench_util.h"
+#include "support/closed_loop_flat.h"
+#include <blockwork/framework/simulator.h>
 
 #include <algorithm>
 #include <chrono>
@@ -44,6 +44,8 @@
 
 namespace blockwork::bench {
 namespace {
+using test::FlatClosedLoop;
+using test::FlatClosedLoopSystem;
 
 constexpr double kFinalTime = 10.0;
 

@@ -11,11 +11,11 @@
 //                  derivative).
 //   Lags/<v>/N:    N first-order lags in a chain (dx_i/dt = (x_{i-1} - x_i)/tau_i).
 // The summary reports cpu(diagram) / cpu(flat) and the extra ns per leaf.
-#include "benchmarks/bench_util.h"
-#include "blocks/first_order_lag.h"
-#include "blocks/gain.h"
-#include "blocks/integrator.h"
-#include "framework/diagram_builder.h"
+#include "bench_util.h"
+#include <blockwork/blocks/first_order_lag.h>
+#include <blockwork/blocks/gain.h>
+#include <blockwork/blocks/integrator.h>
+#include <blockwork/framework/diagram_builder.h>
 
 #include <memory>
 #include <string>

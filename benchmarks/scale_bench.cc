@@ -12,12 +12,12 @@
 //     pattern), klu (sparse). Reports steps, RHS and Jacobian evaluations
 //     (cost per step = CPU time / steps); the states are checked to stay
 //     in [0, 1].
-#include "benchmarks/bench_util.h"
-#include "blocks/constant.h"
-#include "blocks/first_order_lag.h"
-#include "blocks/gain.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include "bench_util.h"
+#include <blockwork/blocks/constant.h>
+#include <blockwork/blocks/first_order_lag.h>
+#include <blockwork/blocks/gain.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/simulator.h>
 
 #include <malloc.h>
 

@@ -5,14 +5,19 @@
 // mu = 1 over 20 s and mu = 1000 over 3000 s, CVODE BDF, rtol = atol = 1e-6.
 // Counters: steps, RHS and Jacobian evaluations, the final state and its
 // distance from the reference (err_x1, err_x2).
-#include "benchmarks/bench_util.h"
-#include "benchmarks/vanderpol.h"
-#include "framework/simulator.h"
+#include "bench_util.h"
+#include "support/vanderpol.h"
+#include <blockwork/framework/simulator.h>
 
 #include <cmath>
 
 namespace blockwork::bench {
 namespace {
+using test::BuildVanDerPolDiagram;
+using test::kVanDerPolMu1;
+using test::kVanDerPolMu1000;
+using test::VanDerPolLeaf;
+using test::VanDerPolReference;
 
 const VanDerPolReference& Reference(int mu) { return mu == 1 ? kVanDerPolMu1 : kVanDerPolMu1000; }
 

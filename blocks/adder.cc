@@ -1,6 +1,6 @@
-#include "blocks/adder.h"
+#include <blockwork/blocks/adder.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 namespace blockwork {
 

@@ -1,4 +1,4 @@
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 #include <charconv>
 #include <cmath>

@@ -5,8 +5,8 @@
 //   "<Kind> '<name>': parameter '<param>' is <value>; expected <expectation>"
 #pragma once
 
-#include "framework/context.h"
-#include "framework/types.h"
+#include <blockwork/framework/context.h>
+#include <blockwork/framework/types.h>
 
 #include <string>
 #include <vector>

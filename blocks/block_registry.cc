@@ -1,18 +1,18 @@
-#include "blocks/block_registry.h"
+#include <blockwork/blocks/block_registry.h>
 
-#include "blocks/adder.h"
-#include "blocks/block_checks.h"
-#include "blocks/constant.h"
-#include "blocks/demux.h"
-#include "blocks/first_order_lag.h"
-#include "blocks/gain.h"
-#include "blocks/gaussian_noise_source.h"
-#include "blocks/integrator.h"
-#include "blocks/mux.h"
-#include "blocks/product.h"
-#include "blocks/saturation.h"
-#include "blocks/signal_logger.h"
-#include "blocks/zero_order_hold.h"
+#include <blockwork/blocks/adder.h>
+#include <blockwork/blocks/block_checks.h>
+#include <blockwork/blocks/constant.h>
+#include <blockwork/blocks/demux.h>
+#include <blockwork/blocks/first_order_lag.h>
+#include <blockwork/blocks/gain.h>
+#include <blockwork/blocks/gaussian_noise_source.h>
+#include <blockwork/blocks/integrator.h>
+#include <blockwork/blocks/mux.h>
+#include <blockwork/blocks/product.h>
+#include <blockwork/blocks/saturation.h>
+#include <blockwork/blocks/signal_logger.h>
+#include <blockwork/blocks/zero_order_hold.h>
 
 #include <algorithm>
 #include <cmath>

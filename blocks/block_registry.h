@@ -25,7 +25,7 @@
 // diagrams and Python bindings).
 #pragma once
 
-#include "framework/system.h"
+#include <blockwork/framework/system.h>
 
 #include <cstdint>
 #include <functional>

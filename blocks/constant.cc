@@ -1,6 +1,6 @@
-#include "blocks/constant.h"
+#include <blockwork/blocks/constant.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 namespace blockwork {
 

@@ -1,6 +1,6 @@
-#include "blocks/demux.h"
+#include <blockwork/blocks/demux.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 #include <numeric>
 

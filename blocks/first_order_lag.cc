@@ -1,6 +1,6 @@
-#include "blocks/first_order_lag.h"
+#include <blockwork/blocks/first_order_lag.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 namespace blockwork {
 

@@ -1,6 +1,6 @@
-#include "blocks/function_block.h"
+#include <blockwork/blocks/function_block.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 namespace blockwork {
 

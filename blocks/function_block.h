@@ -16,7 +16,7 @@
 // Spec: issue 2, "Primitive blocks"; issue 5 item 5 (Van der Pol from primitives).
 #pragma once
 
-#include "framework/leaf_system.h"
+#include <blockwork/framework/leaf_system.h>
 
 #include <functional>
 #include <string>

@@ -1,6 +1,6 @@
-#include "blocks/gain.h"
+#include <blockwork/blocks/gain.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 namespace blockwork {
 

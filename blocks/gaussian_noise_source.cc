@@ -1,6 +1,6 @@
-#include "blocks/gaussian_noise_source.h"
+#include <blockwork/blocks/gaussian_noise_source.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 #include <cmath>
 

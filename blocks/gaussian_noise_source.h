@@ -23,7 +23,7 @@
 // (torque_sensor_noise: std 0.05 N m, 1 kHz, zero-order held, fixed seed).
 #pragma once
 
-#include "framework/leaf_system.h"
+#include <blockwork/framework/leaf_system.h>
 
 #include <cstdint>
 #include <memory>

@@ -1,6 +1,6 @@
-#include "blocks/integrator.h"
+#include <blockwork/blocks/integrator.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 namespace blockwork {
 

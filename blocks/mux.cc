@@ -1,6 +1,6 @@
-#include "blocks/mux.h"
+#include <blockwork/blocks/mux.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 namespace blockwork {
 

@@ -1,6 +1,6 @@
-#include "blocks/product.h"
+#include <blockwork/blocks/product.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 namespace blockwork {
 

@@ -1,6 +1,6 @@
-#include "blocks/saturation.h"
+#include <blockwork/blocks/saturation.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 #include <cmath>
 

@@ -1,7 +1,7 @@
-#include "blocks/signal_logger.h"
+#include <blockwork/blocks/signal_logger.h>
 
-#include "blocks/block_checks.h"
-#include "framework/atomic_file.h"
+#include <blockwork/blocks/block_checks.h>
+#include <blockwork/framework/atomic_file.h>
 
 #include <charconv>
 

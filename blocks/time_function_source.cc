@@ -1,6 +1,6 @@
-#include "blocks/time_function_source.h"
+#include <blockwork/blocks/time_function_source.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 #include <cmath>
 

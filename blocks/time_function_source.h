@@ -19,7 +19,7 @@
 // Spec: issue 2, "Primitive blocks".
 #pragma once
 
-#include "framework/leaf_system.h"
+#include <blockwork/framework/leaf_system.h>
 
 #include <functional>
 #include <string>

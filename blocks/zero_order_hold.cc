@@ -1,6 +1,6 @@
-#include "blocks/zero_order_hold.h"
+#include <blockwork/blocks/zero_order_hold.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 namespace blockwork {
 

@@ -13,7 +13,7 @@
 // Spec: issue 2, "Primitive blocks".
 #pragma once
 
-#include "framework/leaf_system.h"
+#include <blockwork/framework/leaf_system.h>
 
 #include <string>
 

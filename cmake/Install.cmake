@@ -10,6 +10,12 @@ install(TARGETS ${_bw_targets} EXPORT blockworkTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Headers go to <prefix>/include/blockwork/<folder>/ and the targets add only
+# <prefix>/include to a user's include path, so they are included as
+# <blockwork/framework/system.h> and never collide with another library's
+# framework/ or blocks/. Sub-folders of framework/ hold its private parts
+# (the SUNDIALS back-ends; SUNDIALS is a private dependency) and are not
+# installed.
 foreach(dir framework blocks blocks/robot diagrams)
   file(GLOB _headers ${PROJECT_SOURCE_DIR}/${dir}/*.h)
   if(_headers)

@@ -1,9 +1,9 @@
-#include "diagrams/paper_closed_loop.h"
+#include <blockwork/diagrams/paper_closed_loop.h>
 
-#include "blocks/constant.h"
-#include "blocks/gain.h"
-#include "blocks/gaussian_noise_source.h"
-#include "blocks/mux.h"
+#include <blockwork/blocks/constant.h>
+#include <blockwork/blocks/gain.h>
+#include <blockwork/blocks/gaussian_noise_source.h>
+#include <blockwork/blocks/mux.h>
 
 #include <algorithm>
 #include <cmath>

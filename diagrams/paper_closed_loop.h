@@ -35,20 +35,20 @@
 // ablation is one VariantRegistry::Register call (docs/results.md shows one).
 #pragma once
 
-#include "blocks/adder.h"
-#include "blocks/signal_logger.h"
-#include "blocks/robot/contact_force_sensor.h"
-#include "blocks/robot/derivative_filter.h"
-#include "blocks/robot/flexible_joint_arm.h"
-#include "blocks/robot/friction_mrac.h"
-#include "blocks/robot/hybrid_reference.h"
-#include "blocks/robot/joint_torque_controller.h"
-#include "blocks/robot/rigid_subsystem_controller.h"
-#include "blocks/robot/sliding_observer.h"
-#include "blocks/robot/stribeck_friction.h"
-#include "framework/diagram.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include <blockwork/blocks/adder.h>
+#include <blockwork/blocks/signal_logger.h>
+#include <blockwork/blocks/robot/contact_force_sensor.h>
+#include <blockwork/blocks/robot/derivative_filter.h>
+#include <blockwork/blocks/robot/flexible_joint_arm.h>
+#include <blockwork/blocks/robot/friction_mrac.h>
+#include <blockwork/blocks/robot/hybrid_reference.h>
+#include <blockwork/blocks/robot/joint_torque_controller.h>
+#include <blockwork/blocks/robot/rigid_subsystem_controller.h>
+#include <blockwork/blocks/robot/sliding_observer.h>
+#include <blockwork/blocks/robot/stribeck_friction.h>
+#include <blockwork/framework/diagram.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/simulator.h>
 
 #include <cstdint>
 #include <functional>

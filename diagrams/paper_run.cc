@@ -1,6 +1,6 @@
-#include "diagrams/paper_run.h"
+#include <blockwork/diagrams/paper_run.h>
 
-#include "framework/atomic_file.h"
+#include <blockwork/framework/atomic_file.h>
 
 #include <algorithm>
 #include <charconv>

@@ -4,7 +4,7 @@
 // tests/diagrams.
 #pragma once
 
-#include "diagrams/paper_closed_loop.h"
+#include <blockwork/diagrams/paper_closed_loop.h>
 
 #include <iosfwd>
 #include <string>

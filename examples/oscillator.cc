@@ -2,9 +2,9 @@
 // readme_example): a block written by hand, a position feedback gain from the block library,
 // a diagram, a simulation. Prints the final state; exits non-zero if it is
 // not the (undamped) oscillator's closed form.
-#include "blocks/gain.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include <blockwork/blocks/gain.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/simulator.h>
 
 #include <cmath>
 #include <iostream>

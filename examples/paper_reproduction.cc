@@ -12,10 +12,10 @@
 // --all-variants: DIR/<variant>/ for each, plus DIR/ablations.{md,csv} and
 // DIR/figures/ablation_*.{png,svg}. Every file is written atomically; a run
 // that diverges says so in its metrics ("status"), never "completed".
-#include "diagrams/paper_closed_loop.h"
-#include "diagrams/paper_run.h"
-#include "framework/atomic_file.h"
-#include "framework/graphviz.h"
+#include <blockwork/diagrams/paper_closed_loop.h>
+#include <blockwork/diagrams/paper_run.h>
+#include <blockwork/framework/atomic_file.h>
+#include <blockwork/framework/graphviz.h>
 
 #include <sys/stat.h>
 #include <sys/wait.h>

@@ -1,6 +1,6 @@
-#include "framework/atomic_file.h"
+#include <blockwork/framework/atomic_file.h>
 
-#include "framework/types.h"
+#include <blockwork/framework/types.h>
 
 #include <fcntl.h>
 #include <unistd.h>

@@ -9,9 +9,9 @@
 // No __restrict: the stock loops are well defined for overlapping data and so
 // must these be.
 
-#include "framework/compiled_vector_ops.h"
+#include <blockwork/framework/compiled_vector_ops.h>
 
-#include "framework/types.h"
+#include <blockwork/framework/types.h>
 
 #include <nvector/nvector_serial.h>
 

@@ -1,7 +1,7 @@
-#include "framework/context.h"
+#include <blockwork/framework/context.h>
 
-#include "framework/diagram.h"
-#include "framework/leaf_system.h"
+#include <blockwork/framework/diagram.h>
+#include <blockwork/framework/leaf_system.h>
 
 namespace blockwork {
 

@@ -9,8 +9,8 @@
 // creation, so evaluation does not touch the heap.
 #pragma once
 
-#include "framework/system.h"
-#include "framework/types.h"
+#include <blockwork/framework/system.h>
+#include <blockwork/framework/types.h>
 
 #include <any>
 #include <functional>

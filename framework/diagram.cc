@@ -1,6 +1,6 @@
-#include "framework/diagram.h"
+#include <blockwork/framework/diagram.h>
 
-#include "framework/context.h"
+#include <blockwork/framework/context.h>
 
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/depth_first_search.hpp>

@@ -7,8 +7,8 @@
 // port graph) is computed once. Evaluating the diagram runs that schedule.
 #pragma once
 
-#include "framework/leaf_system.h"
-#include "framework/system.h"
+#include <blockwork/framework/leaf_system.h>
+#include <blockwork/framework/system.h>
 
 #include <map>
 #include <memory>

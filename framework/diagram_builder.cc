@@ -1,4 +1,4 @@
-#include "framework/diagram_builder.h"
+#include <blockwork/framework/diagram_builder.h>
 
 #include <algorithm>
 

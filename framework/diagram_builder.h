@@ -13,8 +13,8 @@
 // and an empty diagram. Disconnect and RemoveSystem support ablations.
 #pragma once
 
-#include "framework/diagram.h"
-#include "framework/system.h"
+#include <blockwork/framework/diagram.h>
+#include <blockwork/framework/system.h>
 
 #include <memory>
 #include <string>

@@ -1,6 +1,6 @@
-#include "framework/graphviz.h"
+#include <blockwork/framework/graphviz.h>
 
-#include "framework/diagram.h"
+#include <blockwork/framework/diagram.h>
 
 #include <map>
 #include <set>

@@ -26,7 +26,7 @@
 // text only; it never runs `dot`.
 #pragma once
 
-#include "framework/system.h"
+#include <blockwork/framework/system.h>
 
 #include <string>
 

@@ -30,9 +30,9 @@
 // Evaluation reads the context only; the block itself holds no changing data.
 #pragma once
 
-#include "framework/context.h"
-#include "framework/system.h"
-#include "framework/types.h"
+#include <blockwork/framework/context.h>
+#include <blockwork/framework/system.h>
+#include <blockwork/framework/types.h>
 
 #include <any>
 #include <functional>

@@ -1,12 +1,12 @@
 // Simulator: SUNDIALS CVODE / ARKODE behind one interface, plus the hybrid
 // event loop. docs/simulator.md gives the semantics as pseudocode; the code
 // below follows it step by step (AdvanceTo, ProcessEventsAt).
-#include "framework/simulator.h"
+#include <blockwork/framework/simulator.h>
 
-#include "framework/compiled_vector_ops.h"
-#include "framework/diagram.h"
-#include "framework/eigen_dense_solver.h"
-#include "framework/leaf_system.h"
+#include <blockwork/framework/compiled_vector_ops.h>
+#include <blockwork/framework/diagram.h>
+#include <blockwork/framework/eigen_dense_solver.h>
+#include <blockwork/framework/leaf_system.h>
 
 #include <arkode/arkode_arkstep.h>
 #include <cvode/cvode.h>

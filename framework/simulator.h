@@ -20,8 +20,8 @@
 //   integrator: time jumps from one event time to the next.
 #pragma once
 
-#include "framework/context.h"
-#include "framework/system.h"
+#include <blockwork/framework/context.h>
+#include <blockwork/framework/system.h>
 
 #include <functional>
 #include <memory>

@@ -1,6 +1,6 @@
-#include "framework/system.h"
+#include <blockwork/framework/system.h>
 
-#include "framework/context.h"
+#include <blockwork/framework/context.h>
 
 #include <sstream>
 

@@ -7,7 +7,7 @@
 // everything that changes, the System nothing.
 #pragma once
 
-#include "framework/types.h"
+#include <blockwork/framework/types.h>
 
 #include <cstddef>
 #include <functional>

@@ -1,8 +1,8 @@
 // Rigid-body model of the 2-DOF planar arm (spec §1). See arm_model.h.
-#include "blocks/robot/arm_model.h"
+#include <blockwork/blocks/robot/arm_model.h>
 
-#include "blocks/block_checks.h"
-#include "framework/types.h"
+#include <blockwork/blocks/block_checks.h>
+#include <blockwork/framework/types.h>
 
 #include <cmath>
 #include <sstream>

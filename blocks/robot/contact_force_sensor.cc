@@ -1,6 +1,6 @@
-#include "blocks/robot/contact_force_sensor.h"
+#include <blockwork/blocks/robot/contact_force_sensor.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 namespace blockwork::robot {
 

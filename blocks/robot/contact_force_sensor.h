@@ -16,7 +16,7 @@
 // Params:  ContactForceSensorParams {y_s = −0.40 m, K_s = 100 N/m}.
 #pragma once
 
-#include "framework/leaf_system.h"
+#include <blockwork/framework/leaf_system.h>
 
 #include <string>
 

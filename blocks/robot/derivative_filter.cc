@@ -1,5 +1,5 @@
 // Second-order state-variable derivative filter (spec §6). See derivative_filter.h.
-#include "blocks/robot/derivative_filter.h"
+#include <blockwork/blocks/robot/derivative_filter.h>
 
 #include <cmath>
 #include <sstream>

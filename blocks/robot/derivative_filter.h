@@ -15,7 +15,7 @@
 // Params: size n ≥ 1, omega_f > 0 (default 1000 rad/s).
 #pragma once
 
-#include "framework/leaf_system.h"
+#include <blockwork/framework/leaf_system.h>
 
 #include <string>
 

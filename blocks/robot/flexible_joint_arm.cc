@@ -1,6 +1,6 @@
-#include "blocks/robot/flexible_joint_arm.h"
+#include <blockwork/blocks/robot/flexible_joint_arm.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 #include <Eigen/LU>
 

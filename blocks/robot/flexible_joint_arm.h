@@ -20,8 +20,8 @@
 //          SpecInitialCondition() gives the spec §9 start.
 #pragma once
 
-#include "blocks/robot/arm_model.h"
-#include "framework/leaf_system.h"
+#include <blockwork/blocks/robot/arm_model.h>
+#include <blockwork/framework/leaf_system.h>
 
 #include <string>
 

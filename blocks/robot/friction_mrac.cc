@@ -1,7 +1,7 @@
 // Friction MRAC (spec §8). See friction_mrac.h.
-#include "blocks/robot/friction_mrac.h"
+#include <blockwork/blocks/robot/friction_mrac.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 #include <cmath>
 

@@ -25,8 +25,8 @@
 //          lets the frozen estimates drift (~1e-6 per reversal).
 #pragma once
 
-#include "blocks/robot/stribeck_friction.h"
-#include "framework/leaf_system.h"
+#include <blockwork/blocks/robot/stribeck_friction.h>
+#include <blockwork/framework/leaf_system.h>
 
 #include <string>
 

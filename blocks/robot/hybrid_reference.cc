@@ -1,6 +1,6 @@
-#include "blocks/robot/hybrid_reference.h"
+#include <blockwork/blocks/robot/hybrid_reference.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 #include <cmath>
 #include <vector>

@@ -25,8 +25,8 @@
 // Params:  HybridReferenceParams (spec §4 defaults; y_s, K_s as in §2).
 #pragma once
 
-#include "blocks/robot/arm_model.h"
-#include "framework/leaf_system.h"
+#include <blockwork/blocks/robot/arm_model.h>
+#include <blockwork/framework/leaf_system.h>
 
 #include <string>
 

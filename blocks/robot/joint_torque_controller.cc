@@ -1,5 +1,5 @@
 // Joint torque controller (spec §6). See joint_torque_controller.h.
-#include "blocks/robot/joint_torque_controller.h"
+#include <blockwork/blocks/robot/joint_torque_controller.h>
 
 #include <cmath>
 #include <sstream>

@@ -19,8 +19,8 @@
 // State: none. u is not saturated (spec §6 Decision).
 #pragma once
 
-#include "blocks/robot/arm_model.h"
-#include "framework/leaf_system.h"
+#include <blockwork/blocks/robot/arm_model.h>
+#include <blockwork/framework/leaf_system.h>
 
 #include <string>
 

@@ -1,5 +1,5 @@
 // Rigid-subsystem controller (spec §5). See rigid_subsystem_controller.h.
-#include "blocks/robot/rigid_subsystem_controller.h"
+#include <blockwork/blocks/robot/rigid_subsystem_controller.h>
 
 #include <Eigen/LU>
 

@@ -27,8 +27,8 @@
 // With Γ_r = 0 the controller is non-adaptive (the no_adaptation ablation).
 #pragma once
 
-#include "blocks/robot/arm_model.h"
-#include "framework/leaf_system.h"
+#include <blockwork/blocks/robot/arm_model.h>
+#include <blockwork/framework/leaf_system.h>
 
 #include <string>
 

@@ -1,17 +1,17 @@
 // Robot block types for the block registry. See robot_block_types.h.
-#include "blocks/robot/robot_block_types.h"
+#include <blockwork/blocks/robot/robot_block_types.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
-#include "blocks/robot/contact_force_sensor.h"
-#include "blocks/robot/derivative_filter.h"
-#include "blocks/robot/flexible_joint_arm.h"
-#include "blocks/robot/friction_mrac.h"
-#include "blocks/robot/hybrid_reference.h"
-#include "blocks/robot/joint_torque_controller.h"
-#include "blocks/robot/rigid_subsystem_controller.h"
-#include "blocks/robot/sliding_observer.h"
-#include "blocks/robot/stribeck_friction.h"
+#include <blockwork/blocks/robot/contact_force_sensor.h>
+#include <blockwork/blocks/robot/derivative_filter.h>
+#include <blockwork/blocks/robot/flexible_joint_arm.h>
+#include <blockwork/blocks/robot/friction_mrac.h>
+#include <blockwork/blocks/robot/hybrid_reference.h>
+#include <blockwork/blocks/robot/joint_torque_controller.h>
+#include <blockwork/blocks/robot/rigid_subsystem_controller.h>
+#include <blockwork/blocks/robot/sliding_observer.h>
+#include <blockwork/blocks/robot/stribeck_friction.h>
 
 #include <functional>
 #include <memory>

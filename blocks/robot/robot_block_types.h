@@ -24,7 +24,7 @@
 // synchronized (see block_registry.h).
 #pragma once
 
-#include "blocks/block_registry.h"
+#include <blockwork/blocks/block_registry.h>
 
 namespace blockwork::robot {
 

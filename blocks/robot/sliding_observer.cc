@@ -1,5 +1,5 @@
 // Sliding observer of τ_j and τ̇_j (spec §7). See sliding_observer.h.
-#include "blocks/robot/sliding_observer.h"
+#include <blockwork/blocks/robot/sliding_observer.h>
 
 #include <algorithm>
 #include <cmath>

@@ -22,8 +22,8 @@
 //   x̂_1 = τ_j(t0), x̂_2 = 0. Time enters Λ_1 (t is the context time).
 #pragma once
 
-#include "blocks/robot/arm_model.h"
-#include "framework/leaf_system.h"
+#include <blockwork/blocks/robot/arm_model.h>
+#include <blockwork/framework/leaf_system.h>
 
 #include <limits>
 #include <string>

@@ -1,6 +1,6 @@
-#include "blocks/robot/stribeck_friction.h"
+#include <blockwork/blocks/robot/stribeck_friction.h>
 
-#include "blocks/block_checks.h"
+#include <blockwork/blocks/block_checks.h>
 
 #include <cmath>
 

@@ -17,7 +17,7 @@
 //          ε_v 1e-3 m/s}.
 #pragma once
 
-#include "framework/leaf_system.h"
+#include <blockwork/framework/leaf_system.h>
 
 #include <string>
 

@@ -1,4 +1,4 @@
-#include "blocks/adder.h"
+#include <blockwork/blocks/adder.h>
 
 #include "block_test_util.h"
 #include "support/allocation_counter.h"

@@ -1,13 +1,13 @@
-#include "blocks/block_registry.h"
+#include <blockwork/blocks/block_registry.h>
 
-#include "blocks/adder.h"
-#include "blocks/first_order_lag.h"
-#include "blocks/gain.h"
-#include "blocks/gaussian_noise_source.h"
-#include "blocks/signal_logger.h"
-#include "blocks/zero_order_hold.h"
-#include "framework/context.h"
-#include "framework/leaf_system.h"
+#include <blockwork/blocks/adder.h>
+#include <blockwork/blocks/first_order_lag.h>
+#include <blockwork/blocks/gain.h>
+#include <blockwork/blocks/gaussian_noise_source.h>
+#include <blockwork/blocks/signal_logger.h>
+#include <blockwork/blocks/zero_order_hold.h>
+#include <blockwork/framework/context.h>
+#include <blockwork/framework/leaf_system.h>
 
 #include "block_test_util.h"
 

@@ -2,9 +2,9 @@
 #pragma once
 
 #include "support/error_of.h"
-#include "framework/context.h"
-#include "framework/system.h"
-#include "framework/types.h"
+#include <blockwork/framework/context.h>
+#include <blockwork/framework/system.h>
+#include <blockwork/framework/types.h>
 
 #include <string>
 

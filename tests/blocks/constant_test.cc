@@ -1,4 +1,4 @@
-#include "blocks/constant.h"
+#include <blockwork/blocks/constant.h>
 
 #include "block_test_util.h"
 #include "support/allocation_counter.h"

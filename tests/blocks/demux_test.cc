@@ -1,4 +1,4 @@
-#include "blocks/demux.h"
+#include <blockwork/blocks/demux.h>
 
 #include "block_test_util.h"
 #include "support/allocation_counter.h"

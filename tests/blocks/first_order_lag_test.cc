@@ -1,8 +1,8 @@
-#include "blocks/first_order_lag.h"
+#include <blockwork/blocks/first_order_lag.h>
 
-#include "blocks/constant.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include <blockwork/blocks/constant.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/simulator.h>
 
 #include "block_test_util.h"
 #include "support/allocation_counter.h"

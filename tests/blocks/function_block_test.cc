@@ -1,4 +1,4 @@
-#include "blocks/function_block.h"
+#include <blockwork/blocks/function_block.h>
 
 #include "block_test_util.h"
 #include "support/allocation_counter.h"

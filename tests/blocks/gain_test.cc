@@ -1,7 +1,7 @@
-#include "blocks/gain.h"
+#include <blockwork/blocks/gain.h>
 
-#include "blocks/constant.h"
-#include "framework/diagram_builder.h"
+#include <blockwork/blocks/constant.h>
+#include <blockwork/framework/diagram_builder.h>
 
 #include "block_test_util.h"
 #include "support/allocation_counter.h"

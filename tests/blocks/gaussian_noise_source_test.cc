@@ -1,8 +1,8 @@
-#include "blocks/gaussian_noise_source.h"
+#include <blockwork/blocks/gaussian_noise_source.h>
 
-#include "blocks/signal_logger.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include <blockwork/blocks/signal_logger.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/simulator.h>
 
 #include "block_test_util.h"
 

@@ -1,8 +1,8 @@
-#include "blocks/mux.h"
+#include <blockwork/blocks/mux.h>
 
-#include "blocks/constant.h"
-#include "blocks/demux.h"
-#include "framework/diagram_builder.h"
+#include <blockwork/blocks/constant.h>
+#include <blockwork/blocks/demux.h>
+#include <blockwork/framework/diagram_builder.h>
 
 #include "block_test_util.h"
 #include "support/allocation_counter.h"

@@ -1,4 +1,4 @@
-#include "blocks/product.h"
+#include <blockwork/blocks/product.h>
 
 #include "block_test_util.h"
 #include "support/allocation_counter.h"

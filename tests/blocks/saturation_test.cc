@@ -1,4 +1,4 @@
-#include "blocks/saturation.h"
+#include <blockwork/blocks/saturation.h>
 
 #include "block_test_util.h"
 #include "support/allocation_counter.h"

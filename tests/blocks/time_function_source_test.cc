@@ -1,4 +1,4 @@
-#include "blocks/time_function_source.h"
+#include <blockwork/blocks/time_function_source.h>
 
 #include "block_test_util.h"
 #include "support/allocation_counter.h"

@@ -2,9 +2,9 @@
 //   x1' = x2,  x2' = mu (1 - x1^2) x2 - x1,  x(0) = [2, 0],
 // built from two integrators, a constant, products, adders and a gain, and
 // checked against reference values of x(20) for mu = 1.
-#include "benchmarks/vanderpol.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include "support/vanderpol.h"
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/simulator.h>
 
 #include "block_test_util.h"
 #include "support/allocation_counter.h"
@@ -18,7 +18,7 @@ using block_test::Vec;
 
 // The same diagram the benchmark times (benchmarks/vanderpol.h), so the
 // benchmarked model is the tested one.
-std::unique_ptr<Diagram> VanDerPol(double mu) { return bench::BuildVanDerPolDiagram(mu); }
+std::unique_ptr<Diagram> VanDerPol(double mu) { return test::BuildVanDerPolDiagram(mu); }
 
 TEST(VanDerPolFromPrimitives, DerivativesMatchTheEquations) {
   auto d = VanDerPol(1.5);

@@ -1,9 +1,9 @@
-#include "blocks/zero_order_hold.h"
+#include <blockwork/blocks/zero_order_hold.h>
 
-#include "blocks/integrator.h"
-#include "blocks/time_function_source.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include <blockwork/blocks/integrator.h>
+#include <blockwork/blocks/time_function_source.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/simulator.h>
 
 #include "block_test_util.h"
 

@@ -1,9 +1,9 @@
 // The paper's closed loop: it builds (per-port feedthrough, no algebraic
 // loop), every ablation builds by rewiring, and the structure is what
 // diagrams/paper_closed_loop.h says.
-#include "diagrams/paper_closed_loop.h"
+#include <blockwork/diagrams/paper_closed_loop.h>
 
-#include "blocks/constant.h"
+#include <blockwork/blocks/constant.h>
 
 #include <gtest/gtest.h>
 

@@ -4,11 +4,11 @@
 // BuildClosedLoop's nested robot_environment + controller computes: same
 // leaves, wiring, states, derivatives and outputs bit for bit, and a
 // simulation that agrees with the nested one.
-#include "blocks/block_registry.h"
-#include "blocks/robot/robot_block_types.h"
-#include "diagrams/paper_closed_loop.h"
-#include "framework/context.h"
-#include "framework/simulator.h"
+#include <blockwork/blocks/block_registry.h>
+#include <blockwork/blocks/robot/robot_block_types.h>
+#include <blockwork/diagrams/paper_closed_loop.h>
+#include <blockwork/framework/context.h>
+#include <blockwork/framework/simulator.h>
 
 #include <gtest/gtest.h>
 

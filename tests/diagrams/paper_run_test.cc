@@ -1,7 +1,7 @@
 // Runs of the paper's closed loop: a short nominal regression against a
 // quasi-static analytic prediction, the claims that hold, determinism, and
 // what the ablations must show (spec §11).
-#include "diagrams/paper_run.h"
+#include <blockwork/diagrams/paper_run.h>
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Downstream use of an installed blockwork: a block written here, a diagram,
 // a simulation checked against its closed form. Exit status 0 on success.
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/simulator.h>
 
 #include <cmath>
 #include <cstdio>

@@ -1,8 +1,8 @@
 // Cache entries (computed once per evaluation, scheduled before the ports
 // that read them) and state output ports (views of the continuous state).
-#include "framework/diagram.h"
-#include "framework/diagram_builder.h"
-#include "framework/leaf_system.h"
+#include <blockwork/framework/diagram.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/leaf_system.h>
 #include "support/error_of.h"
 #include "test_blocks.h"
 

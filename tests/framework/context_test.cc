@@ -1,8 +1,8 @@
 // Contexts: fixed inputs, state segments, parameters, mix-up errors, nested
 // diagrams evaluate like flat ones, and evaluation does not allocate.
 #include "support/error_of.h"
-#include "framework/context.h"
-#include "framework/diagram_builder.h"
+#include <blockwork/framework/context.h>
+#include <blockwork/framework/diagram_builder.h>
 #include "test_blocks.h"
 
 #include <gmock/gmock.h>

@@ -1,7 +1,7 @@
 // Builder and Build errors, each with its message checked; structure of a
 // built diagram.
 #include "support/error_of.h"
-#include "framework/diagram_builder.h"
+#include <blockwork/framework/diagram_builder.h>
 #include "test_blocks.h"
 
 #include <gmock/gmock.h>

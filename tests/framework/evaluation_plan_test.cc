@@ -1,8 +1,8 @@
 // CalcTimeDerivatives evaluates only what the derivatives depend on;
 // EvalOutputsNotNeededByDerivatives evaluates the rest.
-#include "framework/diagram.h"
-#include "framework/diagram_builder.h"
-#include "framework/leaf_system.h"
+#include <blockwork/framework/diagram.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/leaf_system.h>
 #include "test_blocks.h"
 
 #include <gtest/gtest.h>

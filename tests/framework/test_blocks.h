@@ -2,7 +2,7 @@
 // depend on the blocks library).
 #pragma once
 
-#include "framework/leaf_system.h"
+#include <blockwork/framework/leaf_system.h>
 
 namespace blockwork::test {
 

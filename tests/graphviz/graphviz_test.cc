@@ -6,9 +6,9 @@
 // output, regenerate them with
 //   BLOCKWORK_UPDATE_GOLDEN=1 ./graphviz_tests
 // and review the diff before committing.
-#include "framework/diagram_builder.h"
-#include "framework/graphviz.h"
-#include "framework/leaf_system.h"
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/graphviz.h>
+#include <blockwork/framework/leaf_system.h>
 
 #include <gtest/gtest.h>
 

@@ -2,21 +2,21 @@
 // blocks, simulator, CSV output): each one is rejected with a message that
 // names the culprit and says what was expected. Nothing crashes or hangs.
 #include "support/error_of.h"
-#include "blocks/function_block.h"
-#include "blocks/integrator.h"
-#include "blocks/signal_logger.h"
-#include "blocks/time_function_source.h"
-#include "blocks/zero_order_hold.h"
-#include "diagrams/paper_run.h"
-#include "blocks/robot/contact_force_sensor.h"
-#include "blocks/robot/flexible_joint_arm.h"
-#include "blocks/robot/hybrid_reference.h"
-#include "blocks/robot/joint_torque_controller.h"
-#include "blocks/robot/sliding_observer.h"
-#include "blocks/robot/stribeck_friction.h"
-#include "framework/atomic_file.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include <blockwork/blocks/function_block.h>
+#include <blockwork/blocks/integrator.h>
+#include <blockwork/blocks/signal_logger.h>
+#include <blockwork/blocks/time_function_source.h>
+#include <blockwork/blocks/zero_order_hold.h>
+#include <blockwork/diagrams/paper_run.h>
+#include <blockwork/blocks/robot/contact_force_sensor.h>
+#include <blockwork/blocks/robot/flexible_joint_arm.h>
+#include <blockwork/blocks/robot/hybrid_reference.h>
+#include <blockwork/blocks/robot/joint_torque_controller.h>
+#include <blockwork/blocks/robot/sliding_observer.h>
+#include <blockwork/blocks/robot/stribeck_friction.h>
+#include <blockwork/framework/atomic_file.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/simulator.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

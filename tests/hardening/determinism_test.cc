@@ -5,14 +5,14 @@
 // across two Build calls (with the heap laid out differently), and after
 // re-initializing one simulator from the same initial context, and on a
 // cloned context.
-#include "blocks/adder.h"
-#include "blocks/first_order_lag.h"
-#include "blocks/gaussian_noise_source.h"
-#include "blocks/mux.h"
-#include "blocks/signal_logger.h"
-#include "blocks/zero_order_hold.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include <blockwork/blocks/adder.h>
+#include <blockwork/blocks/first_order_lag.h>
+#include <blockwork/blocks/gaussian_noise_source.h>
+#include <blockwork/blocks/mux.h>
+#include <blockwork/blocks/signal_logger.h>
+#include <blockwork/blocks/zero_order_hold.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/simulator.h>
 
 #include <gtest/gtest.h>
 

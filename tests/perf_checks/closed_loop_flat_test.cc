@@ -2,14 +2,14 @@
 // computes the same derivatives as the diagram (diagrams/paper_closed_loop.h),
 // to 1e-12 relative, at states on the nominal trajectory and at random
 // perturbations of them (contact on and off, MRAC adapting and frozen).
-#include "benchmarks/closed_loop_flat.h"
-#include "framework/simulator.h"
+#include "support/closed_loop_flat.h"
+#include <blockwork/framework/simulator.h>
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-namespace blockwork::bench {
+namespace blockwork::test {
 namespace {
 
 diagrams::ClosedLoop NominalLoop() {
@@ -83,4 +83,4 @@ TEST(ClosedLoopFlat, MatchesTheDiagramDerivatives) {
 }
 
 }  // namespace
-}  // namespace blockwork::bench
+}  // namespace blockwork::test

@@ -2,12 +2,12 @@
 // primitive blocks and the flat leaf at the benchmark's settings (CVODE BDF,
 // rtol = atol = 1e-6) reach the reference final states, and take exactly
 // the same steps (the diagram adds no arithmetic, only calls).
-#include "benchmarks/vanderpol.h"
-#include "framework/simulator.h"
+#include "support/vanderpol.h"
+#include <blockwork/framework/simulator.h>
 
 #include <gtest/gtest.h>
 
-namespace blockwork::bench {
+namespace blockwork::test {
 namespace {
 
 struct Outcome {
@@ -79,4 +79,4 @@ TEST(VanDerPolBenchmark, MuThousandReachesTheReferenceAtT3000) {
 }
 
 }  // namespace
-}  // namespace blockwork::bench
+}  // namespace blockwork::test

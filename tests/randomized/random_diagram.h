@@ -9,8 +9,8 @@
 // wrong schedule, an unreported or invented loop, or wrong flattening.
 #pragma once
 
-#include "framework/diagram_builder.h"
-#include "framework/leaf_system.h"
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/leaf_system.h>
 
 #include <algorithm>
 #include <cmath>

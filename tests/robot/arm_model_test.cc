@@ -1,8 +1,8 @@
 // Tests of the rigid-body arm model (spec §1): regressor identity,
 // Christoffel structure, gravity as a potential gradient, kinematics.
-#include "blocks/robot/arm_model.h"
+#include <blockwork/blocks/robot/arm_model.h>
 
-#include "framework/types.h"
+#include <blockwork/framework/types.h>
 
 #include <Eigen/LU>
 #include <gtest/gtest.h>

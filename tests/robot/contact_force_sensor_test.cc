@@ -1,12 +1,12 @@
 // Tests of the ContactForceSensor block (spec §2): unilateral spring force,
 // contact indicator, penetration witness.
-#include "blocks/robot/contact_force_sensor.h"
+#include <blockwork/blocks/robot/contact_force_sensor.h>
 
-#include "blocks/robot/flexible_joint_arm.h"
-#include "framework/context.h"
-#include "framework/diagram.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include <blockwork/blocks/robot/flexible_joint_arm.h>
+#include <blockwork/framework/context.h>
+#include <blockwork/framework/diagram.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/simulator.h>
 
 #include "support/allocation_counter.h"
 

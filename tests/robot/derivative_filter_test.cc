@@ -1,10 +1,10 @@
 // Tests of DerivativeFilter (spec §6): critically damped second-order
 // state-variable filter, Y/U = ω_f²/(s+ω_f)².
-#include "blocks/robot/derivative_filter.h"
+#include <blockwork/blocks/robot/derivative_filter.h>
 
-#include "blocks/time_function_source.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include <blockwork/blocks/time_function_source.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/simulator.h>
 
 #include "support/allocation_counter.h"
 #include "support/evaluation_allocations.h"

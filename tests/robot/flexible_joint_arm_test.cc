@@ -1,11 +1,11 @@
 // Tests of the FlexibleJointArm block (spec §1, §9): ports and feedthrough,
 // the equations of motion in residual form, the spec's static start, and
 // energy conservation of the unforced, undamped arm.
-#include "blocks/robot/flexible_joint_arm.h"
+#include <blockwork/blocks/robot/flexible_joint_arm.h>
 
-#include "blocks/robot/arm_model.h"
-#include "framework/context.h"
-#include "framework/simulator.h"
+#include <blockwork/blocks/robot/arm_model.h>
+#include <blockwork/framework/context.h>
+#include <blockwork/framework/simulator.h>
 
 #include "support/allocation_counter.h"
 

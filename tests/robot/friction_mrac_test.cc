@@ -1,11 +1,11 @@
 // Tests of FrictionMRAC (spec §8, paper eq. 14 made consistent).
-#include "blocks/robot/friction_mrac.h"
+#include <blockwork/blocks/robot/friction_mrac.h>
 
-#include "blocks/robot/arm_model.h"
-#include "blocks/robot/stribeck_friction.h"
-#include "blocks/time_function_source.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include <blockwork/blocks/robot/arm_model.h>
+#include <blockwork/blocks/robot/stribeck_friction.h>
+#include <blockwork/blocks/time_function_source.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/simulator.h>
 
 #include "support/allocation_counter.h"
 #include "support/evaluation_allocations.h"

@@ -1,9 +1,9 @@
 // Tests of the HybridReference block (spec §4): values, continuity at the
 // pieces' joints, analytic derivatives against finite differences, y_d from
 // F_d, breakpoints.
-#include "blocks/robot/hybrid_reference.h"
+#include <blockwork/blocks/robot/hybrid_reference.h>
 
-#include "framework/context.h"
+#include <blockwork/framework/context.h>
 
 #include "support/allocation_counter.h"
 

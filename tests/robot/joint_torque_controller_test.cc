@@ -1,9 +1,9 @@
 // Tests of JointTorqueController (spec §6, paper eqs. 27–33).
-#include "blocks/robot/joint_torque_controller.h"
+#include <blockwork/blocks/robot/joint_torque_controller.h>
 
-#include "blocks/time_function_source.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include <blockwork/blocks/time_function_source.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/simulator.h>
 
 #include "support/allocation_counter.h"
 #include "support/evaluation_allocations.h"

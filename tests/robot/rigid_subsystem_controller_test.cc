@@ -1,11 +1,11 @@
 // Tests of RigidSubsystemController (spec §5, paper eqs. 8–13).
-#include "blocks/robot/rigid_subsystem_controller.h"
+#include <blockwork/blocks/robot/rigid_subsystem_controller.h>
 
-#include "blocks/constant.h"
-#include "blocks/robot/arm_model.h"
-#include "blocks/time_function_source.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include <blockwork/blocks/constant.h>
+#include <blockwork/blocks/robot/arm_model.h>
+#include <blockwork/blocks/time_function_source.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/simulator.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>

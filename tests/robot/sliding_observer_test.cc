@@ -1,9 +1,9 @@
 // Tests of SlidingObserver (spec §7, paper eqs. 36–51).
-#include "blocks/robot/sliding_observer.h"
+#include <blockwork/blocks/robot/sliding_observer.h>
 
-#include "blocks/time_function_source.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include <blockwork/blocks/time_function_source.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/simulator.h>
 
 #include "support/allocation_counter.h"
 #include "support/evaluation_allocations.h"

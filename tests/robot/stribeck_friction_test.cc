@@ -1,7 +1,7 @@
 // Tests of the StribeckFriction block and its free functions (spec §3).
-#include "blocks/robot/stribeck_friction.h"
+#include <blockwork/blocks/robot/stribeck_friction.h>
 
-#include "framework/context.h"
+#include <blockwork/framework/context.h>
 
 #include "support/allocation_counter.h"
 

@@ -7,8 +7,8 @@
 // array ops. Also: clones carry the ops, non-serial vectors are rejected, the
 // ops do not allocate, and CVODE BDF / ARKODE DIRK runs on a stiff ODE take
 // the same steps to the same bits with and without them.
-#include "framework/compiled_vector_ops.h"
-#include "framework/types.h"
+#include <blockwork/framework/compiled_vector_ops.h>
+#include <blockwork/framework/types.h>
 #include "support/allocation_counter.h"
 
 #include <arkode/arkode_arkstep.h>

@@ -4,8 +4,8 @@
 // stiff linear ODE with a closed-form solution (the same answer as with
 // SUNLinSol_Dense, to the integration error), without heap allocation in
 // setup and solve.
-#include "framework/eigen_dense_solver.h"
-#include "framework/types.h"
+#include <blockwork/framework/eigen_dense_solver.h>
+#include <blockwork/framework/types.h>
 #include "support/allocation_counter.h"
 
 #include <arkode/arkode_arkstep.h>

@@ -2,10 +2,10 @@
 // is tested on its own; these keep the simulator tests independent of it).
 #pragma once
 
-#include "framework/diagram.h"
-#include "framework/diagram_builder.h"
-#include "framework/leaf_system.h"
-#include "framework/simulator.h"
+#include <blockwork/framework/diagram.h>
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/leaf_system.h>
+#include <blockwork/framework/simulator.h>
 
 #include <cmath>
 #include <limits>

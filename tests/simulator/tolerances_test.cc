@@ -1,7 +1,7 @@
 // SimulatorConfig's absolute tolerances: atol, atol_per_state and
 // atol_by_system (by the path of a leaf or sub-diagram) resolve into one
 // value per state (Simulator::absolute_tolerances), which the integrator gets.
-#include "framework/diagram_builder.h"
+#include <blockwork/framework/diagram_builder.h>
 #include "simulator/test_systems.h"
 #include "support/error_of.h"
 

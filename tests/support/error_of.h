@@ -2,7 +2,7 @@
 // tests can assert on error messages in one line.
 #pragma once
 
-#include "framework/types.h"
+#include <blockwork/framework/types.h>
 
 #include <string>
 #include <utility>

@@ -3,7 +3,7 @@
 // (design card: no allocation in evaluation). Also checks the results are finite.
 #pragma once
 
-#include "framework/leaf_system.h"
+#include <blockwork/framework/leaf_system.h>
 #include "support/allocation_counter.h"
 
 #include <gtest/gtest.h>

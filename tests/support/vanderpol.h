@@ -6,17 +6,17 @@
 // Used by benchmarks/vanderpol_bench.cc, tests/perf_checks/ and tests/blocks/van_der_pol_test.cc.
 #pragma once
 
-#include "blocks/adder.h"
-#include "blocks/constant.h"
-#include "blocks/gain.h"
-#include "blocks/integrator.h"
-#include "blocks/product.h"
-#include "framework/diagram_builder.h"
+#include <blockwork/blocks/adder.h>
+#include <blockwork/blocks/constant.h>
+#include <blockwork/blocks/gain.h>
+#include <blockwork/blocks/integrator.h>
+#include <blockwork/blocks/product.h>
+#include <blockwork/framework/diagram_builder.h>
 
 #include <memory>
 #include <string>
 
-namespace blockwork::bench {
+namespace blockwork::test {
 
 /// Reference final states (issue 5): x(20) for mu = 1, x(3000) for mu = 1000.
 struct VanDerPolReference {
@@ -77,4 +77,4 @@ class VanDerPolLeaf final : public LeafSystem {
   double mu_;
 };
 
-}  // namespace blockwork::bench
+}  // namespace blockwork::test

@@ -11,19 +11,19 @@
 // vector as is.
 #pragma once
 
-#include "blocks/robot/arm_model.h"
-#include "blocks/robot/hybrid_reference.h"
-#include "blocks/robot/joint_torque_controller.h"
-#include "blocks/robot/sliding_observer.h"
-#include "blocks/robot/stribeck_friction.h"
-#include "diagrams/paper_closed_loop.h"
+#include <blockwork/blocks/robot/arm_model.h>
+#include <blockwork/blocks/robot/hybrid_reference.h>
+#include <blockwork/blocks/robot/joint_torque_controller.h>
+#include <blockwork/blocks/robot/sliding_observer.h>
+#include <blockwork/blocks/robot/stribeck_friction.h>
+#include <blockwork/diagrams/paper_closed_loop.h>
 
 #include <Eigen/LU>
 
 #include <algorithm>
 #include <cmath>
 
-namespace blockwork::bench {
+namespace blockwork::test {
 
 class FlatClosedLoop {
  public:
@@ -240,4 +240,4 @@ class FlatClosedLoopSystem final : public LeafSystem {
   robot::ArmGeometry geometry_;
 };
 
-}  // namespace blockwork::bench
+}  // namespace blockwork::test
