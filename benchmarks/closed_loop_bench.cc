@@ -72,7 +72,7 @@ SimulatorConfig UniformConfig(const diagrams::ClosedLoop& loop) {
 Vector InitialState(const diagrams::ClosedLoop& loop) {
   Simulator sim(*loop.diagram, loop.options.simulator);
   sim.Initialize();
-  return sim.get_context().all_continuous_state();
+  return sim.get_context().continuous_state();
 }
 
 // ---- RHS -------------------------------------------------------------------------
@@ -93,7 +93,7 @@ void BM_RhsFlat(benchmark::State& state) {
 void BM_RhsDiagram(benchmark::State& state) {
   const diagrams::ClosedLoop loop = NominalLoop();
   auto ctx = loop.diagram->CreateDefaultContext();
-  ctx->all_continuous_state() = InitialState(loop);
+  ctx->get_mutable_continuous_state() = InitialState(loop);
   ctx->SetTime(0.3);
   Vector xdot(25);
   for (auto _ : state) {
@@ -118,7 +118,7 @@ void BM_RhsPaired(benchmark::State& state) {
   const FlatClosedLoop flat(loop);
   const Vector x0 = InitialState(loop);
   auto ctx = loop.diagram->CreateDefaultContext();
-  ctx->all_continuous_state() = x0;
+  ctx->get_mutable_continuous_state() = x0;
   const double t = 0.3;
   ctx->SetTime(t);
   Vector xdot_flat(25), xdot_diagram(25);
@@ -189,12 +189,12 @@ RunResult Simulate(const System& system, const SimulatorConfig& config, const ro
   Simulator sim(system, config);
   for (int k = 1; k <= 10; ++k) {
     sim.AdvanceTo(t_final * k / 10.0);
-    const auto x = sim.get_context().all_continuous_state();
+    const auto x = sim.get_context().continuous_state();
     r.tool.push_back(robot::ForwardKinematics(g, robot::Vec2(x[arm], x[arm + 1])));
   }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.stats = sim.stats();
-  r.x_final = sim.get_context().all_continuous_state();
+  r.x_final = sim.get_context().continuous_state();
   return r;
 }
 
@@ -209,7 +209,7 @@ void Report(benchmark::State& state, const RunResult& r, double t_final = kFinal
 }
 
 int ArmOffset(const diagrams::ClosedLoop& loop) {
-  return loop.diagram->continuous_state_offset(loop.diagram->leaf_index(*loop.arm));
+  return loop.diagram->continuous_state_offset(*loop.arm);
 }
 
 void BM_RunFlat(benchmark::State& state) {
@@ -326,7 +326,7 @@ void RunStepLimit(benchmark::State& state, const std::string& group) {
         {"observer", loop.observer},
         {"mrac", loop.mrac}};
     const System* leaf = leaves.at(group);
-    int begin = d.continuous_state_offset(d.leaf_index(*leaf));
+    int begin = d.continuous_state_offset(*leaf);
     int size = leaf->num_continuous_states();
     if (group == "arm_q") size = 4;                   // q, q̇
     if (group == "arm_theta") begin += 4, size = 4;  // θ, θ̇
@@ -346,7 +346,7 @@ Vector StateScale(const diagrams::ClosedLoop& loop) {
   Simulator sim(*loop.diagram, loop.options.simulator);
   Vector scale = Vector::Zero(25);
   sim.set_monitor([&](const Context& c) {
-    scale = scale.cwiseMax(c.all_continuous_state().cwiseAbs());
+    scale = scale.cwiseMax(c.continuous_state().cwiseAbs());
     return MonitorStatus::Continue();
   });
   sim.AdvanceTo(kFinalTime);
@@ -369,7 +369,7 @@ void RunDefaults(benchmark::State& state, const std::string& config) {
     if (observer != std::string::npos) {
       const Diagram& d = *loop.diagram;
       c.atol_per_state = Vector::Constant(25, c.atol);
-      c.atol_per_state.segment(d.continuous_state_offset(d.leaf_index(*loop.observer)), 4)
+      c.atol_per_state.segment(d.continuous_state_offset(*loop.observer), 4)
           .setConstant(std::pow(10.0, -std::stod(config.substr(observer + 8))));
     }
     if (newton != std::string::npos) c.max_nonlinear_iterations = std::stoi(config.substr(newton + 6));

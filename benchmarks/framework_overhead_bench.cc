@@ -99,7 +99,7 @@ void RunDerivativesDiagram(benchmark::State& state, MakeLeaf make) {
   const int n = static_cast<int>(state.range(0));
   auto diagram = BuildChain(n, make);
   auto ctx = diagram->CreateDefaultContext();
-  for (int i = 0; i < n; ++i) ctx->all_continuous_state()[i] = 1.0 + i;
+  for (int i = 0; i < n; ++i) ctx->get_mutable_continuous_state()[i] = 1.0 + i;
   Vector u(1), xdot(n);
   double v = 0.0;
   for (auto _ : state) {

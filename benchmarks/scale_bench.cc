@@ -158,7 +158,7 @@ void RunStiffChain(benchmark::State& state, LinearSolverKind solver) {
     stats = sim.stats();
     // A chain of lags driven by a step from rest never overshoots: every
     // state stays in [0, 1] (a cheap check that the solver did not go astray).
-    const auto x = sim.get_context().all_continuous_state();
+    const auto x = sim.get_context().continuous_state();
     worst = x.cwiseAbs().maxCoeff();
     benchmark::DoNotOptimize(worst);
   }

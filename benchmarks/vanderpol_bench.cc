@@ -34,7 +34,7 @@ void Run(benchmark::State& state, const System& system) {
     Simulator sim(system, config);
     sim.AdvanceTo(ref.t_final);
     stats = sim.stats();
-    x = sim.get_context().all_continuous_state();
+    x = sim.get_context().continuous_state();
     benchmark::DoNotOptimize(x.data());
   }
   state.counters["steps"] = static_cast<double>(stats.steps);

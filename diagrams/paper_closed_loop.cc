@@ -374,7 +374,7 @@ ClosedLoop BuildClosedLoop(const ClosedLoopOptions& options, const VariantRegist
   if (loop.observer != nullptr && loop.options.observer_atol > 0.0 && sim.atol_per_state.size() == 0) {
     const Diagram& d = *loop.diagram;
     sim.atol_per_state = Vector::Constant(d.num_continuous_states(), sim.atol);
-    sim.atol_per_state.segment(d.continuous_state_offset(d.leaf_index(*loop.observer)),
+    sim.atol_per_state.segment(d.continuous_state_offset(*loop.observer),
                                loop.observer->num_continuous_states())
         .setConstant(loop.options.observer_atol);
   }

@@ -76,7 +76,7 @@ namespace {
 std::string StateName(const Diagram& d, int i) {
   const auto& leaves = d.leaves();
   for (size_t k = 0; k < leaves.size(); ++k) {
-    const int off = d.continuous_state_offset(static_cast<int>(k));
+    const int off = d.continuous_state_offset(*leaves[k]);
     const int n = leaves[k]->num_continuous_states();
     if (i >= off && i < off + n) return leaves[k]->path_name() + "." + leaves[k]->continuous_state_name(i - off);
   }
@@ -160,7 +160,7 @@ RunResult RunClosedLoop(const ClosedLoopOptions& options, const RunOptions& run,
   sim.set_monitor([&](const Context& context) {
     const double t = context.time();
     ++steps;
-    const auto x = context.all_continuous_state();
+    const auto x = context.continuous_state();
     for (int i = 0; i < x.size(); ++i) {
       if (!std::isfinite(x(i)) || std::abs(x(i)) > limit) {
         std::ostringstream why;

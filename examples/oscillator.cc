@@ -38,12 +38,12 @@ int main() {
   auto diagram = builder.Build();          // checks sizes, loops, unconnected inputs
   Simulator sim(*diagram);                 // CVODE BDF by default
   sim.AdvanceTo(10.0);
-  std::cout << sim.get_context().all_continuous_state().transpose() << "\n";
+  std::cout << sim.get_context().continuous_state().transpose() << "\n";
   // The gain feeds back position (x'' = -4.5 x): x(t) = cos(w t), v(t) =
   // -w sin(w t), w = sqrt(4.5). At the default rtol 1e-6 the errors at t = 10
   // are 9e-6 and 5e-5; the bounds allow about twice that.
   const double w = std::sqrt(4.5);
-  const auto x = sim.get_context().all_continuous_state();
+  const auto x = sim.get_context().continuous_state();
   const bool ok = std::abs(x(0) - std::cos(w * 10.0)) < 2e-5 && std::abs(x(1) + w * std::sin(w * 10.0)) < 1e-4;
   return ok ? 0 : 1;
 }

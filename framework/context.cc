@@ -1,18 +1,14 @@
 #include <blockwork/framework/context.h>
 
 #include <blockwork/framework/diagram.h>
+#include <blockwork/framework/internal/access.h>
 #include <blockwork/framework/leaf_system.h>
 
 namespace blockwork {
 
-struct Context::Storage {
-  double time{0.0};
-  Vector xc, xd, params, outputs;
-  std::vector<Vector> fixed;        // values of the root's fixed inputs
-  std::vector<bool> fixed_set;
-  std::vector<std::any> abstract;
-  std::vector<std::any> caches;     // never resized after creation: values stay put
-};
+using internal::DiagramAccess;
+using internal::LeafSystemAccess;
+using internal::PortAccess;
 
 Context::Context(const System* system) : system_(system) {}
 Context::~Context() = default;
@@ -27,19 +23,20 @@ Totals Count(const std::vector<const LeafSystem*>& leaves) {
   for (const LeafSystem* leaf : leaves) {
     t.xc += leaf->num_continuous_states();
     t.xd += leaf->num_discrete_states();
-    for (const auto& p : leaf->numeric_parameters()) t.params += static_cast<int>(p.default_value.size());
+    for (int p = 0; p < leaf->num_numeric_parameters(); ++p)
+      t.params += static_cast<int>(LeafSystemAccess::default_parameter(*leaf, p).size());
     for (int j = 0; j < leaf->num_output_ports(); ++j) {
       const OutputPort& port = leaf->get_output_port(OutputPortIndex(j));
-      if (!port.is_view()) t.outputs += port.size();
+      if (!PortAccess::is_view(port)) t.outputs += port.size();
     }
-    t.abstract += static_cast<int>(leaf->abstract_state_models().size());
-    t.caches += static_cast<int>(leaf->cache_entries().size());
+    t.abstract += static_cast<int>(LeafSystemAccess::abstract_state_models(*leaf).size());
+    t.caches += leaf->num_cache_entries();
   }
   return t;
 }
 }  // namespace
 
-std::unique_ptr<Context> Context::CreateFor(const System& root) {
+std::unique_ptr<Context> internal::ContextAccess::CreateFor(const System& root) {
   const auto& leaves = root.leaves();
   const Totals totals = Count(leaves);
   std::unique_ptr<Context> ctx(new Context(&root));
@@ -72,26 +69,25 @@ std::unique_ptr<Context> Context::CreateFor(const System& root) {
     leaf_ctx.push_back(c);
     c->time_ = &s.time;
     c->params_ = s.params.data();
-    c->xc_offset_ = xc;
     c->xc_size_ = leaf->num_continuous_states();
     c->xc_ = s.xc.data() + xc;
-    if (c->xc_size_ > 0) s.xc.segment(xc, c->xc_size_) = leaf->default_continuous_state();
+    if (c->xc_size_ > 0) s.xc.segment(xc, c->xc_size_) = LeafSystemAccess::default_continuous_state(*leaf);
     xc += c->xc_size_;
-    c->xd_offset_ = xd;
     c->xd_size_ = leaf->num_discrete_states();
     c->xd_ = s.xd.data() + xd;
-    if (c->xd_size_ > 0) s.xd.segment(xd, c->xd_size_) = leaf->default_discrete_state();
+    if (c->xd_size_ > 0) s.xd.segment(xd, c->xd_size_) = LeafSystemAccess::default_discrete_state(*leaf);
     xd += c->xd_size_;
-    for (const auto& p : leaf->numeric_parameters()) {
-      const int n = static_cast<int>(p.default_value.size());
+    for (int p = 0; p < leaf->num_numeric_parameters(); ++p) {
+      const Vector& value = LeafSystemAccess::default_parameter(*leaf, p);
+      const int n = static_cast<int>(value.size());
       c->param_offsets_.push_back(par);
       c->param_sizes_.push_back(n);
-      if (n > 0) s.params.segment(par, n) = p.default_value;
+      if (n > 0) s.params.segment(par, n) = value;
       par += n;
     }
     c->abstract_offset_ = static_cast<int>(s.abstract.size());
-    for (const auto& model : leaf->abstract_state_models()) s.abstract.push_back(model);
-    for (const LeafSystem::CacheEntry& e : leaf->cache_entries()) {
+    for (const auto& model : LeafSystemAccess::abstract_state_models(*leaf)) s.abstract.push_back(model);
+    for (const LeafSystemAccess::CacheEntry& e : LeafSystemAccess::cache_entries(*leaf)) {
       s.caches.push_back(e.model);
       c->caches_.push_back({e.value_in(s.caches.back()), e.type});
     }
@@ -99,13 +95,13 @@ std::unique_ptr<Context> Context::CreateFor(const System& root) {
       const OutputPort& port = leaf->get_output_port(OutputPortIndex(j));
       const int n = port.size();
       c->output_sizes_.push_back(n);
-      if (port.is_state_view()) {  // the port is a view of the state
-        c->outputs_.push_back(c->xc_ + port.state_offset());
-      } else if (port.is_parameter_view()) {  // ... or of a parameter
-        c->outputs_.push_back(s.params.data() + c->param_offsets_[port.parameter_view()]);
-      } else if (port.is_cache_view()) {  // ... or of a member of a cache entry's value
-        char* value = static_cast<char*>(c->caches_[port.cache_view()].value);
-        c->outputs_.push_back(reinterpret_cast<double*>(value + port.cache_view_offset()));
+      if (PortAccess::is_state_view(port)) {  // the port is a view of the state
+        c->outputs_.push_back(c->xc_ + PortAccess::state_offset(port));
+      } else if (PortAccess::is_parameter_view(port)) {  // ... or of a parameter
+        c->outputs_.push_back(s.params.data() + c->param_offsets_[PortAccess::parameter_view(port)]);
+      } else if (PortAccess::is_cache_view(port)) {  // ... or of a member of a cache entry's value
+        char* value = static_cast<char*>(c->caches_[PortAccess::cache_view(port)].value);
+        c->outputs_.push_back(reinterpret_cast<double*>(value + PortAccess::cache_view_offset(port)));
       } else {
         c->outputs_.push_back(s.outputs.data() + out);
         out += n;
@@ -128,7 +124,7 @@ std::unique_ptr<Context> Context::CreateFor(const System& root) {
     // unset until the root's input is fixed.
     for (size_t k = 0; k < leaves.size(); ++k) {
       for (int i = 0; i < leaves[k]->num_input_ports(); ++i) {
-        const Diagram::FlatPort& src = diagram.flat_input_source(static_cast<int>(k), i);
+        const DiagramAccess::FlatPort& src = DiagramAccess::flat_input_source(diagram, static_cast<int>(k), i);
         if (src.leaf >= 0) leaf_ctx[k]->inputs_[i] = leaf_ctx[src.leaf]->outputs_[src.port];
       }
     }
@@ -136,7 +132,7 @@ std::unique_ptr<Context> Context::CreateFor(const System& root) {
     for (int i = 0; i < root.num_input_ports(); ++i)
       ctx->input_sizes_.push_back(root.get_input_port(InputPortIndex(i)).size());
     for (int j = 0; j < root.num_output_ports(); ++j) {
-      const Diagram::FlatPort& src = diagram.flat_exported_output_source(OutputPortIndex(j));
+      const DiagramAccess::FlatPort& src = DiagramAccess::flat_exported_output_source(diagram, OutputPortIndex(j));
       ctx->outputs_.push_back(leaf_ctx[src.leaf]->outputs_[src.port]);
       ctx->output_sizes_.push_back(root.get_output_port(OutputPortIndex(j)).size());
     }
@@ -154,7 +150,7 @@ void Context::ThrowBadCache(CacheIndex index) const {
   if (index < 0 || index >= n)
     throw Error("cache: system '" + system_->path_name() + "' has no cache entry with index " +
                 std::to_string(int(index)) + " (it has " + std::to_string(n) + ")");
-  throw Error("cache: cache entry '" + static_cast<const LeafSystem*>(system_)->cache_entries()[index].name +
+  throw Error("cache: cache entry '" + LeafSystemAccess::cache_entries(static_cast<const LeafSystem&>(*system_))[index].name +
               "' of system '" + system_->path_name() + "' was read as a different type than it was declared with");
 }
 
@@ -166,7 +162,7 @@ VectorMap Context::get_mutable_numeric_parameter(ParameterIndex index) {
 std::any& Context::abstract_slot(AbstractStateIndex index) const {
   const int k = abstract_offset_ + index;
   if (system_->is_diagram() || index < 0 ||
-      index >= static_cast<int>(static_cast<const LeafSystem*>(system_)->abstract_state_models().size()))
+      index >= static_cast<int>(LeafSystemAccess::abstract_state_models(static_cast<const LeafSystem&>(*system_)).size()))
     throw Error("abstract state: system '" + system_->path_name() + "' has no abstract state with index " +
                 std::to_string(int(index)));
   return storage_->abstract[k];
@@ -193,7 +189,7 @@ void Context::FixInputPortValue(InputPortIndex index, const Vector& value) {
   inputs_[index] = p;
   if (system_->is_diagram()) {
     const auto& diagram = static_cast<const Diagram&>(*system_);
-    for (const Diagram::FlatPort& t : diagram.flat_exported_input_targets(index))
+    for (const DiagramAccess::FlatPort& t : DiagramAccess::flat_exported_input_targets(diagram, index))
       leaves_[t.leaf]->inputs_[t.port] = p;
   }
 }
@@ -208,7 +204,7 @@ const Context& Context::GetSubsystemContext(const System& leaf) const {
                 system_->path_name() + "'");
   if (&leaf == system_ && !system_->is_diagram()) return *this;
   if (system_->is_diagram()) {
-    const int k = static_cast<const Diagram&>(*system_).leaf_index(leaf);
+    const int k = DiagramAccess::leaf_index(static_cast<const Diagram&>(*system_), leaf);
     if (k >= 0) return *leaves_[k];
     if (leaf.is_diagram())
       throw Error("GetSubsystemContext: '" + leaf.path_name() +
@@ -242,19 +238,6 @@ std::unique_ptr<Context> Context::Clone() const {
   auto copy = system_->CreateDefaultContext();
   copy->SetFrom(*this);
   return copy;
-}
-
-ConstVectorMap Context::all_output_values() const {
-  return ConstVectorMap(storage_->outputs.data(), storage_->outputs.size());
-}
-
-VectorMap Context::all_continuous_state() { return VectorMap(storage_->xc.data(), storage_->xc.size()); }
-ConstVectorMap Context::all_continuous_state() const {
-  return ConstVectorMap(storage_->xc.data(), storage_->xc.size());
-}
-VectorMap Context::all_discrete_state() { return VectorMap(storage_->xd.data(), storage_->xd.size()); }
-ConstVectorMap Context::all_discrete_state() const {
-  return ConstVectorMap(storage_->xd.data(), storage_->xd.size());
 }
 
 }  // namespace blockwork

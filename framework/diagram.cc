@@ -1,6 +1,7 @@
 #include <blockwork/framework/diagram.h>
 
 #include <blockwork/framework/context.h>
+#include <blockwork/framework/internal/access.h>
 
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/depth_first_search.hpp>
@@ -11,6 +12,11 @@
 #include <sstream>
 
 namespace blockwork {
+
+using internal::ContextAccess;
+using internal::LeafSystemAccess;
+using internal::PortAccess;
+using internal::SystemAccess;
 
 namespace {
 // Bidirectional: the evaluation subsets follow the edges backwards.
@@ -60,8 +66,8 @@ Diagram::Diagram(std::string name, Blueprint blueprint) : System(std::move(name)
   connections_ = std::move(blueprint.connections);
   exported_inputs_ = std::move(blueprint.exported_inputs);
   exported_outputs_ = std::move(blueprint.exported_outputs);
-  for (auto& child : children_) child->parent_ = this;
-  for (const auto& e : exported_inputs_) AddInputPort(e.name, e.targets.front()->size());
+  for (auto& child : children_) SystemAccess::set_parent(*child, this);
+  for (const auto& e : exported_inputs_) SystemAccess::AddInputPort(*this, e.name, e.targets.front()->size());
   Flatten();
   ComputeSchedule();
 }
@@ -69,35 +75,44 @@ Diagram::Diagram(std::string name, Blueprint blueprint) : System(std::move(name)
 Diagram::~Diagram() = default;
 
 std::unique_ptr<Context> Diagram::CreateDefaultContext() const {
-  std::unique_ptr<Context> ctx = Context::CreateFor(*this);
-  // Resolve the schedule to this context's buffers once (see Context::OutputStep).
-  ctx->output_plan_.reserve(evaluation_order_.size());
+  std::unique_ptr<Context> ctx = ContextAccess::CreateFor(*this);
+  // Resolve the schedule to this context's buffers once (Context::Storage::OutputStep).
+  ContextAccess::Storage& s = ContextAccess::storage(*ctx);
+  s.output_plan.reserve(evaluation_order_.size());
   for (const EvalNode& e : evaluation_order_) {
-    const LeafSystem* leaf = leaves_[e.leaf];
-    const Context& c = *ctx->leaves_[e.leaf];
-    Context::OutputStep step{};
+    const LeafSystem* leaf = leaves()[e.leaf];
+    const Context& c = ContextAccess::leaf_context(*ctx, e.leaf);
+    ContextAccess::Storage::OutputStep step{};
     if (e.cache >= 0) {
-      step = {nullptr, leaf, nullptr, &leaf->cache_entries()[e.cache].calc, &c, nullptr, 0, c.caches_[e.cache].value};
+      step = {nullptr, leaf, nullptr, &LeafSystemAccess::cache_entries(*leaf)[e.cache].calc, &c, nullptr, 0,
+              ContextAccess::cache_value(c, e.cache)};
     } else {
       const OutputPort& port = leaf->get_output_port(OutputPortIndex(e.port));
-      step = {port.member_calc_, leaf, &port.calc_, nullptr, &c, c.outputs_[e.port], c.output_sizes_[e.port], nullptr};
+      VectorMap buffer = ContextAccess::mutable_output_buffer(c, OutputPortIndex(e.port));
+      step = {PortAccess::member_calc(port), leaf, &PortAccess::calc(port), nullptr, &c, buffer.data(),
+              static_cast<int>(buffer.size()), nullptr};
     }
-    ctx->output_plan_.push_back(step);
-    (e.for_derivatives ? ctx->derivative_output_plan_ : ctx->other_output_plan_).push_back(step);
-    if (e.for_witnesses) ctx->witness_output_plan_.push_back(step);
+    s.output_plan.push_back(step);
+    (e.for_derivatives ? s.derivative_output_plan : s.other_output_plan).push_back(step);
+    if (e.for_witnesses) s.witness_output_plan.push_back(step);
   }
-  ctx->derivative_plan_.reserve(stateful_leaves_.size());
+  s.derivative_plan.reserve(stateful_leaves_.size());
   for (int k : stateful_leaves_)
-    ctx->derivative_plan_.push_back(
-        {leaves_[k], ctx->leaves_[k].get(), xc_offsets_[k], leaves_[k]->num_continuous_states()});
+    s.derivative_plan.push_back({leaves()[k], &ContextAccess::leaf_context(*ctx, k), xc_offsets_[k],
+                                 leaves()[k]->num_continuous_states()});
   return ctx;
 }
 
 void Diagram::Flatten() {
   // Leaves of every child, in child order; remember each child's first leaf.
+  std::vector<const LeafSystem*>& leaves_ = SystemAccess::mutable_leaves(*this);
   std::map<const System*, int> child_offset;
   for (const auto& child : children_) {
     child_offset[child.get()] = static_cast<int>(leaves_.size());
+    first_leaf_[child.get()] = static_cast<int>(leaves_.size());
+    if (child->is_diagram())
+      for (const auto& [system, k] : static_cast<const Diagram&>(*child).first_leaf_)
+        first_leaf_[system] = k + static_cast<int>(leaves_.size());
     for (const LeafSystem* leaf : child->leaves()) leaves_.push_back(leaf);
   }
   int n_inputs = 0;
@@ -111,14 +126,14 @@ void Diagram::Flatten() {
   auto resolve_output = [&](const OutputPort& port) {
     const int off = child_offset.at(&port.system());
     if (!port.system().is_diagram()) return FlatPort{off, int(port.index())};
-    const FlatPort s = static_cast<const Diagram&>(port.system()).flat_exported_output_source(port.index());
+    const FlatPort s = static_cast<const Diagram&>(port.system()).flat_exported_outputs_.at(port.index());
     return FlatPort{s.leaf + off, s.port};
   };
   auto resolve_input = [&](const InputPort& port) {
     const int off = child_offset.at(&port.system());
     if (!port.system().is_diagram()) return std::vector<FlatPort>{{off, int(port.index())}};
     std::vector<FlatPort> targets;
-    for (const FlatPort& t : static_cast<const Diagram&>(port.system()).flat_exported_input_targets(port.index()))
+    for (const FlatPort& t : static_cast<const Diagram&>(port.system()).flat_exported_inputs_.at(port.index()))
       targets.push_back({t.leaf + off, t.port});
     return targets;
   };
@@ -156,8 +171,8 @@ void Diagram::Flatten() {
     xc += leaves_[k]->num_continuous_states();
     xd += leaves_[k]->num_discrete_states();
   }
-  set_num_continuous_states(xc);
-  set_num_discrete_states(xd);
+  SystemAccess::set_num_continuous_states(*this, xc);
+  SystemAccess::set_num_discrete_states(*this, xd);
 }
 
 void Diagram::ComputeSchedule() {
@@ -167,11 +182,12 @@ void Diagram::ComputeSchedule() {
   // which includes what its cache entries read), from an input to each cache
   // entry that reads it, and from a cache entry to the cache entries and
   // outputs that read it.
+  const std::vector<const LeafSystem*>& leaves_ = leaves();
   const int n_leaves = static_cast<int>(leaves_.size());
   std::vector<int> base(n_leaves + 1, 0);
   for (int k = 0; k < n_leaves; ++k)
     base[k + 1] = base[k] + leaves_[k]->num_input_ports() + leaves_[k]->num_output_ports() +
-                  static_cast<int>(leaves_[k]->cache_entries().size());
+                  leaves_[k]->num_cache_entries();
   auto in_v = [&](int k, int i) { return static_cast<Vertex>(base[k] + i); };
   auto out_v = [&](int k, int j) { return static_cast<Vertex>(base[k] + leaves_[k]->num_input_ports() + j); };
   auto cache_v = [&](int k, int c) {
@@ -202,9 +218,9 @@ void Diagram::ComputeSchedule() {
     for (int j = 0; j < leaf.num_output_ports(); ++j) {
       const OutputPort& port = leaf.get_output_port(OutputPortIndex(j));
       for (InputPortIndex i : port.feedthrough()) boost::add_edge(in_v(k, i), out_v(k, j), g);
-      for (CacheIndex c : port.cache_prerequisites()) boost::add_edge(cache_v(k, c), out_v(k, j), g);
+      for (CacheIndex c : PortAccess::caches(port)) boost::add_edge(cache_v(k, c), out_v(k, j), g);
     }
-    const auto& caches = leaf.cache_entries();
+    const auto& caches = LeafSystemAccess::cache_entries(leaf);
     for (int c = 0; c < static_cast<int>(caches.size()); ++c) {
       for (InputPortIndex i : caches[c].inputs) boost::add_edge(in_v(k, i), cache_v(k, c), g);
       for (CacheIndex p : caches[c].caches) boost::add_edge(cache_v(k, p), cache_v(k, c), g);
@@ -222,7 +238,7 @@ void Diagram::ComputeSchedule() {
     const LeafSystem& leaf = *leaves_[l.leaf];
     const std::string port = l.input >= 0    ? leaf.get_input_port(InputPortIndex(l.input)).name()
                              : l.output >= 0 ? leaf.get_output_port(OutputPortIndex(l.output)).name()
-                                             : "(cache entry '" + leaf.cache_entries()[l.cache].name + "')";
+                                             : "(cache entry '" + LeafSystemAccess::cache_entries(leaf)[l.cache].name + "')";
     return leaf_name(l.leaf) + "." + port;
   };
 
@@ -253,7 +269,7 @@ void Diagram::ComputeSchedule() {
     const Located l = locate(v);
     if (l.cache >= 0) {
       evaluation_order_.push_back({l.leaf, -1, l.cache, false, false});
-    } else if (l.output >= 0 && !leaves_[l.leaf]->get_output_port(OutputPortIndex(l.output)).is_view()) {
+    } else if (l.output >= 0 && !PortAccess::is_view(leaves_[l.leaf]->get_output_port(OutputPortIndex(l.output)))) {
       schedule_.push_back({l.leaf, l.output});
       evaluation_order_.push_back({l.leaf, l.output, -1, false, false});
     }
@@ -267,7 +283,7 @@ void Diagram::ComputeSchedule() {
   auto add_leaf = [&](int k, bool with_outputs, std::vector<Vertex>* seeds) {
     const LeafSystem& leaf = *leaves_[k];
     for (int i = 0; i < leaf.num_input_ports(); ++i) seeds->push_back(in_v(k, i));
-    for (int c = 0; c < static_cast<int>(leaf.cache_entries().size()); ++c) seeds->push_back(cache_v(k, c));
+    for (int c = 0; c < leaf.num_cache_entries(); ++c) seeds->push_back(cache_v(k, c));
     if (with_outputs)
       for (int j = 0; j < leaf.num_output_ports(); ++j) seeds->push_back(out_v(k, j));
   };
@@ -275,7 +291,7 @@ void Diagram::ComputeSchedule() {
   for (int k = 0; k < n_leaves; ++k) {
     const LeafSystem& leaf = *leaves_[k];
     if (leaf.num_continuous_states() > 0) add_leaf(k, false, &derivative_seeds);
-    for (const LeafSystem::WitnessFunction& w : leaf.witness_functions()) {
+    for (const LeafSystem::WitnessDeclaration& w : leaf.witness_functions()) {
       if (!w.reads_declared) {
         add_leaf(k, true, &witness_seeds);
         continue;
@@ -313,37 +329,70 @@ void Diagram::ComputeSchedule() {
         ft[j].emplace_back(static_cast<int>(e));
   }
   for (size_t j = 0; j < exported_outputs_.size(); ++j)
-    AddOutputPort(exported_outputs_[j].name, exported_outputs_[j].source->size(), ft[j], nullptr);
+    SystemAccess::AddOutputPort(*this, exported_outputs_[j].name, exported_outputs_[j].source->size(), ft[j], nullptr);
 }
 
-void Diagram::Run(const std::vector<Context::OutputStep>& plan) {
-  for (const Context::OutputStep& s : plan) {
+namespace {
+// One evaluation plan of a root context (Context::Storage::OutputStep).
+void Run(const std::vector<ContextAccess::Storage::OutputStep>& plan) {
+  for (const ContextAccess::Storage::OutputStep& s : plan) {
     if (s.member != nullptr) (s.leaf->*s.member)(*s.context, VectorMap(s.buffer, s.size));
     else if (s.calc != nullptr) (*s.calc)(*s.context, VectorMap(s.buffer, s.size));
     else (*s.cache_calc)(*s.context, s.value);
   }
 }
+}  // namespace
 
-void Diagram::DoEvalAllOutputs(const Context& context) const { Run(context.output_plan_); }
+void Diagram::DoCalcAllOutputs(const Context& context) const { Run(ContextAccess::storage(context).output_plan); }
 
-void Diagram::DoEvalOutputsNotNeededByDerivatives(const Context& context) const { Run(context.other_output_plan_); }
+void Diagram::DoCalcOutputsNotNeededByDerivatives(const Context& context) const {
+  Run(ContextAccess::storage(context).other_output_plan);
+}
 
-void Diagram::DoEvalOutputsNeededByWitnesses(const Context& context) const { Run(context.witness_output_plan_); }
+void Diagram::DoCalcOutputsNeededByWitnesses(const Context& context) const {
+  Run(ContextAccess::storage(context).witness_output_plan);
+}
 
 void Diagram::DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const {
-  DoEvalAllOutputs(context);
-  out = context.output_buffer(index);
+  DoCalcAllOutputs(context);
+  out = ContextAccess::output_buffer(context, index);
 }
 
 void Diagram::DoCalcAllTimeDerivatives(const Context& context, VectorRef derivatives) const {
-  Run(context.derivative_output_plan_);  // only what the derivatives read, directly or not
-  for (const Context::DerivativeStep& s : context.derivative_plan_)
-    s.leaf->DoCalcTimeDerivatives(*s.context, VectorMap(derivatives.data() + s.offset, s.size));
+  const ContextAccess::Storage& s = ContextAccess::storage(context);
+  Run(s.derivative_output_plan);  // only what the derivatives read, directly or not
+  for (const ContextAccess::Storage::DerivativeStep& d : s.derivative_plan)
+    LeafSystemAccess::DoCalcTimeDerivatives(*d.leaf, *d.context, VectorMap(derivatives.data() + d.offset, d.size));
 }
 
 int Diagram::leaf_index(const System& leaf) const {
   auto it = leaf_index_.find(&leaf);
   return it == leaf_index_.end() ? -1 : it->second;
+}
+
+const System& Diagram::subsystem(int i) const {
+  if (i < 0 || i >= num_subsystems())
+    throw Error("subsystem: diagram '" + path_name() + "' has no subsystem with index " + std::to_string(i) +
+                " (it has " + std::to_string(num_subsystems()) + ")");
+  return *children_[i];
+}
+
+int Diagram::first_leaf_of(const System& system, const char* caller) const {
+  const auto it = first_leaf_.find(&system);
+  if (it == first_leaf_.end())
+    throw Error(std::string(caller) + ": system '" + system.path_name() + "' is not part of diagram '" +
+                path_name() + "'");
+  return it->second;
+}
+
+int Diagram::continuous_state_offset(const System& system) const {
+  const int k = first_leaf_of(system, "continuous_state_offset");
+  return k < static_cast<int>(xc_offsets_.size()) ? xc_offsets_[k] : num_continuous_states();
+}
+
+int Diagram::discrete_state_offset(const System& system) const {
+  const int k = first_leaf_of(system, "discrete_state_offset");
+  return k < static_cast<int>(xd_offsets_.size()) ? xd_offsets_[k] : num_discrete_states();
 }
 
 const System& Diagram::GetSubsystemByName(const std::string& name) const {

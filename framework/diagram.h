@@ -17,14 +17,13 @@
 
 namespace blockwork {
 
+namespace internal {
+class DiagramAccess;
+}  // namespace internal
+
 class Diagram final : public System {
  public:
-  /// A port of a leaf, by flat leaf index and port index.
-  struct FlatPort {
-    int leaf;  // index into leaves(); -1 for "an exported input of this diagram"
-    int port;
-  };
-  /// A connection between two direct children (for drawing and inspection).
+  /// A connection between two direct children.
   struct Connection {
     const OutputPort* from;
     const InputPort* to;
@@ -34,6 +33,7 @@ class Diagram final : public System {
     std::string name;
     std::vector<const InputPort*> targets;
   };
+  /// An exported output: a diagram output showing one child output.
   struct ExportedOutput {
     std::string name;
     const OutputPort* source;
@@ -44,42 +44,36 @@ class Diagram final : public System {
   std::unique_ptr<Context> CreateDefaultContext() const override;
 
   // ---- structure ----------------------------------------------------------
+  /// Number of direct children.
   int num_subsystems() const { return static_cast<int>(children_.size()); }
-  const System& subsystem(int i) const { return *children_.at(i); }
+  /// Direct child i, in the order they were added; a bad index throws.
+  const System& subsystem(int i) const;
   /// A direct child by name; an unknown name throws, listing the valid ones.
   const System& GetSubsystemByName(const std::string& name) const;
   /// A system at any depth by its path relative to this diagram ("ctrl/observer").
   const System& GetSystemByPath(const std::string& path) const;
+  /// Connections between direct children, in the order they were made.
   const std::vector<Connection>& connections() const { return connections_; }
+  /// This diagram's inputs, in port order.
   const std::vector<ExportedInput>& exported_inputs() const { return exported_inputs_; }
+  /// This diagram's outputs, in port order.
   const std::vector<ExportedOutput>& exported_outputs() const { return exported_outputs_; }
 
-  // ---- flat view (used by Context, Simulator, tools) ----------------------
-  /// Flat index of `leaf` in leaves(), or -1.
-  int leaf_index(const System& leaf) const;
-  /// The output port that input `port` of leaf `leaf` reads; {-1, i} when it
-  /// reads exported input i of this diagram.
-  const FlatPort& flat_input_source(int leaf, int port) const {
-    return input_sources_[leaf_input_offset_[leaf] + port];
-  }
-  const std::vector<FlatPort>& flat_exported_input_targets(InputPortIndex i) const {
-    return flat_exported_inputs_.at(i);
-  }
-  const FlatPort& flat_exported_output_source(OutputPortIndex i) const {
-    return flat_exported_outputs_.at(i);
-  }
-  /// Output ports of all leaves in evaluation order (all but state views,
-  /// which nobody computes; cache entries are scheduled among them).
-  const std::vector<FlatPort>& schedule() const { return schedule_; }
-  /// Leaf indices in initialization order (a leaf after the leaves it reads
-  /// directly, where the port graph allows).
-  const std::vector<int>& initialization_order() const { return init_order_; }
-  /// Offsets of each leaf's continuous state in the whole state vector.
-  int continuous_state_offset(int leaf) const { return xc_offsets_[leaf]; }
-  int discrete_state_offset(int leaf) const { return xd_offsets_[leaf]; }
+  /// Where the continuous state of `system` (a leaf or a sub-diagram at any
+  /// depth inside this diagram) starts in the root context's
+  /// continuous_state(); its entries are contiguous. Throws if `system` is
+  /// not part of this diagram.
+  int continuous_state_offset(const System& system) const;
+  /// The same for the discrete state.
+  int discrete_state_offset(const System& system) const;
 
  private:
-  friend class DiagramBuilder;
+  friend class internal::DiagramAccess;
+  /// A port of a leaf, by flat leaf index and port index.
+  struct FlatPort {
+    int leaf;  // index into leaves(); -1 for "an exported input of this diagram"
+    int port;
+  };
   struct Blueprint {
     std::vector<std::unique_ptr<System>> systems;
     std::vector<Connection> connections;
@@ -88,15 +82,21 @@ class Diagram final : public System {
   };
   Diagram(std::string name, Blueprint blueprint);
 
-  void DoEvalAllOutputs(const Context& context) const override;
-  void DoEvalOutputsNotNeededByDerivatives(const Context& context) const override;
-  void DoEvalOutputsNeededByWitnesses(const Context& context) const override;
-  static void Run(const std::vector<Context::OutputStep>& plan);  // one evaluation plan of a context
+  void DoCalcAllOutputs(const Context& context) const override;
+  void DoCalcOutputsNotNeededByDerivatives(const Context& context) const override;
+  void DoCalcOutputsNeededByWitnesses(const Context& context) const override;
   void DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const override;
   void DoCalcAllTimeDerivatives(const Context& context, VectorRef derivatives) const override;
 
   void Flatten();
   void ComputeSchedule();
+  /// Flat index of `leaf` in leaves(), or -1.
+  int leaf_index(const System& leaf) const;
+  /// Flat index of the first leaf of `system` (any depth), or throws naming `caller`.
+  int first_leaf_of(const System& system, const char* caller) const;
+  const FlatPort& flat_input_source(int leaf, int port) const {
+    return input_sources_[leaf_input_offset_[leaf] + port];
+  }
 
   std::vector<std::unique_ptr<System>> children_;
   std::vector<Connection> connections_;
@@ -107,8 +107,8 @@ class Diagram final : public System {
   std::vector<FlatPort> input_sources_;    // per leaf input port
   std::vector<std::vector<FlatPort>> flat_exported_inputs_;
   std::vector<FlatPort> flat_exported_outputs_;
-  std::vector<FlatPort> schedule_;
-  std::vector<int> init_order_;
+  std::vector<FlatPort> schedule_;         // computed output ports, in evaluation order
+  std::vector<int> init_order_;            // leaves in initialization order
   std::vector<int> xc_offsets_, xd_offsets_;
   std::vector<int> stateful_leaves_;  // leaves with continuous state
   struct EvalNode {
@@ -120,6 +120,7 @@ class Diagram final : public System {
   };
   std::vector<EvalNode> evaluation_order_;  // schedule_ with the cache entries
   std::map<const System*, int> leaf_index_;
+  std::map<const System*, int> first_leaf_;  // every system at any depth below this one
 };
 
 }  // namespace blockwork

@@ -1,5 +1,7 @@
 #include <blockwork/framework/diagram_builder.h>
 
+#include <blockwork/framework/internal/access.h>
+
 #include <algorithm>
 
 namespace blockwork {
@@ -203,9 +205,9 @@ std::unique_ptr<Diagram> DiagramBuilder::Build() {
     throw Error("Build: diagram '" + name_ + "' has " + std::to_string(unconnected.size()) +
                 " unconnected input port(s): " + QuoteList(unconnected) +
                 "; connect each one or export it with ExportInput");
-  Diagram::Blueprint bp{std::move(systems_), std::move(connections_), std::move(exported_inputs_),
-                        std::move(exported_outputs_)};
-  return std::unique_ptr<Diagram>(new Diagram(name_, std::move(bp)));
+  internal::DiagramAccess::Blueprint bp{std::move(systems_), std::move(connections_), std::move(exported_inputs_),
+                                        std::move(exported_outputs_)};
+  return internal::DiagramAccess::Make(name_, std::move(bp));
 }
 
 }  // namespace blockwork

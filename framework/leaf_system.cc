@@ -1,19 +1,26 @@
 #include <blockwork/framework/leaf_system.h>
 
+#include <blockwork/framework/internal/access.h>
+
 #include <algorithm>
 #include <cmath>
 
 namespace blockwork {
 
-LeafSystem::LeafSystem(std::string name) : System(std::move(name)) { leaves_.push_back(this); }
+using internal::PortAccess;
+using internal::SystemAccess;
+
+LeafSystem::LeafSystem(std::string name) : System(std::move(name)) {
+  SystemAccess::mutable_leaves(*this).push_back(this);
+}
 
 LeafSystem::~LeafSystem() = default;
 
-std::unique_ptr<Context> LeafSystem::CreateDefaultContext() const { return Context::CreateFor(*this); }
+std::unique_ptr<Context> LeafSystem::CreateDefaultContext() const { return internal::ContextAccess::CreateFor(*this); }
 
 InputPortIndex LeafSystem::DeclareInputPort(std::string name, int size) {
   if (name.empty()) name = "u" + std::to_string(num_input_ports());
-  return AddInputPort(std::move(name), size);
+  return SystemAccess::AddInputPort(*this, std::move(name), size);
 }
 
 std::string LeafSystem::OutputPortName(std::string name) const {
@@ -67,13 +74,13 @@ OutputPortIndex LeafSystem::DeclareVectorOutputPort(std::string name, int size, 
   std::vector<InputPortIndex> inputs = ResolveFeedthrough("DeclareVectorOutputPort", what, feedthrough);
   std::vector<CacheIndex> closure;
   ResolveCaches("DeclareVectorOutputPort", what, caches, &inputs, &closure);
-  const OutputPortIndex index = AddOutputPort(std::move(name), size, std::move(inputs), std::move(calc));
-  mutable_output_port(index).caches_ = std::move(closure);
+  const OutputPortIndex index = SystemAccess::AddOutputPort(*this, std::move(name), size, std::move(inputs), std::move(calc));
+  PortAccess::set_caches(SystemAccess::mutable_output_port(*this, index), std::move(closure));
   return index;
 }
 
-void LeafSystem::SetMemberCalc(OutputPortIndex index, MemberOutputCalc calc) {
-  mutable_output_port(index).member_calc_ = calc;
+void LeafSystem::SetMemberCalc(OutputPortIndex index, void (LeafSystem::*calc)(const Context&, VectorRef) const) {
+  PortAccess::set_member_calc(SystemAccess::mutable_output_port(*this, index), calc);
 }
 
 OutputPortIndex LeafSystem::DeclareStateOutputPort(std::string name, int start, int size) {
@@ -84,9 +91,10 @@ OutputPortIndex LeafSystem::DeclareStateOutputPort(std::string name, int start, 
                 "), but the system has " + std::to_string(num_continuous_states()) +
                 " continuous states (declare the state first)");
   // The calc serves callers that want a copy (CalcOutput into their vector).
-  const OutputPortIndex index = AddOutputPort(
-      name, size, {}, [start, size](const Context& c, VectorRef y) { y = c.continuous_state().segment(start, size); });
-  mutable_output_port(index).state_offset_ = start;
+  const OutputPortIndex index = SystemAccess::AddOutputPort(
+      *this, name, size, {},
+      [start, size](const Context& c, VectorRef y) { y = c.continuous_state().segment(start, size); });
+  PortAccess::set_state_view(SystemAccess::mutable_output_port(*this, index), start);
   return index;
 }
 
@@ -100,9 +108,9 @@ OutputPortIndex LeafSystem::DeclareParameterOutputPort(std::string name, Paramet
   if (size == 0)
     throw Error("DeclareParameterOutputPort: output port '" + name + "' of system '" + this->name() +
                 "' shows parameter '" + parameters_[parameter].name + "', which is empty");
-  const OutputPortIndex index = AddOutputPort(
-      std::move(name), size, {}, [parameter](const Context& c, VectorRef y) { y = c.numeric_parameter(parameter); });
-  mutable_output_port(index).parameter_view_ = parameter;
+  const OutputPortIndex index = SystemAccess::AddOutputPort(
+      *this, std::move(name), size, {}, [parameter](const Context& c, VectorRef y) { y = c.numeric_parameter(parameter); });
+  PortAccess::set_parameter_view(SystemAccess::mutable_output_port(*this, index), parameter);
   return index;
 }
 
@@ -119,11 +127,10 @@ OutputPortIndex LeafSystem::AddCacheOutputPort(std::string name, CacheIndex cach
   std::vector<InputPortIndex> inputs;
   std::vector<CacheIndex> closure;
   ResolveCaches("DeclareCacheOutputPort", "output port '" + name + "'", {cache}, &inputs, &closure);
-  const OutputPortIndex index = AddOutputPort(std::move(name), size, std::move(inputs), std::move(copy));
-  OutputPort& port = mutable_output_port(index);
-  port.caches_ = std::move(closure);
-  port.cache_view_ = cache;
-  port.cache_view_offset_ = offset;
+  const OutputPortIndex index = SystemAccess::AddOutputPort(*this, std::move(name), size, std::move(inputs), std::move(copy));
+  OutputPort& port = SystemAccess::mutable_output_port(*this, index);
+  PortAccess::set_caches(port, std::move(closure));
+  PortAccess::set_cache_view(port, cache, offset);
   return index;
 }
 
@@ -163,7 +170,7 @@ void LeafSystem::DeclareContinuousState(const Vector& initial_value, std::vector
                 " state names for " + std::to_string(initial_value.size()) + " states");
   default_xc_ = initial_value;
   xc_names_ = std::move(names);
-  set_num_continuous_states(static_cast<int>(initial_value.size()));
+  SystemAccess::set_num_continuous_states(*this, static_cast<int>(initial_value.size()));
 }
 
 void LeafSystem::DeclareDiscreteState(const Vector& initial_value) {
@@ -172,7 +179,7 @@ void LeafSystem::DeclareDiscreteState(const Vector& initial_value) {
   if (initial_value.size() == 0)
     throw Error("DeclareDiscreteState: system '" + name() + "' needs a positive state size, got 0");
   default_xd_ = initial_value;
-  set_num_discrete_states(static_cast<int>(initial_value.size()));
+  SystemAccess::set_num_discrete_states(*this, static_cast<int>(initial_value.size()));
 }
 
 ParameterIndex LeafSystem::DeclareNumericParameter(std::string name, const Vector& default_value) {
@@ -181,6 +188,13 @@ ParameterIndex LeafSystem::DeclareNumericParameter(std::string name, const Vecto
       throw Error("DeclareNumericParameter: system '" + this->name() + "' already has a parameter '" + name + "'");
   parameters_.push_back({std::move(name), default_value});
   return ParameterIndex(static_cast<int>(parameters_.size()) - 1);
+}
+
+const std::string& LeafSystem::numeric_parameter_name(ParameterIndex index) const {
+  if (index < 0 || index >= num_numeric_parameters())
+    throw Error("numeric_parameter_name: system '" + path_name() + "' has no parameter with index " +
+                std::to_string(int(index)) + " (it has " + std::to_string(num_numeric_parameters()) + ")");
+  return parameters_[index].name;
 }
 
 ParameterIndex LeafSystem::GetParameterIndex(const std::string& name) const {
@@ -209,26 +223,30 @@ void LeafSystem::DeclarePeriodicDiscreteUpdate(double period, double offset, Dis
   if (num_discrete_states() == 0)
     throw Error("DeclarePeriodicDiscreteUpdate: system '" + name() +
                 "' has no discrete state; call DeclareDiscreteState first");
-  discrete_updates_.push_back({period, offset, std::move(update)});
+  update_timings_.push_back({period, offset});
+  updates_.push_back(std::move(update));
 }
 
 void LeafSystem::DeclarePeriodicPublish(double period, double offset, ContextHandler publish) {
   CheckTiming(name(), "DeclarePeriodicPublish", period, offset, false);
-  publishes_.push_back({period, offset, std::move(publish)});
+  publish_timings_.push_back({period, offset});
+  publishes_.push_back(std::move(publish));
 }
 
-void LeafSystem::DeclarePerStepPublish(ContextHandler publish) { publishes_.push_back({0.0, 0.0, std::move(publish)}); }
+void LeafSystem::DeclarePerStepPublish(ContextHandler publish) {
+  publish_timings_.push_back({0.0, 0.0});
+  publishes_.push_back(std::move(publish));
+}
 
 void LeafSystem::DeclareWitnessFunction(std::string name, CrossingDirection direction, WitnessGuard guard,
                                         ContextHandler handler) {
   if (!guard) throw Error("DeclareWitnessFunction: witness '" + name + "' of system '" + this->name() +
                           "' needs a guard function");
-  WitnessFunction w;
+  WitnessDeclaration w;
   w.name = std::move(name);
   w.direction = direction;
-  w.guard = std::move(guard);
-  w.handler = std::move(handler);
-  witnesses_.push_back(std::move(w));
+  witness_declarations_.push_back(std::move(w));
+  witnesses_.push_back({std::move(guard), std::move(handler)});
 }
 
 void LeafSystem::DeclareWitnessFunction(std::string name, CrossingDirection direction, Feedthrough reads,
@@ -238,7 +256,7 @@ void LeafSystem::DeclareWitnessFunction(std::string name, CrossingDirection dire
   std::vector<CacheIndex> all_caches;
   ResolveCaches("DeclareWitnessFunction", what, caches, &inputs, &all_caches);
   DeclareWitnessFunction(std::move(name), direction, std::move(guard), std::move(handler));
-  WitnessFunction& w = witnesses_.back();
+  WitnessDeclaration& w = witness_declarations_.back();
   w.reads_declared = true;
   w.inputs = std::move(inputs);
   w.caches = std::move(all_caches);
@@ -264,26 +282,27 @@ void LeafSystem::DoCalcTimeDerivatives(const Context&, VectorRef) const {
 }
 
 void LeafSystem::CalcCaches(const Context& context, const std::vector<CacheIndex>& which) const {
-  for (CacheIndex c : which) caches_[c].calc(context, context.cache_value(c));
+  for (CacheIndex c : which) caches_[c].calc(context, internal::ContextAccess::cache_value(context, c));
 }
 
 void LeafSystem::CalcAllCaches(const Context& context) const {
   for (size_t c = 0; c < caches_.size(); ++c)
-    caches_[c].calc(context, context.cache_value(CacheIndex(static_cast<int>(c))));
+    caches_[c].calc(context, internal::ContextAccess::cache_value(context, static_cast<int>(c)));
 }
 
-void LeafSystem::DoEvalAllOutputs(const Context& context) const {
+void LeafSystem::DoCalcAllOutputs(const Context& context) const {
   CalcAllCaches(context);
   for (int j = 0; j < num_output_ports(); ++j) {
     const OutputPort& port = get_output_port(OutputPortIndex(j));
-    if (!port.is_view()) port.calc_(context, context.mutable_output_buffer(OutputPortIndex(j)));
+    if (!PortAccess::is_view(port))
+      PortAccess::calc(port)(context, internal::ContextAccess::mutable_output_buffer(context, OutputPortIndex(j)));
   }
 }
 
 void LeafSystem::DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const {
   const OutputPort& port = get_output_port(index);
-  CalcCaches(context, port.caches_);
-  port.calc_(context, out);
+  CalcCaches(context, PortAccess::caches(port));
+  PortAccess::calc(port)(context, out);
 }
 
 void LeafSystem::DoCalcAllTimeDerivatives(const Context& context, VectorRef derivatives) const {
@@ -292,29 +311,63 @@ void LeafSystem::DoCalcAllTimeDerivatives(const Context& context, VectorRef deri
   DoCalcTimeDerivatives(context, derivatives);
 }
 
-void LeafSystem::CalcLeafTimeDerivatives(const Context& context, VectorRef derivatives) const {
-  ValidateContext(context, "CalcLeafTimeDerivatives");
-  if (derivatives.size() != num_continuous_states())
-    throw Error("CalcLeafTimeDerivatives: system '" + name() + "' has " + std::to_string(num_continuous_states()) +
-                " continuous states, but the derivative vector has size " + std::to_string(derivatives.size()));
-  DoCalcAllTimeDerivatives(context, derivatives);
+namespace {
+// On a subsystem context inside a diagram, the upstream outputs (the block's
+// inputs) first; on the block's own root context they are fixed values.
+void PrepareInputs(const Context& context) {
+  if (context.is_root()) return;
+  const Context& root = internal::ContextAccess::root(context);
+  SystemAccess::CalcAllOutputs(root.system(), root);
+}
+}  // namespace
+
+void LeafSystem::CalcDiscreteUpdate(const Context& context, VectorRef next) const {
+  ValidateContext(context, "CalcDiscreteUpdate");
+  if (next.size() != num_discrete_states())
+    throw Error("CalcDiscreteUpdate: system '" + path_name() + "' has " + std::to_string(num_discrete_states()) +
+                " discrete states, but the vector for the next state has size " + std::to_string(next.size()));
+  PrepareInputs(context);
+  if (context.is_root()) CalcAllCaches(context);
+  next = context.discrete_state();
+  for (const auto& u : updates_) u(context, next);
 }
 
-Vector LeafSystem::EvalTimeDerivatives(const Context& context) const {
-  Vector xdot(num_continuous_states());
-  CalcLeafTimeDerivatives(context, xdot);
-  return xdot;
+namespace {
+void CheckWitnessIndex(const LeafSystem& leaf, int witness, const char* caller) {
+  const int n = static_cast<int>(leaf.witness_functions().size());
+  if (witness < 0 || witness >= n)
+    throw Error(std::string(caller) + ": system '" + leaf.path_name() + "' has no witness function with index " +
+                std::to_string(witness) + " (it has " + std::to_string(n) + ")");
+}
+}  // namespace
+
+double LeafSystem::CalcWitnessValue(const Context& context, int witness) const {
+  ValidateContext(context, "CalcWitnessValue");
+  CheckWitnessIndex(*this, witness, "CalcWitnessValue");
+  PrepareInputs(context);
+  if (context.is_root()) CalcAllCaches(context);
+  return witnesses_[witness].guard(context);
 }
 
-Vector LeafSystem::EvalDiscreteUpdate(const Context& context) const {
-  ValidateContext(context, "EvalDiscreteUpdate");
-  Vector next = context.discrete_state();
-  for (const auto& u : discrete_updates_) u.update(context, next);
-  return next;
+void LeafSystem::HandleWitness(Context& context, int witness) const {
+  ValidateContext(context, "HandleWitness");
+  CheckWitnessIndex(*this, witness, "HandleWitness");
+  PrepareInputs(context);
+  if (context.is_root()) CalcAllCaches(context);
+  witnesses_[witness].handler(context);
+}
+
+void LeafSystem::Publish(Context& context) const {
+  ValidateContext(context, "Publish");
+  PrepareInputs(context);
+  if (context.is_root()) CalcAllCaches(context);
+  for (const auto& p : publishes_) p(context);
 }
 
 void LeafSystem::RunInitializationEvents(Context& context) const {
   ValidateContext(context, "RunInitializationEvents");
+  PrepareInputs(context);
+  if (context.is_root()) CalcAllCaches(context);
   for (const auto& h : init_events_) h(context);
 }
 

@@ -42,48 +42,34 @@
 
 namespace blockwork {
 
+namespace internal {
+class LeafSystemAccess;
+}  // namespace internal
+
 /// Writes the next discrete state (whole discrete state of the block; it
 /// starts equal to the current one) from the current context.
 using DiscreteUpdateFn = std::function<void(const Context&, VectorRef next_discrete_state)>;
 /// A publish or event handler that may change the block's own context.
 using ContextHandler = std::function<void(Context&)>;
+/// A witness (zero-crossing) function of time, state and inputs.
 using WitnessGuard = std::function<double(const Context&)>;
 
 class LeafSystem : public System {
  public:
-  struct NumericParameter {
-    std::string name;
-    Vector default_value;
-  };
-  struct PeriodicDiscreteUpdate {
+  /// When a periodic event happens: t = offset + k * period, k = 0, 1, ...
+  /// (a publish with period 0 runs after every integrator step).
+  struct EventTiming {
     double period;
     double offset;
-    DiscreteUpdateFn update;
   };
-  struct PeriodicPublish {
-    double period;  // 0 means "after every integrator step"
-    double offset;
-    ContextHandler publish;
-  };
-  /// A value computed once per evaluation and read by ports and derivatives.
-  struct CacheEntry {
-    std::string name;
-    std::vector<InputPortIndex> inputs;  // inputs it reads, directly or through `caches`
-    std::vector<CacheIndex> caches;      // cache entries it reads, with theirs, ascending
-    std::any model;                      // copied into each context: the storage
-    std::function<void(const Context&, void* value)> calc;
-    void* (*value_in)(std::any&);        // the value inside a std::any made from `model`
-    const void* type;                    // internal::TypeTag<T>()
-  };
-  struct WitnessFunction {
+  /// What a witness function declares (its guard and handler aside).
+  struct WitnessDeclaration {
     std::string name;
     CrossingDirection direction;
-    WitnessGuard guard;
-    ContextHandler handler;  // may change discrete state or reset continuous state
-    // What the guard reads, if declared: these inputs and cache entries only.
-    // Undeclared: every input, cache entry and output of the block.
+    /// Whether the guard declared what it reads; if not, the simulator
+    /// evaluates every input, cache entry and output of the block first.
     bool reads_declared{false};
-    std::vector<InputPortIndex> inputs;
+    std::vector<InputPortIndex> inputs;  // declared reads (resolved)
     std::vector<CacheIndex> caches;
   };
 
@@ -91,35 +77,51 @@ class LeafSystem : public System {
   bool is_diagram() const final { return false; }
   std::unique_ptr<Context> CreateDefaultContext() const override;
 
-  // ---- declarations, as read by the diagram and the simulator ------------
-  const Vector& default_continuous_state() const { return default_xc_; }
-  const Vector& default_discrete_state() const { return default_xd_; }
-  const std::vector<NumericParameter>& numeric_parameters() const { return parameters_; }
+  // ---- declarations (cheap accessors) ------------------------------------
+  /// Number of numeric parameters (DeclareNumericParameter).
+  int num_numeric_parameters() const { return static_cast<int>(parameters_.size()); }
+  /// The name a numeric parameter was declared with; a bad index throws.
+  const std::string& numeric_parameter_name(ParameterIndex index) const;
+  /// The index of the numeric parameter `name`; an unknown name throws,
+  /// listing the valid ones.
   ParameterIndex GetParameterIndex(const std::string& name) const;
-  const std::vector<std::any>& abstract_state_models() const { return abstract_models_; }
-  const std::vector<PeriodicDiscreteUpdate>& periodic_discrete_updates() const {
-    return discrete_updates_;
-  }
-  const std::vector<PeriodicPublish>& publish_events() const { return publishes_; }
-  const std::vector<WitnessFunction>& witness_functions() const { return witnesses_; }
-  const std::vector<ContextHandler>& initialization_events() const { return init_events_; }
-  const std::vector<double>& time_breakpoints() const { return breakpoints_; }
-  const std::vector<CacheEntry>& cache_entries() const { return caches_; }
-  /// Names of the continuous states, for messages ("x0", "x1", ... by default).
+  /// Name of continuous state entry i, for messages ("x0", "x1", ... unless
+  /// the block named its states).
   std::string continuous_state_name(int i) const;
+  /// Number of cache entries (DeclareCacheEntry).
+  int num_cache_entries() const { return static_cast<int>(caches_.size()); }
+  /// Timings of the periodic discrete updates, in declaration order.
+  const std::vector<EventTiming>& periodic_discrete_updates() const { return update_timings_; }
+  /// Timings of the publishes (periodic, or period 0: every step), in
+  /// declaration order.
+  const std::vector<EventTiming>& publish_events() const { return publish_timings_; }
+  /// The witness functions, in declaration order.
+  const std::vector<WitnessDeclaration>& witness_functions() const { return witness_declarations_; }
+  /// Number of initialization events.
+  int num_initialization_events() const { return static_cast<int>(init_events_.size()); }
+  /// Declared time breakpoints, in declaration order.
+  const std::vector<double>& time_breakpoints() const { return breakpoints_; }
 
-  // ---- work on this block's own context (unit tests) ---------------------
-  /// The block's own time derivatives (size num_continuous_states()).
-  void CalcLeafTimeDerivatives(const Context& context, VectorRef derivatives) const;
-  /// Convenience: the derivatives as a new vector. Allocates.
-  Vector EvalTimeDerivatives(const Context& context) const;
-  /// Convenience: applies this block's periodic discrete updates once
-  /// (all of them, as if all were due) and returns the next discrete state.
-  Vector EvalDiscreteUpdate(const Context& context) const;
-  /// Runs this block's initialization events on its context.
+  // ---- this block's events on a context of its own (unit tests) ----------
+  // `context` is this block's own root context or its subsystem context in
+  // a diagram's; a context of another system throws. The simulator runs the
+  // same handlers, in the order docs/simulator.md gives.
+
+  /// Applies every periodic discrete update in declaration order (as if all
+  /// were due) to `next` (size num_discrete_states()), which starts as the
+  /// current discrete state.
+  void CalcDiscreteUpdate(const Context& context, VectorRef next) const;
+  /// The value of witness function `witness` (0-based, declaration order).
+  double CalcWitnessValue(const Context& context, int witness) const;
+  /// Runs the handler of witness function `witness`, as at its crossing.
+  void HandleWitness(Context& context, int witness) const;
+  /// Runs every publish handler (periodic and per-step) in declaration order.
+  void Publish(Context& context) const;
+  /// Runs this block's initialization events in declaration order.
   void RunInitializationEvents(Context& context) const;
 
  protected:
+  /// Throws if `name` is not a valid system name (see System).
   explicit LeafSystem(std::string name);
 
   /// An input port; an empty name becomes "u<k>".
@@ -129,6 +131,9 @@ class LeafSystem : public System {
   /// entries it reads (their inputs count as its feedthrough too).
   OutputPortIndex DeclareVectorOutputPort(std::string name, int size, Feedthrough feedthrough,
                                           OutputCalc calc, std::vector<CacheIndex> caches = {});
+  /// The same with a const member function of the block as the calc: the
+  /// diagram calls it through the member pointer (one indirect call, no
+  /// std::function) in its evaluation loop.
   template <class S>
   OutputPortIndex DeclareVectorOutputPort(std::string name, int size, Feedthrough feedthrough,
                                           void (S::*calc)(const Context&, VectorRef) const,
@@ -139,8 +144,7 @@ class LeafSystem : public System {
         DeclareVectorOutputPort(std::move(name), size, std::move(feedthrough),
                                 [self, calc](const Context& c, VectorRef y) { (self->*calc)(c, y); },
                                 std::move(caches));
-    // The diagram calls the member directly; the std::function serves the rest.
-    SetMemberCalc(index, static_cast<MemberOutputCalc>(calc));
+    SetMemberCalc(index, static_cast<void (LeafSystem::*)(const Context&, VectorRef) const>(calc));
     return index;
   }
   /// An output port that shows continuous state [start, start + size): its
@@ -198,10 +202,16 @@ class LeafSystem : public System {
         [](std::any& a) -> void* { return std::any_cast<T>(&a); }, internal::TypeTag<T>());
   }
 
+  /// Continuous state of `size` entries, starting at zero.
   void DeclareContinuousState(int size);
+  /// Continuous state starting at `initial_value`, optionally with a name per
+  /// entry (for messages).
   void DeclareContinuousState(const Vector& initial_value, std::vector<std::string> names = {});
+  /// Discrete state starting at `initial_value`.
   void DeclareDiscreteState(const Vector& initial_value);
+  /// A vector-valued parameter stored in the context (changeable per context).
   ParameterIndex DeclareNumericParameter(std::string name, const Vector& default_value);
+  /// Abstract state of any copyable type (a log, an RNG), stored in the context.
   template <class T>
   AbstractStateIndex DeclareAbstractState(T model_value) {
     abstract_models_.emplace_back(std::move(model_value));
@@ -210,6 +220,7 @@ class LeafSystem : public System {
 
   /// A discrete update at t = offset + k * period, k = 0, 1, ... (offset >= 0).
   void DeclarePeriodicDiscreteUpdate(double period, double offset, DiscreteUpdateFn update);
+  /// The same with a const member function of the block as the update.
   template <class S>
   void DeclarePeriodicDiscreteUpdate(double period, double offset,
                                      void (S::*update)(const Context&, VectorRef) const) {
@@ -241,7 +252,25 @@ class LeafSystem : public System {
   void DeclareTimeBreakpoints(std::vector<double> times);
 
  private:
-  friend class Diagram;
+  friend class internal::LeafSystemAccess;
+  struct NumericParameter {
+    std::string name;
+    Vector default_value;
+  };
+  struct CacheEntry {
+    std::string name;
+    std::vector<InputPortIndex> inputs;  // inputs it reads, directly or through `caches`
+    std::vector<CacheIndex> caches;      // cache entries it reads, with theirs, ascending
+    std::any model;                      // copied into each context: the storage
+    std::function<void(const Context&, void* value)> calc;
+    void* (*value_in)(std::any&);        // the value inside a std::any made from `model`
+    const void* type;                    // internal::TypeTag<T>()
+  };
+  struct Witness {
+    WitnessGuard guard;
+    ContextHandler handler;  // may change discrete state or reset continuous state
+  };
+
   /// Blocks with continuous state override this.
   virtual void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const;
 
@@ -250,7 +279,7 @@ class LeafSystem : public System {
                            const void* type);
   /// `name`, or "y<k>" for the next port k when it is empty.
   std::string OutputPortName(std::string name) const;
-  void SetMemberCalc(OutputPortIndex index, MemberOutputCalc calc);
+  void SetMemberCalc(OutputPortIndex index, void (LeafSystem::*calc)(const Context&, VectorRef) const);
   OutputPortIndex AddCacheOutputPort(std::string name, CacheIndex cache, const void* type, int size,
                                      std::ptrdiff_t offset, OutputCalc copy);
   std::vector<InputPortIndex> ResolveFeedthrough(const char* caller, const std::string& what,
@@ -262,9 +291,9 @@ class LeafSystem : public System {
   void CalcCaches(const Context& context, const std::vector<CacheIndex>& which) const;
   void CalcAllCaches(const Context& context) const;
 
-  void DoEvalAllOutputs(const Context& context) const final;
-  void DoEvalOutputsNotNeededByDerivatives(const Context& context) const final { DoEvalAllOutputs(context); }
-  void DoEvalOutputsNeededByWitnesses(const Context& context) const final { DoEvalAllOutputs(context); }
+  void DoCalcAllOutputs(const Context& context) const final;
+  void DoCalcOutputsNotNeededByDerivatives(const Context& context) const final { DoCalcAllOutputs(context); }
+  void DoCalcOutputsNeededByWitnesses(const Context& context) const final { DoCalcAllOutputs(context); }
   void DoCalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const final;
   void DoCalcAllTimeDerivatives(const Context& context, VectorRef derivatives) const final;
 
@@ -273,9 +302,12 @@ class LeafSystem : public System {
   Vector default_xd_;
   std::vector<NumericParameter> parameters_;
   std::vector<std::any> abstract_models_;
-  std::vector<PeriodicDiscreteUpdate> discrete_updates_;
-  std::vector<PeriodicPublish> publishes_;
-  std::vector<WitnessFunction> witnesses_;
+  std::vector<EventTiming> update_timings_;
+  std::vector<DiscreteUpdateFn> updates_;
+  std::vector<EventTiming> publish_timings_;
+  std::vector<ContextHandler> publishes_;
+  std::vector<WitnessDeclaration> witness_declarations_;
+  std::vector<Witness> witnesses_;
   std::vector<ContextHandler> init_events_;
   std::vector<double> breakpoints_;
   std::vector<CacheEntry> caches_;

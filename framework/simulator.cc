@@ -6,6 +6,7 @@
 #include <blockwork/framework/compiled_vector_ops.h>
 #include <blockwork/framework/diagram.h>
 #include <blockwork/framework/eigen_dense_solver.h>
+#include <blockwork/framework/internal/access.h>
 #include <blockwork/framework/leaf_system.h>
 
 #include <arkode/arkode_arkstep.h>
@@ -31,6 +32,11 @@
 #include <sstream>
 
 namespace blockwork {
+
+using internal::ContextAccess;
+using internal::DiagramAccess;
+using internal::LeafSystemAccess;
+using internal::SystemAccess;
 
 namespace {
 
@@ -137,20 +143,24 @@ struct Simulator::Impl {
   // ---- flattened events (leaf order, then declaration order) --------------
   struct Update {
     int leaf;
-    const LeafSystem::PeriodicDiscreteUpdate* event;
+    const DiscreteUpdateFn* update;
+    LeafSystem::EventTiming timing;
     long k;       // index of the next sample
     double next;  // offset + k * period
   };
   struct Publish {
     int leaf;
-    const LeafSystem::PeriodicPublish* event;
+    const ContextHandler* publish;
+    LeafSystem::EventTiming timing;
     bool per_step;
     long k;
     double next;
   };
   struct Witness {
     int leaf;
-    const LeafSystem::WitnessFunction* event;
+    const LeafSystem::WitnessDeclaration* declaration;
+    const WitnessGuard* guard;
+    const ContextHandler* handler;
   };
   // Zeno guard bookkeeping, one per witness (SimulatorConfig::zeno_relative_interval).
   struct WitnessHistory {
@@ -333,7 +343,7 @@ void Simulator::Impl::ResolveAbsoluteTolerances() {
     for (const LeafSystem* leaf : target->leaves()) {
       const int n = leaf->num_continuous_states();
       if (n == 0) continue;
-      const int offset = diagram != nullptr ? diagram->continuous_state_offset(diagram->leaf_index(*leaf)) : 0;
+      const int offset = diagram != nullptr ? diagram->continuous_state_offset(*leaf) : 0;
       atol_effective.segment(offset, n).setConstant(a);
     }
   }
@@ -393,28 +403,34 @@ void Simulator::Impl::Flatten() {
   for (int k = 0; k < num_leaves; ++k) {
     const LeafSystem& leaf = *leaves[k];
     if (diagram) {
-      xc_offset[k] = diagram->continuous_state_offset(k);
-      xd_offset[k] = diagram->discrete_state_offset(k);
+      xc_offset[k] = DiagramAccess::continuous_state_offset(*diagram, k);
+      xd_offset[k] = DiagramAccess::discrete_state_offset(*diagram, k);
     }
     const auto& ups = leaf.periodic_discrete_updates();
-    for (const auto& u : ups) {
+    for (int i = 0; i < static_cast<int>(ups.size()); ++i) {
+      const LeafSystem::EventTiming& u = ups[i];
       if (!(std::isfinite(u.period) && u.period > 0 && std::isfinite(u.offset) && u.offset >= 0))
         throw Error("Simulator: block '" + leaf.path_name() + "' has a periodic discrete update with period " +
                     Num(u.period) + " and offset " + Num(u.offset) +
                     "; expected period > 0 and offset >= 0");
-      updates.push_back({k, &u, 0, u.offset});
+      updates.push_back({k, &LeafSystemAccess::discrete_update(leaf, i), u, 0, u.offset});
     }
-    for (const auto& p : leaf.publish_events()) {
+    const auto& pubs = leaf.publish_events();
+    for (int i = 0; i < static_cast<int>(pubs.size()); ++i) {
+      const LeafSystem::EventTiming& p = pubs[i];
       const bool per_step = p.period == 0;
       if (!per_step && !(std::isfinite(p.period) && p.period > 0 && std::isfinite(p.offset) &&
                          p.offset >= 0))
         throw Error("Simulator: block '" + leaf.path_name() + "' has a periodic publish with period " +
                     Num(p.period) + " and offset " + Num(p.offset) +
                     "; expected period > 0 (or 0: every step) and offset >= 0");
-      publishes.push_back({k, &p, per_step, 0, per_step ? kInf : p.offset});
+      publishes.push_back({k, &LeafSystemAccess::publish(leaf, i), p, per_step, 0, per_step ? kInf : p.offset});
       if (!per_step) has_periodic_publishes = true;
     }
-    for (const auto& w : leaf.witness_functions()) witnesses.push_back({k, &w});
+    const auto& wits = leaf.witness_functions();
+    for (int i = 0; i < static_cast<int>(wits.size()); ++i)
+      witnesses.push_back(
+          {k, &wits[i], &LeafSystemAccess::witness_guard(leaf, i), &LeafSystemAccess::witness_handler(leaf, i)});
     for (double tb : leaf.time_breakpoints()) {
       if (!std::isfinite(tb))
         throw Error("Simulator: block '" + leaf.path_name() + "' declares a non-finite time breakpoint " +
@@ -428,7 +444,7 @@ void Simulator::Impl::Flatten() {
   roots_found.assign(witnesses.size(), 0);
   witness_history.assign(witnesses.size(), WitnessHistory{});
   for (std::size_t j = 0; j < witnesses.size(); ++j) {
-    switch (witnesses[j].event->direction) {
+    switch (witnesses[j].declaration->direction) {
       case CrossingDirection::kRising: root_dir[j] = 1; break;
       case CrossingDirection::kFalling: root_dir[j] = -1; break;
       case CrossingDirection::kBoth: root_dir[j] = 0; break;
@@ -446,13 +462,13 @@ void Simulator::Impl::ResetSampleCounters(double t0) {
     return k;
   };
   for (Update& u : updates) {
-    u.k = first(u.event->period, u.event->offset);
-    u.next = SampleTime(u.event->period, u.event->offset, u.k);
+    u.k = first(u.timing.period, u.timing.offset);
+    u.next = SampleTime(u.timing.period, u.timing.offset, u.k);
   }
   for (Publish& p : publishes) {
     if (p.per_step) continue;
-    p.k = first(p.event->period, p.event->offset);
-    p.next = SampleTime(p.event->period, p.event->offset, p.k);
+    p.k = first(p.timing.period, p.timing.offset);
+    p.next = SampleTime(p.timing.period, p.timing.offset, p.k);
   }
   next_breakpoint = static_cast<std::size_t>(
       std::upper_bound(breakpoints.begin(), breakpoints.end(), t0) - breakpoints.begin());
@@ -468,7 +484,7 @@ int Simulator::Impl::Rhs(double t, N_Vector yv, N_Vector ydot, void* user) {
       dd[0] = 0.0;
       return 0;
     }
-    VectorMap x = s.context.all_continuous_state();
+    VectorMap x = s.context.get_mutable_continuous_state();
     x = ConstVectorMap(N_VGetArrayPointer(yv), s.nx);
     s.context.SetTime(t);
     VectorMap xdot(dd, s.nx);
@@ -488,17 +504,17 @@ int Simulator::Impl::Roots(double t, N_Vector yv, double* g, void* user) {
   Impl& s = *static_cast<Impl*>(user);
   try {
     if (s.nx > 0) {
-      VectorMap x = s.context.all_continuous_state();
+      VectorMap x = s.context.get_mutable_continuous_state();
       x = ConstVectorMap(N_VGetArrayPointer(yv), s.nx);
     }
     s.context.SetTime(t);
-    s.system.EvalOutputsNeededByWitnesses(s.context);  // not the whole diagram: called every step
+    SystemAccess::CalcOutputsNeededByWitnesses(s.system, s.context);  // not the whole diagram: called every step
     for (std::size_t j = 0; j < s.witnesses.size(); ++j) {
       const Witness& w = s.witnesses[j];
-      g[j] = w.event->guard(s.context.leaf_context(w.leaf));
+      g[j] = (*w.guard)(ContextAccess::leaf_context(s.context, w.leaf));
       if (s.config.check_finite && !std::isfinite(g[j])) {
         s.pending = std::make_exception_ptr(Error(
-            "Simulator: witness function '" + w.event->name + "' of block '" +
+            "Simulator: witness function '" + w.declaration->name + "' of block '" +
             s.system.leaves()[w.leaf]->path_name() + "' returned " + Num(g[j]) + " at t = " + Num(t)));
         return -1;
       }
@@ -609,7 +625,7 @@ void Simulator::Impl::DetectSparsity(std::vector<std::vector<int>>& rows_of_col)
       if (nz[i][j]) rows_of_col[j].push_back(i);
   }
   // The probes moved the context; put the initial state back.
-  if (nx > 0) context.all_continuous_state() = x0;
+  if (nx > 0) context.get_mutable_continuous_state() = x0;
   context.SetTime(t);
 }
 
@@ -638,7 +654,7 @@ void Simulator::Impl::CreateIntegrator() {
   UseCompiledVectorOps(dky);
   double* yd = N_VGetArrayPointer(y);
   if (nx > 0) {
-    ConstVectorMap x = static_cast<const Context&>(context).all_continuous_state();
+    ConstVectorMap x = static_cast<const Context&>(context).continuous_state();
     std::copy(x.data(), x.data() + nx, yd);
   } else {
     yd[0] = 0.0;
@@ -861,7 +877,7 @@ void Simulator::Impl::Reinitialize() {
   base.roots += c.roots;
   double* yd = N_VGetArrayPointer(y);
   if (nx > 0) {
-    ConstVectorMap x = static_cast<const Context&>(context).all_continuous_state();
+    ConstVectorMap x = static_cast<const Context&>(context).continuous_state();
     std::copy(x.data(), x.data() + nx, yd);
   }
   const double t = context.time();
@@ -954,10 +970,10 @@ void Simulator::Impl::ThrowFlag(int flag, double t_from, double t_stop) {
 bool Simulator::Impl::ScanOutputs(std::ostream* os) const {
   // Every step: one pass over the contiguous output storage; the port-by-port
   // scan below only runs to name the culprit.
-  if (os == nullptr) return !context.all_output_values().allFinite();
+  if (os == nullptr) return !ContextAccess::all_output_values(context).allFinite();
   const auto& leaves = system.leaves();
   auto check_port = [&](int leaf, int port) -> bool {
-    ConstVectorMap v = context.leaf_context(leaf).output_buffer(OutputPortIndex(port));
+    ConstVectorMap v = ContextAccess::output_buffer(ContextAccess::leaf_context(context, leaf), OutputPortIndex(port));
     if (v.allFinite()) return false;
     if (os != nullptr) {
       int i = 0;
@@ -969,7 +985,7 @@ bool Simulator::Impl::ScanOutputs(std::ostream* os) const {
     return true;
   };
   if (diagram) {
-    for (const Diagram::FlatPort& p : diagram->schedule())
+    for (const DiagramAccess::FlatPort& p : DiagramAccess::schedule(*diagram))
       if (check_port(p.leaf, p.port)) return true;
   } else {
     for (int p = 0; p < system.num_output_ports(); ++p)
@@ -983,10 +999,10 @@ void Simulator::Impl::CheckOutputsFinite(double t, bool evaluated) {
   // last RHS near the step's end): scanning them costs no evaluation. The
   // RHS skips the outputs no derivative depends on (e.g. read only by a
   // logger); those are evaluated here, at the step's end state.
-  if (!evaluated) system.EvalOutputsNotNeededByDerivatives(context);
+  if (!evaluated) SystemAccess::CalcOutputsNotNeededByDerivatives(system, context);
   if (!ScanOutputs(nullptr)) return;
   if (!evaluated) {  // confirm at the step's end state, not a trial state
-    system.EvalAllOutputs(context);
+    SystemAccess::CalcAllOutputs(system, context);
     if (!ScanOutputs(nullptr)) return;
   }
   std::ostringstream os;
@@ -1007,12 +1023,12 @@ std::string Simulator::Impl::NonFiniteDerivativeMessage(double t, ConstVectorMap
   // output is where the NaN/Inf was born.
   bool outputs_ok = true;
   try {
-    system.EvalAllOutputs(context);
+    SystemAccess::CalcAllOutputs(system, context);
   } catch (...) {
     outputs_ok = false;
   }
   if (outputs_ok && ScanOutputs(&os)) return os.str();
-  ConstVectorMap x = static_cast<const Context&>(context).all_continuous_state();
+  ConstVectorMap x = static_cast<const Context&>(context).continuous_state();
   for (int i = 0; i < xdot.size(); ++i) {
     if (std::isfinite(xdot[i])) continue;
     int k = 0;
@@ -1034,13 +1050,13 @@ void Simulator::Impl::RunInitializationEvents() {
   // Leaf order chosen by the diagram so that a block's initialization sees
   // the outputs of the blocks it reads directly already initialized.
   std::vector<int> order;
-  if (diagram) order = diagram->initialization_order();
+  if (diagram) order = DiagramAccess::initialization_order(*diagram);
   else order = {0};
   for (int k : order) {
     const LeafSystem& leaf = *system.leaves()[k];
-    for (const ContextHandler& handler : leaf.initialization_events()) {
-      system.EvalAllOutputs(context);
-      handler(context.leaf_context(k));
+    for (const ContextHandler& handler : LeafSystemAccess::initialization_events(leaf)) {
+      SystemAccess::CalcAllOutputs(system, context);
+      handler(ContextAccess::leaf_context(context, k));
     }
   }
 }
@@ -1061,9 +1077,9 @@ void Simulator::Impl::Initialize() {
   RunInitializationEvents();
   ProcessEventsAt(t0, false);
   CreateIntegrator();
-  system.EvalAllOutputs(context);
+  SystemAccess::CalcAllOutputs(system, context);
   t_last = context.time();
-  xd_last = static_cast<const Context&>(context).all_discrete_state();
+  xd_last = static_cast<const Context&>(context).discrete_state();
   initialized = true;
 }
 
@@ -1095,19 +1111,19 @@ void Simulator::Impl::DensePublishes(double t_prev, double t_cur) {
     if (!(tp < t_cur)) break;  // publishes at t_cur run after the events at t_cur
     const int flag = is_cvode() ? CVodeGetDky(mem, tp, 0, dky) : ARKStepGetDky(mem, tp, 0, dky);
     if (flag < 0) ThrowFlag(flag, t_prev, t_cur);
-    if (nx > 0) context.all_continuous_state() = ConstVectorMap(N_VGetArrayPointer(dky), nx);
+    if (nx > 0) context.get_mutable_continuous_state() = ConstVectorMap(N_VGetArrayPointer(dky), nx);
     context.SetTime(tp);
-    system.EvalAllOutputs(context);
+    SystemAccess::CalcAllOutputs(system, context);
     moved = true;
     for (Publish& p : publishes) {
       if (p.per_step || p.next != tp) continue;
-      p.event->publish(context.leaf_context(p.leaf));
+      (*p.publish)(ContextAccess::leaf_context(context, p.leaf));
       ++p.k;
-      p.next = SampleTime(p.event->period, p.event->offset, p.k);
+      p.next = SampleTime(p.timing.period, p.timing.offset, p.k);
     }
   }
   if (moved) {  // back to the state at the end of the step
-    if (nx > 0) context.all_continuous_state() = ConstVectorMap(N_VGetArrayPointer(y), nx);
+    if (nx > 0) context.get_mutable_continuous_state() = ConstVectorMap(N_VGetArrayPointer(y), nx);
     context.SetTime(t_cur);
   }
 }
@@ -1115,11 +1131,11 @@ void Simulator::Impl::DensePublishes(double t_prev, double t_cur) {
 void Simulator::Impl::RunPublishesAt(double t) {
   for (Publish& p : publishes) {
     if (p.per_step) {
-      p.event->publish(context.leaf_context(p.leaf));
+      (*p.publish)(ContextAccess::leaf_context(context, p.leaf));
     } else if (p.next <= t) {
-      p.event->publish(context.leaf_context(p.leaf));
+      (*p.publish)(ContextAccess::leaf_context(context, p.leaf));
       ++p.k;
-      p.next = SampleTime(p.event->period, p.event->offset, p.k);
+      p.next = SampleTime(p.timing.period, p.timing.offset, p.k);
     }
   }
 }
@@ -1173,11 +1189,11 @@ bool Simulator::Impl::GuardChangeAtRoot(std::size_t j, double t, double interval
       ++own_rhs_evals;
     }
     auto guard_at = [&](double s) {
-      if (nx > 0) context.all_continuous_state() = x + s * zeno_xdot;
+      if (nx > 0) context.get_mutable_continuous_state() = x + s * zeno_xdot;
       context.SetTime(t + s);
-      system.EvalOutputsNeededByWitnesses(context);
+      SystemAccess::CalcOutputsNeededByWitnesses(system, context);
       ++own_root_evals;
-      return w.event->guard(context.leaf_context(w.leaf));
+      return (*w.guard)(ContextAccess::leaf_context(context, w.leaf));
     };
     const double g_plus = guard_at(*d), g_minus = guard_at(-*d);
     *change = g_plus - g_minus;
@@ -1186,7 +1202,7 @@ bool Simulator::Impl::GuardChangeAtRoot(std::size_t j, double t, double interval
   } catch (...) {
     ok = false;
   }
-  if (nx > 0) context.all_continuous_state() = x;
+  if (nx > 0) context.get_mutable_continuous_state() = x;
   context.SetTime(t);
   return ok;
 }
@@ -1218,7 +1234,7 @@ void Simulator::Impl::CheckWitnessEvents(double t) {
     }
     const Witness& w = witnesses[j];
     auto who = [&] {
-      return "Simulator: witness '" + w.event->name + "' of block '" + system.leaves()[w.leaf]->path_name() + "'";
+      return "Simulator: witness '" + w.declaration->name + "' of block '" + system.leaves()[w.leaf]->path_name() + "'";
     };
     const char* ends_it =
         "give the model a mode that ends the accumulation (e.g. a resting state when the impact speed is below "
@@ -1258,7 +1274,7 @@ void Simulator::Impl::CheckWitnessEvents(double t) {
 bool Simulator::Impl::ProcessEventsAt(double t, bool root_found) {
   bool outputs_valid = false;
   auto eval_outputs = [&] {
-    if (!outputs_valid) system.EvalAllOutputs(context);
+    if (!outputs_valid) SystemAccess::CalcAllOutputs(system, context);
     outputs_valid = true;
   };
   bool event = false;
@@ -1273,7 +1289,7 @@ bool Simulator::Impl::ProcessEventsAt(double t, bool root_found) {
     eval_outputs();
     for (std::size_t j = 0; j < witnesses.size(); ++j) {
       if (roots_found[j] == 0) continue;
-      witnesses[j].event->handler(context.leaf_context(witnesses[j].leaf));
+      (*witnesses[j].handler)(ContextAccess::leaf_context(context, witnesses[j].leaf));
       ++stats.witness_events;
     }
     outputs_valid = false;
@@ -1286,15 +1302,15 @@ bool Simulator::Impl::ProcessEventsAt(double t, bool root_found) {
   for (const Update& u : updates) any_due = any_due || u.next <= t;
   if (any_due) {
     eval_outputs();
-    xd_scratch = static_cast<const Context&>(context).all_discrete_state();
+    xd_scratch = static_cast<const Context&>(context).discrete_state();
     const auto& leaves = system.leaves();
     for (Update& u : updates) {
       if (!(u.next <= t)) continue;
       VectorRef next(xd_scratch.segment(xd_offset[u.leaf], leaves[u.leaf]->num_discrete_states()));
-      u.event->update(context.leaf_context(u.leaf), next);
+      (*u.update)(ContextAccess::leaf_context(context, u.leaf), next);
       ++stats.discrete_updates;
       ++u.k;
-      u.next = SampleTime(u.event->period, u.event->offset, u.k);
+      u.next = SampleTime(u.timing.period, u.timing.offset, u.k);
     }
     if (config.check_finite && !xd_scratch.allFinite()) {
       for (int k = 0; k < num_leaves; ++k) {
@@ -1308,7 +1324,7 @@ bool Simulator::Impl::ProcessEventsAt(double t, bool root_found) {
         }
       }
     }
-    context.all_discrete_state() = xd_scratch;
+    context.get_mutable_discrete_state() = xd_scratch;
     outputs_valid = false;
     need_reinit = event = true;
   }
@@ -1337,8 +1353,8 @@ void Simulator::Impl::DetectExternalChanges() {
   const Context& c = context;
   bool changed = c.time() != t_last;
   if (!changed && nx > 0)
-    changed = !(c.all_continuous_state().array() == ConstVectorMap(N_VGetArrayPointer(y), nx).array()).all();
-  if (!changed && xd_last.size() > 0) changed = !(c.all_discrete_state().array() == xd_last.array()).all();
+    changed = !(c.continuous_state().array() == ConstVectorMap(N_VGetArrayPointer(y), nx).array()).all();
+  if (!changed && xd_last.size() > 0) changed = !(c.discrete_state().array() == xd_last.array()).all();
   if (changed) need_reinit = true;
 }
 
@@ -1360,12 +1376,12 @@ SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
     if (integrating && !too_close) {
       if (need_reinit) Reinitialize();
       double t_ret = t;
-      if (nx > 0) x_accepted = static_cast<const Context&>(context).all_continuous_state();
+      if (nx > 0) x_accepted = static_cast<const Context&>(context).continuous_state();
       const int flag = Step(t_stop, &t_ret);
       if (pending || flag < 0) {
         // Leave the context at the last accepted state, not at the trial
         // state of the failing evaluation (the message names that one).
-        if (nx > 0) context.all_continuous_state() = x_accepted;
+        if (nx > 0) context.get_mutable_continuous_state() = x_accepted;
         context.SetTime(t);
         need_reinit = true;  // a later AdvanceTo restarts from there
         if (pending) RethrowPending();
@@ -1374,7 +1390,7 @@ SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
       const bool at_stop = is_cvode() ? flag == CV_TSTOP_RETURN : flag == ARK_TSTOP_RETURN;
       root_found = is_cvode() ? flag == CV_ROOT_RETURN : flag == ARK_ROOT_RETURN;
       if (at_stop) t_ret = t_stop;  // exactly, so events at t_stop are due
-      if (nx > 0) context.all_continuous_state() = ConstVectorMap(N_VGetArrayPointer(y), nx);
+      if (nx > 0) context.get_mutable_continuous_state() = ConstVectorMap(N_VGetArrayPointer(y), nx);
       context.SetTime(t_ret);
       if (config.check_finite) CheckOutputsFinite(t_ret, false);
       if (has_periodic_publishes) DensePublishes(t, t_ret);
@@ -1401,10 +1417,10 @@ SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
       }
     }
   }
-  system.EvalAllOutputs(context);
+  SystemAccess::CalcAllOutputs(system, context);
   SyncStats();
   t_last = context.time();
-  xd_last = static_cast<const Context&>(context).all_discrete_state();
+  xd_last = static_cast<const Context&>(context).discrete_state();
   result.t_final = t;
   return result;
 }
@@ -1417,7 +1433,7 @@ Simulator::Simulator(const System& system, SimulatorConfig config)
 Simulator::Simulator(const System& system, std::unique_ptr<Context> context, SimulatorConfig config)
     : system_(system), context_(std::move(context)), config_(std::move(config)) {
   if (!context_) throw Error("Simulator: the context for '" + system.name() + "' is null");
-  system_.ValidateContext(*context_, "Simulator");
+  SystemAccess::ValidateContext(system_, *context_, "Simulator");
   if (!context_->is_root())
     throw Error("Simulator: the context given for '" + system.name() + "' is not a root context");
   impl_ = std::make_unique<Impl>(*this);

@@ -1,6 +1,7 @@
 #include <blockwork/framework/system.h>
 
 #include <blockwork/framework/context.h>
+#include <blockwork/framework/internal/access.h>
 
 #include <sstream>
 
@@ -16,8 +17,18 @@ std::string QuoteList(const std::vector<std::string>& names) {
 std::string InputPort::qualified_name() const { return system_->name() + "." + name_; }
 std::string OutputPort::qualified_name() const { return system_->name() + "." + name_; }
 
-Vector InputPort::Eval(const Context& context) const {
-  system_->ValidateContext(context, "InputPort::Eval");
+namespace {
+// The root context of `context` with every output computed: what Eval and
+// Calc on a subsystem context need before they read a leaf's buffers.
+void CalcUpstream(const Context& context) {
+  const Context& root = internal::ContextAccess::root(context);
+  internal::SystemAccess::CalcAllOutputs(root.system(), root);
+}
+}  // namespace
+
+ConstVectorMap InputPort::Eval(const Context& context) const {
+  internal::SystemAccess::ValidateContext(*system_, context, "InputPort::Eval");
+  if (!context.is_root()) CalcUpstream(context);
   return context.input(index_);
 }
 
@@ -27,10 +38,13 @@ bool OutputPort::HasDirectFeedthrough(InputPortIndex input) const {
   return false;
 }
 
-Vector OutputPort::Eval(const Context& context) const {
-  Vector out(size_);
-  system_->CalcOutput(context, index_, out);
-  return out;
+ConstVectorMap OutputPort::Eval(const Context& context) const {
+  internal::SystemAccess::ValidateContext(*system_, context, "OutputPort::Eval");
+  const VectorMap buffer = internal::ContextAccess::mutable_output_buffer(context, index_);
+  if (!context.is_root()) CalcUpstream(context);
+  else if (system_->is_diagram()) internal::SystemAccess::CalcAllOutputs(*system_, context);
+  else internal::SystemAccess::DoCalcOutput(*system_, context, index_, buffer);  // a view assigns itself
+  return ConstVectorMap(buffer.data(), buffer.size());
 }
 
 System::System(std::string name) : name_(std::move(name)) {
@@ -115,7 +129,7 @@ InputPortIndex System::AddInputPort(std::string name, int size) {
   if (HasInputPort(name))
     throw Error("DeclareInputPort: system '" + name_ + "' already has an input port named '" + name + "'");
   InputPortIndex index(num_input_ports());
-  inputs_.emplace_back(new InputPort(this, index, std::move(name), size));
+  inputs_.push_back(internal::PortAccess::NewInputPort(this, index, std::move(name), size));
   return index;
 }
 
@@ -128,7 +142,8 @@ OutputPortIndex System::AddOutputPort(std::string name, int size, std::vector<In
     throw Error("DeclareVectorOutputPort: system '" + name_ + "' already has an output port named '" + name +
                 "'");
   OutputPortIndex index(num_output_ports());
-  outputs_.emplace_back(new OutputPort(this, index, std::move(name), size, std::move(feedthrough), std::move(calc)));
+  outputs_.push_back(
+      internal::PortAccess::NewOutputPort(this, index, std::move(name), size, std::move(feedthrough), std::move(calc)));
   return index;
 }
 
@@ -143,28 +158,18 @@ void System::ValidateContext(const Context& context, const char* caller) const {
   throw Error(msg);
 }
 
-void System::EvalAllOutputs(const Context& context) const {
-  ValidateContext(context, "EvalAllOutputs");
-  DoEvalAllOutputs(context);
-}
-
-void System::EvalOutputsNotNeededByDerivatives(const Context& context) const {
-  ValidateContext(context, "EvalOutputsNotNeededByDerivatives");
-  DoEvalOutputsNotNeededByDerivatives(context);
-}
-
-void System::EvalOutputsNeededByWitnesses(const Context& context) const {
-  ValidateContext(context, "EvalOutputsNeededByWitnesses");
-  DoEvalOutputsNeededByWitnesses(context);
-}
-
 void System::CalcOutput(const Context& context, OutputPortIndex index, VectorRef out) const {
   ValidateContext(context, "CalcOutput");
   const OutputPort& port = get_output_port(index);
   if (out.size() != port.size())
     throw Error("CalcOutput: output port '" + port.name() + "' of system '" + name_ + "' has size " +
                 std::to_string(port.size()) + ", but the output vector has size " + std::to_string(out.size()));
-  DoCalcOutput(context, index, out);
+  if (context.is_root()) {
+    DoCalcOutput(context, index, out);
+  } else {
+    CalcUpstream(context);
+    out = internal::ContextAccess::output_buffer(context, index);
+  }
 }
 
 void System::CalcTimeDerivatives(const Context& context, VectorRef derivatives) const {
@@ -172,7 +177,12 @@ void System::CalcTimeDerivatives(const Context& context, VectorRef derivatives) 
   if (derivatives.size() != num_continuous_states())
     throw Error("CalcTimeDerivatives: system '" + name_ + "' has " + std::to_string(num_continuous_states()) +
                 " continuous states, but the derivative vector has size " + std::to_string(derivatives.size()));
-  DoCalcAllTimeDerivatives(context, derivatives);
+  if (context.is_root()) {
+    DoCalcAllTimeDerivatives(context, derivatives);
+  } else if (num_continuous_states() > 0) {  // a leaf inside a diagram: its inputs and caches first
+    CalcUpstream(context);
+    internal::LeafSystemAccess::DoCalcTimeDerivatives(static_cast<const LeafSystem&>(*this), context, derivatives);
+  }
 }
 
 }  // namespace blockwork

@@ -6,6 +6,7 @@
 
 #include "block_test_util.h"
 #include "support/allocation_counter.h"
+#include "support/evaluate.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -27,13 +28,13 @@ TEST(FirstOrderLag, DerivativeAndNoFeedthrough) {
   ctx->FixInputPortValue(lag.u(), Vec({1.0, 4.0}));
   ctx->get_mutable_continuous_state() = Vec({0.5, 2.0});
   // (u - x) / tau = (0.5 / 0.5, 2 / 2)
-  EXPECT_EQ(lag.EvalTimeDerivatives(*ctx), Vec({1.0, 1.0}));
+  EXPECT_EQ(test::Derivatives(lag, *ctx), Vec({1.0, 1.0}));
   EXPECT_EQ(lag.get_output_port().Eval(*ctx), Vec({0.5, 2.0}));
   // tau is a parameter of the context.
   ctx->get_mutable_numeric_parameter(lag.tau_parameter()) = Vec({0.25, 4.0});
-  EXPECT_EQ(lag.EvalTimeDerivatives(*ctx), Vec({2.0, 0.5}));
+  EXPECT_EQ(test::Derivatives(lag, *ctx), Vec({2.0, 0.5}));
   Vector xdot(2);
-  EXPECT_EQ(test::CountAllocations([&] { lag.CalcLeafTimeDerivatives(*ctx, xdot); }), 0);
+  EXPECT_EQ(test::CountAllocations([&] { lag.CalcTimeDerivatives(*ctx, xdot); }), 0);
 }
 
 TEST(FirstOrderLag, StartAtRestOnItsInput) {
@@ -42,14 +43,14 @@ TEST(FirstOrderLag, StartAtRestOnItsInput) {
   FirstOrderLag plain(0.1, 1, "plain", options);
   options.start_at_rest = true;
   FirstOrderLag rest(0.1, 1, "rest", options);
-  EXPECT_TRUE(plain.initialization_events().empty());
-  ASSERT_EQ(rest.initialization_events().size(), 1u);
+  EXPECT_EQ(plain.num_initialization_events(), 0);
+  ASSERT_EQ(rest.num_initialization_events(), 1);
   auto ctx = rest.CreateDefaultContext();
   EXPECT_EQ(ctx->continuous_state(), Vec({9.0}));
   ctx->FixInputPortValue(rest.u(), Vec({3.0}));
   rest.RunInitializationEvents(*ctx);
   EXPECT_EQ(ctx->continuous_state(), Vec({3.0}));
-  EXPECT_EQ(rest.EvalTimeDerivatives(*ctx), Vec({0.0}));
+  EXPECT_EQ(test::Derivatives(rest, *ctx), Vec({0.0}));
 }
 
 // u = 1 from t = 0 into 1/(tau s + 1) at rest: y = 1 - exp(-t / tau).

@@ -5,6 +5,7 @@
 #include <blockwork/framework/simulator.h>
 
 #include "block_test_util.h"
+#include "support/evaluate.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -24,7 +25,7 @@ Matrix SampleByUpdate(const GaussianNoiseSource& noise, int n) {
   Matrix out(noise.size(), n);
   for (int k = 0; k < n; ++k) {
     ctx->SetTime(noise.offset() + k * noise.period());
-    ctx->get_mutable_discrete_state() = noise.EvalDiscreteUpdate(*ctx);
+    ctx->get_mutable_discrete_state() = test::DiscreteUpdate(noise, *ctx);
     out.col(k) = noise.get_output_port().Eval(*ctx);
   }
   return out;

@@ -6,6 +6,7 @@
 #include <blockwork/framework/simulator.h>
 
 #include "block_test_util.h"
+#include "support/evaluate.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -29,7 +30,7 @@ TEST(Integrator, DerivativeIsInputAndOutputIsState) {
   EXPECT_EQ(ctx->continuous_state(), Vec({1.0, -2.0}));
   EXPECT_EQ(integ.get_output_port().Eval(*ctx), Vec({1.0, -2.0}));
   ctx->FixInputPortValue(integ.u(), Vec({3.0, 4.0}));
-  EXPECT_EQ(integ.EvalTimeDerivatives(*ctx), Vec({3.0, 4.0}));
+  EXPECT_EQ(test::Derivatives(integ, *ctx), Vec({3.0, 4.0}));
   ctx->get_mutable_continuous_state() = Vec({5.0, 6.0});
   EXPECT_EQ(integ.get_output_port().Eval(*ctx), Vec({5.0, 6.0}));
   Integrator zero(3, "z");

@@ -60,10 +60,10 @@ TEST(SignalLogger, LogLivesInTheContext) {
   EXPECT_EQ(logger.GetLog(*a).size(), 2);
   a->FixInputPortValue(logger.u(), Vec({1.0, 2.0}));
   a->SetTime(0.5);
-  logger.publish_events()[0].publish(*a);
+  logger.Publish(*a);
   a->FixInputPortValue(logger.u(), Vec({3.0, 4.0}));
   a->SetTime(0.75);
-  logger.publish_events()[0].publish(*a);
+  logger.Publish(*a);
   const SignalLog& log = logger.GetLog(*a);
   ASSERT_EQ(log.num_samples(), 2);
   EXPECT_EQ(log.times(), (std::vector<double>{0.5, 0.75}));

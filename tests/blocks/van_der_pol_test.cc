@@ -23,7 +23,7 @@ std::unique_ptr<Diagram> VanDerPol(double mu) { return test::BuildVanDerPolDiagr
 TEST(VanDerPolFromPrimitives, DerivativesMatchTheEquations) {
   auto d = VanDerPol(1.5);
   auto ctx = d->CreateDefaultContext();
-  ctx->all_continuous_state() = Vec({0.5, -2.0});  // leaf order x1, x2
+  ctx->get_mutable_continuous_state() = Vec({0.5, -2.0});  // leaf order x1, x2
   Vector xdot(2);
   d->CalcTimeDerivatives(*ctx, xdot);
   EXPECT_DOUBLE_EQ(xdot[0], -2.0);
@@ -37,7 +37,7 @@ TEST(VanDerPolFromPrimitives, DerivativesDoNotAllocate) {
   d->CalcTimeDerivatives(*ctx, xdot);  // warm-up
   const long n = test::CountAllocations([&] {
     for (int i = 0; i < 1000; ++i) {
-      ctx->all_continuous_state()[0] = 1e-3 * i;
+      ctx->get_mutable_continuous_state()[0] = 1e-3 * i;
       d->CalcTimeDerivatives(*ctx, xdot);
     }
   });

@@ -6,6 +6,7 @@
 #include <blockwork/framework/simulator.h>
 
 #include "block_test_util.h"
+#include "support/evaluate.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -29,8 +30,8 @@ TEST(ZeroOrderHold, OutputIsTheHeldStateNotTheInput) {
   auto ctx = zoh.CreateDefaultContext();
   ctx->FixInputPortValue(zoh.u(), Vec({1.0, 2.0}));
   EXPECT_EQ(zoh.get_output_port().Eval(*ctx), Vec({7.0, 8.0}));  // initial value until sampled
-  EXPECT_EQ(zoh.EvalDiscreteUpdate(*ctx), Vec({1.0, 2.0}));      // the update samples u
-  ctx->get_mutable_discrete_state() = zoh.EvalDiscreteUpdate(*ctx);
+  EXPECT_EQ(test::DiscreteUpdate(zoh, *ctx), Vec({1.0, 2.0}));      // the update samples u
+  ctx->get_mutable_discrete_state() = test::DiscreteUpdate(zoh, *ctx);
   ctx->FixInputPortValue(zoh.u(), Vec({3.0, 4.0}));
   EXPECT_EQ(zoh.get_output_port().Eval(*ctx), Vec({1.0, 2.0}));  // held, not the new input
 }

@@ -48,8 +48,7 @@ TEST(PaperClosedLoop, FeedthroughIsPerPortSoTheLoopHasNoAlgebraicLoop) {
   EXPECT_TRUE(jtc.get_output_port("u").HasDirectFeedthrough(jtc.qdd_port()));
   // The diagram evaluates: outputs at t = 0 are finite.
   auto context = loop.diagram->CreateDefaultContext();
-  loop.diagram->EvalAllOutputs(*context);
-  const auto u = context->GetSubsystemContext(jtc).output_buffer(jtc.u_port());
+  const Vector u = jtc.get_output_port(jtc.u_port()).Eval(context->GetSubsystemContext(jtc));
   EXPECT_TRUE(u.allFinite());
 }
 
@@ -67,8 +66,11 @@ TEST(PaperClosedLoop, EveryAblationBuilds) {
     // are finite.
     EXPECT_EQ(loop.diagram->num_continuous_states(), ab == Ablation::kRigidControlOnly ? 17 : 25) << o.variant;
     auto context = loop.diagram->CreateDefaultContext();
-    EXPECT_NO_THROW(loop.diagram->EvalAllOutputs(*context)) << o.variant;
-    EXPECT_TRUE(context->all_output_values().allFinite()) << o.variant;
+    for (const LeafSystem* leaf : loop.diagram->leaves())
+      for (int j = 0; j < leaf->num_output_ports(); ++j) {
+        const OutputPort& port = leaf->get_output_port(OutputPortIndex(j));
+        EXPECT_TRUE(port.Eval(context->GetSubsystemContext(*leaf)).allFinite()) << o.variant << ", " << port.qualified_name();
+      }
   }
   EXPECT_EQ(registry.names().size(), AllAblations().size());
 }
@@ -181,7 +183,7 @@ TEST(PaperClosedLoop, ObserverAtolBecomesThePerStateToleranceOfTheObserverOnly) 
   const Diagram& d = *loop.diagram;
   const SimulatorConfig& sim = loop.options.simulator;
   ASSERT_EQ(sim.atol_per_state.size(), d.num_continuous_states());
-  const int begin = d.continuous_state_offset(d.leaf_index(*loop.observer));
+  const int begin = d.continuous_state_offset(*loop.observer);
   for (int i = 0; i < d.num_continuous_states(); ++i) {
     const bool observer = i >= begin && i < begin + 4;
     EXPECT_EQ(sim.atol_per_state(i), observer ? 1e-6 : sim.atol) << "state " << i;

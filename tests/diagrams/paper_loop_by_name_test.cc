@@ -8,6 +8,7 @@
 #include <blockwork/blocks/robot/robot_block_types.h>
 #include <blockwork/diagrams/paper_closed_loop.h>
 #include <blockwork/framework/context.h>
+#include <blockwork/framework/internal/access.h>
 #include <blockwork/framework/simulator.h>
 
 #include <gtest/gtest.h>
@@ -243,8 +244,6 @@ int ExpectSameLeafNumbers(const Diagram& nested, const Context& nc, const Diagra
   Vector dn(nested.num_continuous_states()), df(flat.num_continuous_states());
   nested.CalcTimeDerivatives(nc, dn);
   flat.CalcTimeDerivatives(fc, df);
-  nested.EvalAllOutputs(nc);  // the ports no derivative needs, too
-  flat.EvalAllOutputs(fc);
   const auto flat_leaves = LeavesByName(flat);
   int compared = 0;
   for (const LeafSystem* n : nested.leaves()) {
@@ -254,13 +253,13 @@ int ExpectSameLeafNumbers(const Diagram& nested, const Context& nc, const Diagra
     const std::string who = when + ", " + n->name();
     EXPECT_TRUE(BitIdentical(nl.continuous_state(), fl.continuous_state())) << who << " state";
     const int k = n->num_continuous_states();
-    EXPECT_TRUE(BitIdentical(Segment(dn, nested.continuous_state_offset(nested.leaf_index(*n)), k),
-                             Segment(df, flat.continuous_state_offset(flat.leaf_index(f)), k)))
+    EXPECT_TRUE(BitIdentical(Segment(dn, nested.continuous_state_offset(*n), k),
+                             Segment(df, flat.continuous_state_offset(f), k)))
         << who << " derivatives";
     compared += 2 * k;
     for (int j = 0; j < n->num_output_ports(); ++j) {
       const OutputPortIndex p(j);
-      EXPECT_TRUE(BitIdentical(nl.output_buffer(p), fl.output_buffer(p)))
+      EXPECT_TRUE(BitIdentical(n->get_output_port(p).Eval(nl), f.get_output_port(p).Eval(fl)))
           << who << "." << n->get_output_port(p).name();
       compared += n->get_output_port(p).size();
     }
@@ -314,8 +313,8 @@ class PaperLoopByName : public ::testing::Test {
     const auto leaves = LeavesByName(d);
     for (const LeafSystem* n : nested().leaves()) {
       const LeafSystem& f = *leaves.at(n->name());
-      c.atol_per_state.segment(d.continuous_state_offset(d.leaf_index(f)), n->num_continuous_states()) =
-          a.segment(nested().continuous_state_offset(nested().leaf_index(*n)), n->num_continuous_states());
+      c.atol_per_state.segment(d.continuous_state_offset(f), n->num_continuous_states()) =
+          a.segment(nested().continuous_state_offset(*n), n->num_continuous_states());
     }
     return c;
   }
@@ -413,8 +412,8 @@ TEST_F(PaperLoopByName, SameLeavesStatesAndWiring) {
   // The state order really differs, so the by-name mapping is exercised.
   const LeafSystem& flat_arm = *LeavesByName(flat()).at("arm");
   const LeafSystem& nested_arm = *LeavesByName(nested()).at("arm");
-  EXPECT_EQ(nested().continuous_state_offset(nested().leaf_index(nested_arm)), 0);
-  EXPECT_EQ(flat().continuous_state_offset(flat().leaf_index(flat_arm)), 5 + 4 + 4 + 4);  // after the controller
+  EXPECT_EQ(nested().continuous_state_offset(nested_arm), 0);
+  EXPECT_EQ(flat().continuous_state_offset(flat_arm), 5 + 4 + 4 + 4);  // after the controller
   // Every input of every leaf reads the same leaf's same port.
   const auto flat_leaves = LeavesByName(flat());
   int inputs = 0;
@@ -424,8 +423,9 @@ TEST_F(PaperLoopByName, SameLeavesStatesAndWiring) {
     ASSERT_EQ(f.num_output_ports(), n->num_output_ports()) << n->name();
     EXPECT_EQ(f.num_continuous_states(), n->num_continuous_states()) << n->name();
     for (int i = 0; i < n->num_input_ports(); ++i) {
-      const Diagram::FlatPort& sn = nested().flat_input_source(nested().leaf_index(*n), i);
-      const Diagram::FlatPort& sf = flat().flat_input_source(flat().leaf_index(f), i);
+      using internal::DiagramAccess;  // the flattened wiring is the framework's own view
+      const auto& sn = DiagramAccess::flat_input_source(nested(), DiagramAccess::leaf_index(nested(), *n), i);
+      const auto& sf = DiagramAccess::flat_input_source(flat(), DiagramAccess::leaf_index(flat(), f), i);
       ASSERT_GE(sn.leaf, 0);
       ASSERT_GE(sf.leaf, 0);
       const LeafSystem& from_n = *nested().leaves()[sn.leaf];
@@ -490,7 +490,7 @@ TEST_F(PaperLoopByName, SameDerivativesAndOutputsBitForBit) {
   ExpectSameLeafNumbers(nested(), *nc, flat(), *fc, "t = 0.3");
   // In contact by then (F_n,y < 0), so the contact, friction and MRAC terms are live.
   const LeafSystem& contact = *LeavesByName(nested()).at("contact");
-  EXPECT_LT(nc->GetSubsystemContext(contact).output_buffer(contact.get_output_port("F_n").index())[1], -0.1);
+  EXPECT_LT(contact.get_output_port("F_n").Eval(nc->GetSubsystemContext(contact))[1], -0.1);
 }
 
 // Listed in BuildClosedLoop's leaf order, the flat diagram has the nested
@@ -507,7 +507,7 @@ TEST_F(PaperLoopByName, FlatSimulationInTheNestedLeafOrderIsBitIdentical) {
   EXPECT_TRUE(BitIdentical(config.atol_per_state, nested_config().atol_per_state));  // same state order
   Simulator fs(*d, config);
   ASSERT_FALSE(fs.AdvanceTo(kTFinal).stopped_early);
-  EXPECT_TRUE(BitIdentical(nested_end().all_continuous_state(), fs.get_context().all_continuous_state()));
+  EXPECT_TRUE(BitIdentical(nested_end().continuous_state(), fs.get_context().continuous_state()));
   EXPECT_EQ(fs.stats().steps, s_->nested_run->stats().steps);
 }
 
@@ -535,7 +535,7 @@ TEST_F(PaperLoopByName, FlatSimulationInAnotherOrderAgreesWithinTheIntegrationEr
   ASSERT_TRUE(fconf.atol_per_state.allFinite());
   const auto flat_leaves = LeavesByName(flat());
   const LeafSystem& f_obs = *flat_leaves.at("observer");
-  EXPECT_TRUE((fconf.atol_per_state.segment(flat().continuous_state_offset(flat().leaf_index(f_obs)), 4).array() ==
+  EXPECT_TRUE((fconf.atol_per_state.segment(flat().continuous_state_offset(f_obs), 4).array() ==
                1e-6)
                   .all());
   Simulator fs(flat(), fconf);
@@ -555,7 +555,7 @@ TEST_F(PaperLoopByName, FlatSimulationInAnotherOrderAgreesWithinTheIntegrationEr
     const ConstVectorMap xn = nested_end().GetSubsystemContext(*n).continuous_state();
     const ConstVectorMap xf = fs.get_context().GetSubsystemContext(*flat_leaves.at(n->name())).continuous_state();
     const ConstVectorMap xt = ts.get_context().GetSubsystemContext(*n).continuous_state();
-    const int off = nested().continuous_state_offset(nested().leaf_index(*n));
+    const int off = nested().continuous_state_offset(*n);
     for (Eigen::Index i = 0; i < xn.size(); ++i) {
       const double unit = nested_config().rtol * std::abs(xn[i]) + nested_config().atol_per_state[off + i];
       const double d = std::abs(xf[i] - xn[i]) / unit;

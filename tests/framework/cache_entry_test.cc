@@ -2,8 +2,10 @@
 // that read them) and state output ports (views of the continuous state).
 #include <blockwork/framework/diagram.h>
 #include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/internal/access.h>
 #include <blockwork/framework/leaf_system.h>
 #include "support/error_of.h"
+#include "support/evaluate.h"
 #include "test_blocks.h"
 
 #include <gmock/gmock.h>
@@ -68,10 +70,10 @@ TEST(CacheEntry, FeedthroughOfAPortIncludesWhatItsCachesRead) {
   EXPECT_TRUE(b.get_output_port(b.both_).HasDirectFeedthrough(b.u_));
   EXPECT_FALSE(b.get_output_port(b.x_).HasDirectFeedthrough(b.u_));
   // A port lists the caches it reads with their prerequisites, ascending.
-  ASSERT_EQ(b.get_output_port(b.prod_).cache_prerequisites().size(), 2u);
-  EXPECT_EQ(b.get_output_port(b.prod_).cache_prerequisites()[0], b.sum_);
-  EXPECT_EQ(b.get_output_port(b.prod_).cache_prerequisites()[1], b.scaled_);
-  EXPECT_EQ(b.cache_entries()[b.scaled_].inputs, std::vector<InputPortIndex>{b.u_});
+  ASSERT_EQ(internal::PortAccess::caches(b.get_output_port(b.prod_)).size(), 2u);
+  EXPECT_EQ(internal::PortAccess::caches(b.get_output_port(b.prod_))[0], b.sum_);
+  EXPECT_EQ(internal::PortAccess::caches(b.get_output_port(b.prod_))[1], b.scaled_);
+  EXPECT_EQ(internal::LeafSystemAccess::cache_entries(b)[b.scaled_].inputs, std::vector<InputPortIndex>{b.u_});
 }
 
 TEST(CacheEntry, OnItsOwnContextAPortComputesOnlyTheCachesItReads) {
@@ -89,7 +91,7 @@ TEST(CacheEntry, OnItsOwnContextAPortComputesOnlyTheCachesItReads) {
   EXPECT_DOUBLE_EQ(b.get_output_port(b.both_).Eval(*ctx)(0), 25.0);
   // Derivatives on the block's own context compute the caches first.
   ctx->get_mutable_continuous_state() << 1.0, -4.0;
-  const Vector xdot = b.EvalTimeDerivatives(*ctx);
+  const Vector xdot = test::Derivatives(b, *ctx);
   EXPECT_DOUBLE_EQ(xdot(0), 12.0);  // -(1 - 4) * 4
   EXPECT_DOUBLE_EQ(xdot(1), 3.0);
 }
@@ -98,8 +100,8 @@ TEST(CacheEntry, StateOutputPortIsAViewOfTheState) {
   CachedBlock b;
   auto ctx = b.CreateDefaultContext();
   ctx->get_mutable_continuous_state() << 7.0, 8.0;
-  EXPECT_EQ(ctx->output_buffer(b.x_).data(), ctx->continuous_state().data());
-  EXPECT_TRUE(b.get_output_port(b.x_).is_state_view());
+  EXPECT_EQ(internal::ContextAccess::output_buffer(*ctx, b.x_).data(), ctx->continuous_state().data());
+  EXPECT_TRUE(internal::PortAccess::is_state_view(b.get_output_port(b.x_)));
   EXPECT_EQ(b.get_output_port(b.x_).Eval(*ctx), (Vector(2) << 7.0, 8.0).finished());
 }
 
@@ -132,12 +134,12 @@ TEST(CacheEntry, ADiagramComputesEachCacheOncePerEvaluationBeforeItsReaders) {
   ctx->FixInputPortValue(InputPortIndex(0), Vector::Constant(1, 4.0));
   auto& leaf_ctx = ctx->GetMutableSubsystemContext(*l.block);
   leaf_ctx.get_mutable_continuous_state() << 2.0, 3.0;
-  l.diagram->EvalAllOutputs(*ctx);
+  internal::SystemAccess::CalcAllOutputs(*l.diagram, *ctx);
   EXPECT_EQ(l.block->sum_calls, 1);  // read by three ports and a cache, computed once
   EXPECT_EQ(l.block->scaled_calls, 1);
-  EXPECT_DOUBLE_EQ(ctx->output_buffer(OutputPortIndex(0))(0), 40.0);  // 2 * (2 + 3) * 4
+  EXPECT_DOUBLE_EQ(internal::ContextAccess::output_buffer(*ctx, OutputPortIndex(0))(0), 40.0);  // 2 * (2 + 3) * 4
   // The exported view is the leaf's state itself.
-  EXPECT_EQ(ctx->output_buffer(OutputPortIndex(1)).data(), leaf_ctx.continuous_state().data());
+  EXPECT_EQ(internal::ContextAccess::output_buffer(*ctx, OutputPortIndex(1)).data(), leaf_ctx.continuous_state().data());
 
   // The derivatives see this evaluation's caches: change the state, and both
   // the cached block and the lag (fed by the view) follow.
@@ -152,9 +154,9 @@ TEST(CacheEntry, ADiagramComputesEachCacheOncePerEvaluationBeforeItsReaders) {
   EXPECT_DOUBLE_EQ(xdot(3), 1.0);
 
   // State views are not computed, so the schedule leaves them out.
-  for (const Diagram::FlatPort& p : l.diagram->schedule())
-    EXPECT_FALSE(l.diagram->leaves()[p.leaf]->get_output_port(OutputPortIndex(p.port)).is_state_view());
-  EXPECT_EQ(l.diagram->schedule().size(), 5u);  // sum, prod, both, gain.y, lag.y
+  for (const internal::DiagramAccess::FlatPort& p : internal::DiagramAccess::schedule(*l.diagram))
+    EXPECT_FALSE(internal::PortAccess::is_state_view(l.diagram->leaves()[p.leaf]->get_output_port(OutputPortIndex(p.port))));
+  EXPECT_EQ(internal::DiagramAccess::schedule(*l.diagram).size(), 5u);  // sum, prod, both, gain.y, lag.y
 }
 
 TEST(CacheEntry, AnAlgebraicLoopThroughACacheNamesIt) {
@@ -245,7 +247,7 @@ TEST(CacheEntry, ACacheOutputPortIsAViewOfAMember) {
   EXPECT_EQ(b.get_output_port(b.v_).size(), 2);
   EXPECT_EQ(b.get_output_port(b.a_).size(), 1);
   EXPECT_TRUE(b.get_output_port(b.v_).HasDirectFeedthrough(b.u_));  // through the cache entry
-  EXPECT_TRUE(b.get_output_port(b.v_).is_view());
+  EXPECT_TRUE(internal::PortAccess::is_view(b.get_output_port(b.v_)));
   auto ctx = b.CreateDefaultContext();
   ctx->FixInputPortValue(b.u_, Vector::Constant(1, 3.0));
   ctx->SetTime(0.5);
@@ -254,8 +256,8 @@ TEST(CacheEntry, ACacheOutputPortIsAViewOfAMember) {
   EXPECT_DOUBLE_EQ(b.get_output_port(b.a_).Eval(*ctx)(0), 3.5);
   // The buffers are the members of the context's value.
   const Shown& value = ctx->cache<Shown>(b.c_);
-  EXPECT_EQ(ctx->output_buffer(b.v_).data(), value.v.data());
-  EXPECT_EQ(ctx->output_buffer(b.a_).data(), &value.a);
+  EXPECT_EQ(internal::ContextAccess::output_buffer(*ctx, b.v_).data(), value.v.data());
+  EXPECT_EQ(internal::ContextAccess::output_buffer(*ctx, b.a_).data(), &value.a);
 
   // In a diagram the readers see this evaluation's value; the views are not scheduled.
   DiagramBuilder d("d");
@@ -267,9 +269,9 @@ TEST(CacheEntry, ACacheOutputPortIsAViewOfAMember) {
   auto diagram = d.Build();
   auto dc = diagram->CreateDefaultContext();
   dc->FixInputPortValue(InputPortIndex(0), Vector::Constant(1, -1.0));
-  diagram->EvalAllOutputs(*dc);
-  EXPECT_EQ(Vector(dc->output_buffer(OutputPortIndex(0))), (Vector(2) << -10.0, -20.0).finished());
-  EXPECT_EQ(diagram->schedule().size(), 1u);  // gain.y only
+  internal::SystemAccess::CalcAllOutputs(*diagram, *dc);
+  EXPECT_EQ(Vector(internal::ContextAccess::output_buffer(*dc, OutputPortIndex(0))), (Vector(2) << -10.0, -20.0).finished());
+  EXPECT_EQ(internal::DiagramAccess::schedule(*diagram).size(), 1u);  // gain.y only
 }
 
 class BadCacheView : public LeafSystem {
@@ -298,12 +300,12 @@ class ShowsParameter : public LeafSystem {
 
 TEST(CacheEntry, AParameterOutputPortIsAViewOfTheParameter) {
   ShowsParameter b;
-  EXPECT_TRUE(b.get_output_port(b.y_).is_parameter_view());
+  EXPECT_TRUE(internal::PortAccess::is_parameter_view(b.get_output_port(b.y_)));
   EXPECT_TRUE(b.get_output_port(b.y_).feedthrough().empty());
   auto ctx = b.CreateDefaultContext();
-  EXPECT_EQ(ctx->output_buffer(b.y_).data(), ctx->numeric_parameter(b.k_).data());
+  EXPECT_EQ(internal::ContextAccess::output_buffer(*ctx, b.y_).data(), ctx->numeric_parameter(b.k_).data());
   ctx->get_mutable_numeric_parameter(b.k_) << 5.0, 6.0;  // a sweep: seen without evaluating
-  EXPECT_EQ(Vector(ctx->output_buffer(b.y_)), (Vector(2) << 5.0, 6.0).finished());
+  EXPECT_EQ(Vector(internal::ContextAccess::output_buffer(*ctx, b.y_)), (Vector(2) << 5.0, 6.0).finished());
   EXPECT_EQ(b.get_output_port(b.y_).Eval(*ctx), (Vector(2) << 5.0, 6.0).finished());
   EXPECT_THAT(ErrorOf([] { ShowsParameter bad(true); }),
               HasSubstr("output port 'y' of system 'param' shows parameter index 1, but the system has 1"));
@@ -315,8 +317,8 @@ TEST(CacheEntry, EachContextHasItsOwnCacheStorage) {
   auto c = a->Clone();
   a->FixInputPortValue(InputPortIndex(0), Vector::Constant(1, 1.0));
   c->FixInputPortValue(InputPortIndex(0), Vector::Constant(1, 10.0));
-  l.diagram->EvalAllOutputs(*a);
-  l.diagram->EvalAllOutputs(*c);
+  internal::SystemAccess::CalcAllOutputs(*l.diagram, *a);
+  internal::SystemAccess::CalcAllOutputs(*l.diagram, *c);
   EXPECT_DOUBLE_EQ(a->GetSubsystemContext(*l.block).cache<double>(l.block->scaled_), 2.0);
   EXPECT_DOUBLE_EQ(c->GetSubsystemContext(*l.block).cache<double>(l.block->scaled_), 20.0);
 }

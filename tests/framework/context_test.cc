@@ -3,6 +3,7 @@
 #include "support/error_of.h"
 #include <blockwork/framework/context.h>
 #include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/internal/access.h>
 #include "test_blocks.h"
 
 #include <gmock/gmock.h>
@@ -122,7 +123,7 @@ TEST(Context, NestedDiagramEvaluatesLikeItsFlatTwin) {
   ASSERT_EQ(nested->num_continuous_states(), 8);
   auto cf = flat->CreateDefaultContext();
   auto cn = nested->CreateDefaultContext();
-  for (int i = 0; i < 8; ++i) cf->all_continuous_state()(i) = cn->all_continuous_state()(i) = 0.1 * i - 0.3;
+  for (int i = 0; i < 8; ++i) cf->get_mutable_continuous_state()(i) = cn->get_mutable_continuous_state()(i) = 0.1 * i - 0.3;
   Vector df(8), dn(8);
   flat->CalcTimeDerivatives(*cf, df);
   nested->CalcTimeDerivatives(*cn, dn);
@@ -141,7 +142,7 @@ TEST(Context, EvaluationDoesNotAllocate) {
     for (int k = 0; k < 1000; ++k) {
       ctx->SetTime(1e-3 * k);
       nested->CalcTimeDerivatives(*ctx, xdot);
-      nested->EvalAllOutputs(*ctx);
+      internal::SystemAccess::CalcAllOutputs(*nested, *ctx);
     }
   });
   EXPECT_EQ(during, 0);

@@ -94,9 +94,10 @@ TEST(DiagramBuilder, PerPortFeedthroughAvoidsFalseLoop) {
   b.Connect("s.y1", "s.u0");
   auto d = b.Build();
   auto ctx = d->CreateDefaultContext();
-  d->EvalAllOutputs(*ctx);
-  EXPECT_EQ(ctx->GetSubsystemContext(d->GetSubsystemByName("k")).output_buffer(OutputPortIndex(0))(0), 6.0);
-  EXPECT_EQ(ctx->GetSubsystemContext(d->GetSubsystemByName("s")).output_buffer(OutputPortIndex(0))(0), 3.0);
+  const System& k = d->GetSubsystemByName("k");
+  const System& s = d->GetSubsystemByName("s");
+  EXPECT_EQ(k.get_output_port(OutputPortIndex(0)).Eval(ctx->GetSubsystemContext(k))(0), 6.0);
+  EXPECT_EQ(s.get_output_port(OutputPortIndex(0)).Eval(ctx->GetSubsystemContext(s))(0), 3.0);
 }
 
 TEST(DiagramBuilder, LoopThroughNestedDiagramIsFound) {

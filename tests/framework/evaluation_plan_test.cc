@@ -2,6 +2,7 @@
 // EvalOutputsNotNeededByDerivatives evaluates the rest.
 #include <blockwork/framework/diagram.h>
 #include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/internal/access.h>
 #include <blockwork/framework/leaf_system.h>
 #include "test_blocks.h"
 
@@ -54,14 +55,14 @@ TEST(EvaluationPlan, DerivativesSkipOutputsNoStateDependsOn) {
   EXPECT_DOUBLE_EQ(xdot(0), -3.0 + 6.0);
   EXPECT_EQ(p.fed->calls, 1);
   EXPECT_EQ(p.side->calls, 0);  // only the exported output reads it
-  EXPECT_DOUBLE_EQ(ctx->output_buffer(OutputPortIndex(0))(0), 0.0);  // not evaluated yet
+  EXPECT_DOUBLE_EQ(internal::ContextAccess::output_buffer(*ctx, OutputPortIndex(0))(0), 0.0);  // not evaluated yet
 
-  p.diagram->EvalOutputsNotNeededByDerivatives(*ctx);
+  internal::SystemAccess::CalcOutputsNotNeededByDerivatives(*p.diagram, *ctx);
   EXPECT_EQ(p.fed->calls, 1);
   EXPECT_EQ(p.side->calls, 1);
-  EXPECT_DOUBLE_EQ(ctx->output_buffer(OutputPortIndex(0))(0), 6.0);
+  EXPECT_DOUBLE_EQ(internal::ContextAccess::output_buffer(*ctx, OutputPortIndex(0))(0), 6.0);
 
-  p.diagram->EvalAllOutputs(*ctx);
+  internal::SystemAccess::CalcAllOutputs(*p.diagram, *ctx);
   EXPECT_EQ(p.fed->calls, 2);
   EXPECT_EQ(p.side->calls, 2);
 }
@@ -69,8 +70,8 @@ TEST(EvaluationPlan, DerivativesSkipOutputsNoStateDependsOn) {
 TEST(EvaluationPlan, ForALoneLeafTheOutputsAreAllNotNeeded) {
   test::TestLag lag("lag", 1, -1.0, 5.0);
   auto ctx = lag.CreateDefaultContext();
-  lag.EvalOutputsNotNeededByDerivatives(*ctx);
-  EXPECT_DOUBLE_EQ(ctx->output_buffer(OutputPortIndex(0))(0), 5.0);
+  internal::SystemAccess::CalcOutputsNotNeededByDerivatives(lag, *ctx);
+  EXPECT_DOUBLE_EQ(internal::ContextAccess::output_buffer(*ctx, OutputPortIndex(0))(0), 5.0);
 }
 
 // A stateless leaf with a witness function on its input.
@@ -96,10 +97,10 @@ TEST(EvaluationPlan, WitnessesEvaluateOnlyWhatTheirLeavesRead) {
   b.Connect(side->get_output_port(), lag->get_input_port("u"));
   auto d = b.Build();
   auto ctx = d->CreateDefaultContext();
-  d->EvalOutputsNeededByWitnesses(*ctx);
+  internal::SystemAccess::CalcOutputsNeededByWitnesses(*d, *ctx);
   EXPECT_EQ(fed->calls, 1);
   EXPECT_EQ(side->calls, 0);
-  EXPECT_DOUBLE_EQ(watch->witness_functions()[0].guard(ctx->GetSubsystemContext(*watch)), 6.0 - 1.0);
+  EXPECT_DOUBLE_EQ(internal::LeafSystemAccess::witness_guard(*watch, 0)(ctx->GetSubsystemContext(*watch)), 6.0 - 1.0);
   // The derivatives need `side`, not `fed`.
   Vector xdot(1);
   d->CalcTimeDerivatives(*ctx, xdot);
@@ -134,10 +135,10 @@ TEST(EvaluationPlan, AWitnessThatDeclaresItsInputsEvaluatesOnlyThose) {
   b.Connect(lag->get_output_port(), lag->get_input_port("u"));
   auto d = b.Build();
   auto ctx = d->CreateDefaultContext();
-  d->EvalOutputsNeededByWitnesses(*ctx);
+  internal::SystemAccess::CalcOutputsNeededByWitnesses(*d, *ctx);
   EXPECT_EQ(fed->calls, 1);
   EXPECT_EQ(side->calls, 0);  // upstream of the block, but not of what the guard reads
-  EXPECT_DOUBLE_EQ(watch->witness_functions()[0].guard(ctx->GetSubsystemContext(*watch)), 6.0 - 1.0);
+  EXPECT_DOUBLE_EQ(internal::LeafSystemAccess::witness_guard(*watch, 0)(ctx->GetSubsystemContext(*watch)), 6.0 - 1.0);
   EXPECT_TRUE(watch->witness_functions()[0].reads_declared);
   ASSERT_EQ(watch->witness_functions()[0].inputs.size(), 1u);
   EXPECT_EQ(watch->witness_functions()[0].inputs[0], watch->u_);

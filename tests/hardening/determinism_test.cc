@@ -12,6 +12,7 @@
 #include <blockwork/blocks/signal_logger.h>
 #include <blockwork/blocks/zero_order_hold.h>
 #include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/internal/access.h>
 #include <blockwork/framework/simulator.h>
 
 #include <gtest/gtest.h>
@@ -102,9 +103,9 @@ SimRun Simulate(const Hybrid& h, Simulator& sim, double t_final) {
   r.times = log.times();
   for (int k = 0; k < log.num_samples(); ++k)
     for (int i = 0; i < log.size(); ++i) r.values.push_back(log.value(k)(i));
-  const auto xc = sim.get_context().all_continuous_state();
+  const auto xc = sim.get_context().continuous_state();
   r.final_state.assign(xc.data(), xc.data() + xc.size());
-  const auto xd = sim.get_context().all_discrete_state();
+  const auto xd = sim.get_context().discrete_state();
   r.final_discrete.assign(xd.data(), xd.data() + xd.size());
   r.stats = sim.stats();
   return r;
@@ -161,10 +162,12 @@ TEST_P(Determinism, SameDiagramSameSettingsSameBits) {
   std::vector<std::unique_ptr<double[]>> ballast;
   for (int k = 0; k < 64; ++k) ballast.emplace_back(new double[static_cast<size_t>(17 * k + 3)]);
   const Hybrid h2 = MakeHybrid("hybrid");
-  ASSERT_EQ(h2.diagram->schedule().size(), h1.diagram->schedule().size());
-  for (size_t p = 0; p < h1.diagram->schedule().size(); ++p) {
-    EXPECT_EQ(h2.diagram->schedule()[p].leaf, h1.diagram->schedule()[p].leaf);
-    EXPECT_EQ(h2.diagram->schedule()[p].port, h1.diagram->schedule()[p].port);
+  const auto& s1 = internal::DiagramAccess::schedule(*h1.diagram);
+  const auto& s2 = internal::DiagramAccess::schedule(*h2.diagram);
+  ASSERT_EQ(s2.size(), s1.size());
+  for (size_t p = 0; p < s1.size(); ++p) {
+    EXPECT_EQ(s2[p].leaf, s1[p].leaf);
+    EXPECT_EQ(s2[p].port, s1[p].port);
   }
   {
     Simulator sim(*h2.diagram, config);

@@ -40,10 +40,10 @@ TEST(ClosedLoopFlat, MatchesTheDiagramDerivatives) {
   std::vector<std::pair<double, Vector>> points;
   Simulator sim(d, loop.options.simulator);
   sim.Initialize();
-  points.push_back({0.0, sim.get_context().all_continuous_state()});
+  points.push_back({0.0, sim.get_context().continuous_state()});
   for (double t : {0.01, 0.2, 0.6}) {
     sim.AdvanceTo(t);
-    points.push_back({t, sim.get_context().all_continuous_state()});
+    points.push_back({t, sim.get_context().continuous_state()});
   }
 
   std::mt19937 rng(7);
@@ -60,7 +60,7 @@ TEST(ClosedLoopFlat, MatchesTheDiagramDerivatives) {
         t = std::max(0.0, t0 + 0.05 * n01(rng));
       }
       ctx->SetTime(t);
-      ctx->all_continuous_state() = x;
+      ctx->get_mutable_continuous_state() = x;
       d.CalcTimeDerivatives(*ctx, a);
       flat.Derivatives(t, x.data(), b.data());
       std::string differing;

@@ -23,7 +23,7 @@ Outcome Simulate(const System& system, double t_final) {
   config.max_steps = 1000000;
   Simulator sim(system, config);
   sim.AdvanceTo(t_final);
-  return {sim.get_context().all_continuous_state(), sim.stats()};
+  return {sim.get_context().continuous_state(), sim.stats()};
 }
 
 TEST(VanDerPolBenchmark, DiagramDerivativesEqualTheFlatLeaf) {
@@ -33,7 +33,7 @@ TEST(VanDerPolBenchmark, DiagramDerivativesEqualTheFlatLeaf) {
     auto dc = diagram->CreateDefaultContext();
     auto lc = leaf.CreateDefaultContext();
     for (const auto& x : {Eigen::Vector2d(2.0, 0.0), Eigen::Vector2d(-0.3, 1.7), Eigen::Vector2d(1.2, -45.0)}) {
-      dc->all_continuous_state() = x;
+      dc->get_mutable_continuous_state() = x;
       lc->get_mutable_continuous_state() = x;
       Vector a(2), b(2);
       diagram->CalcTimeDerivatives(*dc, a);

@@ -15,6 +15,7 @@
 //    same bits;
 //  - every sub-diagram's exported output declares feedthrough from exactly
 //    the exported inputs that reach it inside the sub-diagram.
+#include <blockwork/framework/internal/access.h>
 #include "random_diagram.h"
 #include "support/allocation_counter.h"
 
@@ -152,15 +153,15 @@ void ExpectScheduleRespectsDependencies(const RandomDiagramSpec& spec, const Att
   std::map<std::pair<int, int>, int> position;  // (block, port) -> place in schedule
   std::vector<int> block_of_leaf(spec.blocks.size(), -1);
   for (int b = 0; b < static_cast<int>(spec.blocks.size()); ++b) {
-    const int k = d.leaf_index(*a.leaves[b]);
+    const int k = internal::DiagramAccess::leaf_index(d, *a.leaves[b]);
     ASSERT_GE(k, 0);
     block_of_leaf[k] = b;
   }
   int total = 0;
   for (const auto& b : spec.blocks) total += static_cast<int>(b.out_sizes.size());
-  ASSERT_EQ(static_cast<int>(d.schedule().size()), total);
+  ASSERT_EQ(static_cast<int>(internal::DiagramAccess::schedule(d).size()), total);
   for (int p = 0; p < total; ++p) {
-    const auto& fp = d.schedule()[p];
+    const auto& fp = internal::DiagramAccess::schedule(d)[p];
     ASSERT_TRUE(position.insert({{block_of_leaf[fp.leaf], fp.port}, p}).second) << "output scheduled twice";
   }
   for (int b = 0; b < static_cast<int>(spec.blocks.size()); ++b)
@@ -191,13 +192,14 @@ Evaluation Evaluate(const RandomDiagramSpec& spec, const Attempt& a) {
     Context& c = ctx->GetMutableSubsystemContext(*a.leaves[b]);
     if (spec.blocks[b].num_states > 0) c.get_mutable_continuous_state() = ref.State(b);
     for (int j = 0; j < a.leaves[b]->num_output_ports(); ++j)
-      c.mutable_output_buffer(OutputPortIndex(j)).setConstant(std::numeric_limits<double>::quiet_NaN());
+      internal::ContextAccess::mutable_output_buffer(c, OutputPortIndex(j))
+          .setConstant(std::numeric_limits<double>::quiet_NaN());
   }
   Vector xdot = Vector::Constant(d.num_continuous_states(), std::numeric_limits<double>::quiet_NaN());
   Evaluation e;
   e.allocations = test::CountAllocations([&] {
     for (int k = 0; k < 10; ++k) {
-      d.EvalAllOutputs(*ctx);
+      internal::SystemAccess::CalcAllOutputs(d, *ctx);
       d.CalcTimeDerivatives(*ctx, xdot);
     }
   });
@@ -205,9 +207,8 @@ Evaluation Evaluate(const RandomDiagramSpec& spec, const Attempt& a) {
     const Context& c = ctx->GetSubsystemContext(*a.leaves[b]);
     e.outputs.emplace_back();
     for (int j = 0; j < a.leaves[b]->num_output_ports(); ++j)
-      e.outputs.back().push_back(c.output_buffer(OutputPortIndex(j)));
-    const int k = d.leaf_index(*a.leaves[b]);
-    e.derivatives.push_back(xdot.segment(d.continuous_state_offset(k), spec.blocks[b].num_states));
+      e.outputs.back().push_back(internal::ContextAccess::output_buffer(c, OutputPortIndex(j)));
+    e.derivatives.push_back(xdot.segment(d.continuous_state_offset(*a.leaves[b]), spec.blocks[b].num_states));
   }
   return e;
 }
@@ -309,12 +310,15 @@ TEST(RandomizedDiagrams, BuildScheduleAndEvaluationAgreeWithIndependentOracle) {
       // A second Build of the same description: same schedule, same bits.
       const Attempt again = TryBuild(spec);
       ASSERT_TRUE(again.error.empty()) << again.error;
-      ASSERT_EQ(again.diagram->schedule().size(), nested.diagram->schedule().size());
-      for (size_t p = 0; p < nested.diagram->schedule().size(); ++p) {
-        EXPECT_EQ(again.diagram->schedule()[p].leaf, nested.diagram->schedule()[p].leaf) << p;
-        EXPECT_EQ(again.diagram->schedule()[p].port, nested.diagram->schedule()[p].port) << p;
+      using internal::DiagramAccess;
+      const auto& again_schedule = DiagramAccess::schedule(*again.diagram);
+      const auto& nested_schedule = DiagramAccess::schedule(*nested.diagram);
+      ASSERT_EQ(again_schedule.size(), nested_schedule.size());
+      for (size_t p = 0; p < nested_schedule.size(); ++p) {
+        EXPECT_EQ(again_schedule[p].leaf, nested_schedule[p].leaf) << p;
+        EXPECT_EQ(again_schedule[p].port, nested_schedule[p].port) << p;
       }
-      EXPECT_EQ(again.diagram->initialization_order(), nested.diagram->initialization_order());
+      EXPECT_EQ(DiagramAccess::initialization_order(*again.diagram), DiagramAccess::initialization_order(*nested.diagram));
       ExpectSameBits(Evaluate(spec, again), en, "second Build");
     }
     if (::testing::Test::HasFailure()) break;  // one clear failure, not hundreds

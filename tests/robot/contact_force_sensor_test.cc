@@ -22,7 +22,7 @@ class ContactForceSensorTest : public ::testing::Test {
   void SetY(double y) { ctx_->FixInputPortValue("x", Vector(Eigen::Vector2d(0.42, y))); }
   Vector Fn() { return sensor_.get_output_port("F_n").Eval(*ctx_); }
   double Contact() { return sensor_.get_output_port("contact").Eval(*ctx_)(0); }
-  double Witness() { return sensor_.witness_functions().at(0).guard(*ctx_); }
+  double Witness() { return sensor_.CalcWitnessValue(*ctx_, 0); }
 
   ContactForceSensor sensor_;  // spec defaults: y_s = −0.40, K_s = 100
   std::unique_ptr<Context> ctx_ = sensor_.CreateDefaultContext();
@@ -88,7 +88,7 @@ TEST_F(ContactForceSensorTest, WitnessIsPenetrationAndChangesSignAtTheSurface) {
   // The handler changes nothing in the context.
   SetY(-0.41);
   const Vector before = Fn();
-  sensor_.witness_functions()[0].handler(*ctx_);
+  sensor_.HandleWitness(*ctx_, 0);
   EXPECT_EQ(Fn(), before);
 }
 
@@ -172,7 +172,7 @@ TEST_F(ContactForceSensorTest, EvaluationDoesNotAllocate) {
   const long n = test::CountAllocations([&] {
     sensor_.CalcOutput(*ctx_, OutputPortIndex(0), F);
     sensor_.CalcOutput(*ctx_, OutputPortIndex(1), c);
-    w = sensor_.witness_functions()[0].guard(*ctx_);
+    w = sensor_.CalcWitnessValue(*ctx_, 0);
   });
   EXPECT_EQ(n, 0);
   EXPECT_NEAR(F(1), -1.0, 1e-12);

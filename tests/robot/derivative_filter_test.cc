@@ -7,6 +7,7 @@
 #include <blockwork/framework/simulator.h>
 
 #include "support/allocation_counter.h"
+#include "support/evaluate.h"
 #include "support/evaluation_allocations.h"
 
 #include <gtest/gtest.h>
@@ -50,12 +51,12 @@ TEST(DerivativeFilter, FeedthroughAndFixedInputDerivatives) {
   f.RunInitializationEvents(*c);
   EXPECT_EQ((c->continuous_state().head(3) - u).norm(), 0.0);
   EXPECT_EQ(c->continuous_state().tail(3).norm(), 0.0);
-  EXPECT_EQ(f.EvalTimeDerivatives(*c).norm(), 0.0);
+  EXPECT_EQ(test::Derivatives(f, *c).norm(), 0.0);
 
   // An arbitrary state: ż1 = z2, ż2 = ω²(u − z1) − 2ω z2, ydd = ż2.
   const Vector z = (Vector(6) << 0.1, 0.2, 0.3, 4.0, -5.0, 6.0).finished();
   c->get_mutable_continuous_state() = z;
-  const Vector d = f.EvalTimeDerivatives(*c);
+  const Vector d = test::Derivatives(f, *c);
   const Vector ydd = f.get_output_port("ydd").Eval(*c);
   for (int i = 0; i < 3; ++i) {
     const double z2dot = 2500.0 * (u(i) - z(i)) - 100.0 * z(3 + i);
@@ -104,7 +105,6 @@ TEST(DerivativeFilter, SineErrorsMatchAnalyticLag) {
   sim.set_monitor([&](const Context& root) {
     const double t = root.time();
     if (t < t_settle) return MonitorStatus::Continue();
-    d->EvalAllOutputs(root);
     const Context& fc = root.GetSubsystemContext(*f);
     const Vector y = f->get_output_port("y").Eval(fc);
     const Vector yd = f->get_output_port("yd").Eval(fc);

@@ -8,6 +8,7 @@
 #include <blockwork/framework/simulator.h>
 
 #include "support/allocation_counter.h"
+#include "support/evaluate.h"
 
 #include <gtest/gtest.h>
 
@@ -88,7 +89,7 @@ TEST(FlexibleJointArmTest, DerivativesSatisfyTheEquationsOfMotion) {
     ctx->get_mutable_continuous_state() = x;
     ctx->FixInputPortValue("u", Vector(u));
     ctx->FixInputPortValue("F_s", Vector(F));
-    const Vector xdot = arm.EvalTimeDerivatives(*ctx);
+    const Vector xdot = test::Derivatives(arm, *ctx);
     const Vec2 q = x.segment<2>(0), qd = x.segment<2>(2), th = x.segment<2>(4);
     const Vec2 tau_j = p.Kj.cwiseProduct(th - q);
     EXPECT_EQ(Vec2(xdot.segment<2>(0)), qd);
@@ -113,7 +114,7 @@ TEST(FlexibleJointArmTest, TaskSpaceOutputsAreTimeDerivativesOfEachOther) {
   ctx->FixInputPortValue("u", V2(10, -5));
   ctx->FixInputPortValue("F_s", V2(0.5, -2));
   const Vector x0 = ctx->continuous_state();
-  const Vector xdot = arm.EvalTimeDerivatives(*ctx);
+  const Vector xdot = test::Derivatives(arm, *ctx);
   const Vector xd = arm.get_output_port("xd").Eval(*ctx);
   const Vector xdd = arm.get_output_port("xdd").Eval(*ctx);
   const double h = 1e-6;
@@ -141,7 +142,7 @@ TEST(FlexibleJointArmTest, SpecInitialConditionIsAnEquilibriumWithHeldTorque) {
   EXPECT_NEAR(tau_j(1), 55.6149, 1e-4);
   ctx->FixInputPortValue("u", tau_j);
   ctx->FixInputPortValue("F_s", V2(0, 0));
-  const Vector xdot = arm.EvalTimeDerivatives(*ctx);
+  const Vector xdot = test::Derivatives(arm, *ctx);
   EXPECT_LE(xdot.lpNorm<Eigen::Infinity>(), 1e-9) << xdot.transpose();
   const Vector x = arm.get_output_port("x").Eval(*ctx);
   EXPECT_NEAR(x(0), 0.40, 1e-14);
@@ -149,7 +150,7 @@ TEST(FlexibleJointArmTest, SpecInitialConditionIsAnEquilibriumWithHeldTorque) {
   EXPECT_LE(arm.get_output_port("xdd").Eval(*ctx).norm(), 1e-9);
   // And it is not an equilibrium without the held torque.
   ctx->FixInputPortValue("u", V2(0, 0));
-  EXPECT_GT(arm.EvalTimeDerivatives(*ctx).norm(), 10.0);
+  EXPECT_GT(test::Derivatives(arm, *ctx).norm(), 10.0);
 }
 
 // Fixed-step RK4 on the block's own derivatives: independent of the simulator.
@@ -163,7 +164,7 @@ TEST(FlexibleJointArmTest, EnergyIsConservedUnderRk4WithoutGravityInputOrContact
     const double E0 = arm.Energy(x_start);
     auto f = [&](const Vector& x) {
       ctx->get_mutable_continuous_state() = x;
-      return arm.EvalTimeDerivatives(*ctx);
+      return test::Derivatives(arm, *ctx);
     };
     Vector x = x_start;
     const double h = 1e-4;
@@ -244,7 +245,7 @@ TEST(FlexibleJointArmTest, EvaluationDoesNotAllocate) {
   Vector y(2), xdot(8);
   const long n = test::CountAllocations([&] {
     for (int k = 0; k < arm.num_output_ports(); ++k) arm.CalcOutput(*ctx, OutputPortIndex(k), y);
-    arm.CalcLeafTimeDerivatives(*ctx, xdot);
+    arm.CalcTimeDerivatives(*ctx, xdot);
   });
   EXPECT_EQ(n, 0);
   EXPECT_GT(xdot.norm(), 0.0);

@@ -8,6 +8,7 @@
 #include <blockwork/framework/simulator.h>
 
 #include "support/allocation_counter.h"
+#include "support/evaluate.h"
 #include "support/evaluation_allocations.h"
 
 #include <gtest/gtest.h>
@@ -79,7 +80,7 @@ TEST(FrictionMRAC, FrozenWithoutLoadOrSpeedAndNeverDivides) {
                         Case{-4e-3, -0.3, -2.0}}) {
     auto c = FixedContext(m, k.nu, 3.0, k.f_t, k.f_n, 0.5);
     EXPECT_FALSE(m.IsAdapting(*c));
-    const Vector d = m.EvalTimeDerivatives(*c);
+    const Vector d = test::Derivatives(m, *c);
     for (int i = 0; i < 4; ++i) EXPECT_EQ(d(i), 0.0) << "nu " << k.nu << " f_n " << k.f_n;
     const Vector ft = m.get_output_port("Ft_hat").Eval(*c);
     EXPECT_TRUE(ft.allFinite());
@@ -91,7 +92,7 @@ TEST(FrictionMRAC, FrozenWithoutLoadOrSpeedAndNeverDivides) {
   // Just above both thresholds it adapts.
   auto c1 = FixedContext(m, 5.1e-3, 3.0, 0.01, -0.051, 0.0);
   EXPECT_TRUE(m.IsAdapting(*c1));
-  EXPECT_NE(m.EvalTimeDerivatives(*c1)(0), 0.0);
+  EXPECT_NE(test::Derivatives(m, *c1)(0), 0.0);
 }
 
 TEST(FrictionMRAC, EstimatedForceUsesSharedSignFunction) {
@@ -127,7 +128,7 @@ TEST(FrictionMRAC, UpdateLawMakesLyapunovDerivativeExact) {
       auto c = FixedContext(m, nu, nu_dot, mu * w * (nu > 0 ? 1 : -1), -w, s_x);
       const Vector x = (Vector(4) << 0.31, 0.9, 0.2, 7.0).finished();
       c->get_mutable_continuous_state() = x;
-      const Vector d = m.EvalTimeDerivatives(*c);
+      const Vector d = test::Derivatives(m, *c);
       const double s_dot = (nu > 0 ? 1.0 : -1.0) * nu_dot;
       const double mu_dot = s_dot * (lambda + rho * s - k * mu);
       const double mu_err = x(0) - mu;
@@ -269,7 +270,6 @@ TEST(FrictionMRAC, FreezesThroughVelocityReversals) {
   bool prev_frozen = false;
   double prev_mu_hat = 0;
   sim.set_monitor([&](const Context& root) {
-    d->EvalAllOutputs(root);
     const Context& mc = root.GetSubsystemContext(*m);
     const ConstVectorMap x = mc.continuous_state();
     EXPECT_TRUE(x.allFinite());

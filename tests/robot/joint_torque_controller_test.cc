@@ -183,7 +183,6 @@ TEST(JointTorqueController, TracksSmoothTorqueWithSlidingVariableInBoundaryLayer
   const double t_reach = 0.05, t_track = 0.15;
   double max_s_after = 0, max_d = 0, max_e_after = 0;
   sim.set_monitor([&](const Context& root) {
-    d->EvalAllOutputs(root);
     const Context& cc = root.GetSubsystemContext(*ctrl);
     const Vec2 s = ctrl->get_output_port("s").Eval(cc);
     const double t = root.time();
@@ -198,7 +197,6 @@ TEST(JointTorqueController, TracksSmoothTorqueWithSlidingVariableInBoundaryLayer
     return MonitorStatus::Continue();
   });
   sim.Initialize();
-  d->EvalAllOutputs(sim.get_context());
   const double s_initial =
       ctrl->get_output_port("s").Eval(sim.get_context().GetSubsystemContext(*ctrl)).cwiseAbs().maxCoeff();
   const SimulationResult r = sim.AdvanceTo(3.0);

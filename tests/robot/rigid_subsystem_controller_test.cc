@@ -5,11 +5,13 @@
 #include <blockwork/blocks/robot/arm_model.h>
 #include <blockwork/blocks/time_function_source.h>
 #include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/internal/access.h>
 #include <blockwork/framework/simulator.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include "support/allocation_counter.h"
+#include "support/evaluate.h"
 #include "support/evaluation_allocations.h"
 
 #include <gtest/gtest.h>
@@ -88,7 +90,7 @@ TEST(RigidSubsystemController, PortsStateAndFeedthrough) {
   const OutputPort& p_hat = ctrl.get_output_port("p_hat");
   EXPECT_EQ(p_hat.index(), ctrl.p_hat_port());
   EXPECT_EQ(p_hat.size(), 5);
-  EXPECT_TRUE(p_hat.is_state_view());
+  EXPECT_TRUE(internal::PortAccess::is_state_view(p_hat));
   EXPECT_TRUE(p_hat.feedthrough().empty());
   const Vec5 state(1.5, -2.0, 0.25, 150.0, 40.0);
   c->get_mutable_continuous_state() = state;
@@ -160,7 +162,7 @@ TEST(RigidSubsystemController, AdaptiveLawIsMinusGammaYTransposeVelocityError) {
   auto c = ctrl.CreateDefaultContext();
   const Sample s = At(0.81);
   FixInputs(ctrl, *c, s.q, s.qd, s.xd, s.xd_d, s.xdd_d, Vec2(0.0, -2.0), Vec2(0.2, 0.0));
-  const Vector dp = ctrl.EvalTimeDerivatives(*c);
+  const Vector dp = test::Derivatives(ctrl, *c);
 
   // Reference velocities recomputed here from the definitions.
   const Mat2 J = Jacobian(g, s.q);
@@ -186,7 +188,7 @@ TEST(RigidSubsystemController, AdaptiveLawIsMinusGammaYTransposeVelocityError) {
   RigidSubsystemController frozen(params);
   auto cf = frozen.CreateDefaultContext();
   FixInputs(frozen, *cf, s.q, s.qd, s.xd, s.xd_d, s.xdd_d, Vec2::Zero(), Vec2::Zero());
-  EXPECT_EQ(frozen.EvalTimeDerivatives(*cf).norm(), 0.0);
+  EXPECT_EQ(test::Derivatives(frozen, *cf).norm(), 0.0);
 }
 
 // Test-local rigid arm driven by ideal torque: M q̈ + C q̇ + G = τ (no contact).
@@ -270,7 +272,6 @@ LoopResult RunIdealTorqueLoop(const RigidSubsystemControllerParams& params, doub
   bool first = true;
   double v_prev = 0.0, t_prev = 0.0, power_prev = 0.0;
   auto measure = [&](const Context& root) {
-    diagram->EvalAllOutputs(root);
     const Context& cc = root.GetSubsystemContext(*ctrl);
     const Vec2 q = cc.input(ctrl->q_port());
     const Vec2 sp = ctrl->get_output_port(ctrl->s_r_prime_port()).Eval(cc);

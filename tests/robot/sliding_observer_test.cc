@@ -6,6 +6,7 @@
 #include <blockwork/framework/simulator.h>
 
 #include "support/allocation_counter.h"
+#include "support/evaluate.h"
 #include "support/evaluation_allocations.h"
 
 #include <gtest/gtest.h>
@@ -88,7 +89,7 @@ TEST(SlidingObserver, PortsFeedthroughAndFixedInputDerivatives) {
   c->SetTime(t);
   const Vector x = (Vector(4) << 30.01, -8.0004, 3.0, -2.0).finished();
   c->get_mutable_continuous_state() = x;
-  const Vector dx = o.EvalTimeDerivatives(*c);
+  const Vector dx = test::Derivatives(o, *c);
   const double l1 = 40.0 * std::exp(-2.0 * t) + 100.0;
   const double d_ainv = 1.0 / 0.0098 - 1.0 / 0.012, d_k = 1.42 / 0.0098 - 100.0;
   for (int i = 0; i < 2; ++i) {

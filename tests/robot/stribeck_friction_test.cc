@@ -119,9 +119,9 @@ TEST_F(StribeckFrictionBlockTest, PortsFeedthroughAndWitnesses) {
   EXPECT_EQ(exact.witness_functions()[0].direction, CrossingDirection::kBoth);
   auto ctx = exact.CreateDefaultContext();
   Set(exact, *ctx, 0.02, -2.0);
-  EXPECT_EQ(exact.witness_functions()[0].guard(*ctx), 0.02);
+  EXPECT_EQ(exact.CalcWitnessValue(*ctx, 0), 0.02);
   Set(exact, *ctx, -0.001, -2.0);
-  EXPECT_EQ(exact.witness_functions()[0].guard(*ctx), -0.001);
+  EXPECT_EQ(exact.CalcWitnessValue(*ctx, 0), -0.001);
 }
 
 TEST_F(StribeckFrictionBlockTest, ForceHasTheSignOfSlidingVelocity) {
@@ -221,7 +221,7 @@ TEST_F(StribeckFrictionBlockTest, EvaluationDoesNotAllocate) {
   const long n = test::CountAllocations([&] {
     b.CalcOutput(*ctx, b.get_output_port("F_t").index(), F);
     b.CalcOutput(*ctx, b.get_output_port("mu").index(), mu);
-    w = b.witness_functions()[0].guard(*ctx);
+    w = b.CalcWitnessValue(*ctx, 0);
   });
   EXPECT_EQ(n, 0);
   EXPECT_GT(F(0), 0.0);

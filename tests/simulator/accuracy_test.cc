@@ -128,7 +128,7 @@ TEST(Simulator, PerStateToleranceAndStepLimitsAreHonoured) {
     Simulator sim(*rec.diagram, config);
     sim.AdvanceTo(2.0);
     *times = rec.recorder->times();
-    return std::abs(sim.get_context().all_continuous_state()[1] - std::exp(-2.0));
+    return std::abs(sim.get_context().continuous_state()[1] - std::exp(-2.0));
   };
   std::vector<double> t_loose, t_mixed, t_capped;
   const double e_loose = run(Vector::Constant(2, 1e-5), 0, &t_loose);

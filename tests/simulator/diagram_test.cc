@@ -109,7 +109,7 @@ TEST(SimulatorDiagrams, TwoRunsAreBitIdentical) {
       trace.push_back(rec->values()[k][0]);
       trace.push_back(rec->values()[k][1]);
     }
-    const auto all = sim.get_context().all_continuous_state();
+    const auto all = sim.get_context().continuous_state();
     trace.insert(trace.end(), all.data(), all.data() + all.size());
     runs.push_back(trace);
   }

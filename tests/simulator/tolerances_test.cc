@@ -63,7 +63,7 @@ TEST(SimulatorTolerances, BySystemIsExactlyTheEquivalentPerStateVector) {
   b.AdvanceTo(2.0);
   uniform.AdvanceTo(2.0);
   EXPECT_EQ(a.stats().steps, b.stats().steps);
-  EXPECT_EQ(a.get_context().all_continuous_state(), b.get_context().all_continuous_state());
+  EXPECT_EQ(a.get_context().continuous_state(), b.get_context().continuous_state());
   // And it reaches the integrator: the oscillator's looser tolerance takes
   // fewer steps than the uniform one.
   EXPECT_LT(a.stats().steps, uniform.stats().steps);

@@ -37,7 +37,7 @@ class FlatClosedLoop {
     const Diagram& d = *loop.diagram;
     auto offset = [&](const System* leaf, const char* what) {
       if (leaf == nullptr) throw Error(std::string("FlatClosedLoop: the loop has no ") + what);
-      return d.continuous_state_offset(d.leaf_index(*leaf));
+      return d.continuous_state_offset(*leaf);
     };
     arm_ = offset(loop.arm, "arm");
     rigid_ = offset(loop.rigid, "rigid controller");

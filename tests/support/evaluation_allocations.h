@@ -20,8 +20,8 @@ inline long CountEvaluationAllocations(const LeafSystem& b, const Context& c) {
   double g = 0;
   const long n = CountAllocations([&] {
     for (int i = 0; i < b.num_output_ports(); ++i) b.CalcOutput(c, OutputPortIndex(i), outs[i]);
-    if (d.size() > 0) b.CalcLeafTimeDerivatives(c, d);
-    for (const auto& w : b.witness_functions()) g += w.guard(c);
+    if (d.size() > 0) b.CalcTimeDerivatives(c, d);
+    for (int w = 0; w < static_cast<int>(b.witness_functions().size()); ++w) g += b.CalcWitnessValue(c, w);
   });
   EXPECT_TRUE(d.allFinite());
   EXPECT_TRUE(std::isfinite(g));
