@@ -1,5 +1,7 @@
+# Command-line parsing: CLI11 (Debian libcli11-dev, header-only; scripts/setup.sh).
+find_package(CLI11 CONFIG REQUIRED)
 add_executable(paper_reproduction paper_reproduction.cc)
-target_link_libraries(paper_reproduction PRIVATE blockwork::diagrams)
+target_link_libraries(paper_reproduction PRIVATE blockwork::diagrams CLI11::CLI11)
 target_compile_options(paper_reproduction PRIVATE ${BLOCKWORK_WARNINGS})
 # Where scripts/plot_*.gp live (overridable at run time with --scripts DIR).
 target_compile_definitions(paper_reproduction PRIVATE BLOCKWORK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

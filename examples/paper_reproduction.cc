@@ -1,9 +1,10 @@
-// paper_reproduction: the paper's closed loop (spec closed-loop.md), 10 s,
-// with its trace, metrics, figures and diagram views; or every ablation of
-// spec §11 with a comparison table and overlay figures.
+// paper_reproduction: the paper's closed loop (docs/model.md), 10 s, with
+// its trace, metrics, figures and diagram views; or every ablation
+// (docs/results.md, "Ablations") with a comparison table and overlay figures.
 //
 //   paper_reproduction [--out DIR] [--variant NAME | --all-variants]
 //                      [--t-final T] [--rtol R] [--atol A] [--integrator bdf|adams|erk|esdirk]
+//                      (--help lists every option; --opt=value works as --opt value)
 //
 // Output (one variant, in DIR): trace.csv (1 kHz, SI units), metrics.json,
 // metrics.md, diagram.dot and diagram_overview.dot (+ .svg when `dot` is
@@ -12,22 +13,33 @@
 // --all-variants: DIR/<variant>/ for each, plus DIR/ablations.{md,csv} and
 // DIR/figures/ablation_*.{png,svg}. Every file is written atomically; a run
 // that diverges says so in its metrics ("status"), never "completed".
+//
+// Exit status: 0 when every run reached its final time (or a variant
+// expected to diverge did); 1 when a run stopped early or failed, or its
+// output could not be written; 2 for an invalid command line (one line on
+// stderr naming the option, the value and what is expected).
 #include <blockwork/diagrams/paper_closed_loop.h>
 #include <blockwork/diagrams/paper_run.h>
 #include <blockwork/framework/atomic_file.h>
 #include <blockwork/framework/graphviz.h>
+
+#include <CLI/CLI.hpp>
 
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -37,90 +49,146 @@ using namespace blockwork::diagrams;
 
 namespace {
 
+constexpr const char* kProgram = "paper_reproduction";
+
+/// The command line, checked. An option not given is std::nullopt (or the
+/// default shown) and leaves ClosedLoopOptions::Defaults() as it is.
 struct Args {
   std::string out{"results/paper"};
   std::string variant{"nominal"};
   bool all_variants{false};
   double t_final{10.0};
   int force_repeats{1};
-  double rtol{-1}, atol{-1}, observer_atol{-1};
-  std::string integrator;
+  std::optional<double> rtol, atol, observer_atol;
+  std::optional<IntegratorKind> integrator;
   std::string scripts{std::string(BLOCKWORK_SOURCE_DIR) + "/scripts"};
   bool figures{true};
 };
 
-void PrintHelp(const VariantRegistry& registry) {
-  std::cout <<
-      "paper_reproduction: the paper's hybrid force/position closed loop (spec closed-loop.md)\n"
-      "\n"
-      "  --out DIR          output folder (default results/paper)\n"
-      "  --variant NAME     one variant (default nominal)\n"
-      "  --all-variants     every variant into DIR/<name>/, plus DIR/ablations.{md,csv}\n"
-      "                     and overlay figures DIR/figures/ablation_*.{png,svg}\n"
-      "  --t-final T        simulated time [s] (default 10)\n"
-      "  --force-repeats N  run the force profile N times back to back (long-horizon runs;\n"
-      "                     default 1: the paper's scenario, F_d = 0 after T_f)\n"
-      "  --rtol R, --atol A integrator tolerances (default 1e-7, 1e-9; the observer's\n"
-      "                     states 1e-6, see docs/performance.md §3). --atol makes every\n"
-      "                     state's absolute tolerance A unless --observer-atol is given\n"
-      "  --observer-atol A  absolute tolerance of the observer's four states (0: --atol)\n"
-      "  --integrator K     bdf (default), adams, erk, esdirk\n"
-      "  --scripts DIR      where plot_paper.gp / plot_ablations.gp are (default: the source tree)\n"
-      "  --no-figures       skip gnuplot\n"
-      "  --help             this text\n"
-      "\n"
-      "Writes trace.csv (1 kHz, SI units), metrics.json, metrics.md, diagram.dot, diagram.svg\n"
-      "(when `dot` is installed) and figures/ (PNG + SVG via gnuplot, when installed).\n"
-      "\nVariants:\n";
-  for (const auto& name : registry.names())
-    std::cout << "  " << std::left << std::setw(34) << name << registry.Get(name).description << "\n";
+/// A usage error: "OPTION VALUE is invalid: RULE".
+CLI::ValidationError Invalid(const std::string& option, const std::string& text, const std::string& rule) {
+  return CLI::ValidationError(option + " " + (text.empty() ? "''" : text) + " is invalid: " + rule);
 }
 
-double ParseDouble(const std::string& flag, const char* text) {
+/// The whole of `text` as a finite double (no trailing characters, no nan,
+/// inf or out-of-range value); std::nullopt otherwise.
+std::optional<double> FiniteNumber(const std::string& text) {
+  if (text.empty()) return std::nullopt;
   char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(v))
-    throw Error("paper_reproduction: " + flag + " expects a number, got '" + text + "'");
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (*end != '\0' || errno == ERANGE || !std::isfinite(v)) return std::nullopt;
   return v;
 }
 
-Args Parse(int argc, char** argv, const VariantRegistry& registry, bool* help) {
-  Args a;
-  *help = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string f = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) throw Error("paper_reproduction: " + f + " expects a value (see --help)");
-      return argv[++i];
-    };
-    if (f == "--help" || f == "-h") *help = true;
-    else if (f == "--out") a.out = value();
-    else if (f == "--variant") a.variant = value();
-    else if (f == "--all-variants") a.all_variants = true;
-    else if (f == "--t-final") a.t_final = ParseDouble(f, value());
-    else if (f == "--force-repeats") {
-      const double n = ParseDouble(f, value());
-      if (!(n >= 1 && n == std::floor(n) && n < 1e6))
-        throw Error("paper_reproduction: --force-repeats expects an integer >= 1");
-      a.force_repeats = static_cast<int>(n);
-    }
-    else if (f == "--rtol") a.rtol = ParseDouble(f, value());
-    else if (f == "--atol") a.atol = ParseDouble(f, value());
-    else if (f == "--observer-atol") a.observer_atol = ParseDouble(f, value());
-    else if (f == "--integrator") a.integrator = value();
-    else if (f == "--scripts") a.scripts = value();
-    else if (f == "--no-figures") a.figures = false;
-    else throw Error("paper_reproduction: unknown option '" + f + "' (see --help)");
-  }
-  if (!*help) {
-    registry.Get(a.variant);  // throws listing the known names
-    if (!(a.t_final > 0)) throw Error("paper_reproduction: --t-final must be > 0");
-    if (a.rtol != -1 && !(a.rtol > 0)) throw Error("paper_reproduction: --rtol must be > 0");
-    if (a.atol != -1 && !(a.atol > 0)) throw Error("paper_reproduction: --atol must be > 0");
-    if (a.observer_atol != -1 && !(a.observer_atol >= 0))
-      throw Error("paper_reproduction: --observer-atol must be >= 0");
-  }
-  return a;
+/// The whole of `text` as a decimal integer in [1, INT_MAX]; std::nullopt otherwise.
+std::optional<int> PositiveInt(const std::string& text) {
+  if (text.empty() || !std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c); }))
+    return std::nullopt;
+  errno = 0;
+  const long long v = std::strtoll(text.c_str(), nullptr, 10);
+  if (errno == ERANGE || v < 1 || v > INT_MAX) return std::nullopt;
+  return static_cast<int>(v);
+}
+
+/// Declares the options on `app`, stored into `a`. Each value is checked
+/// when parsed (app.parse throws CLI::ValidationError for a bad one);
+/// CheckTogether then checks the values that depend on each other.
+void DeclareOptions(CLI::App& app, Args& a, const VariantRegistry& registry) {
+  // A repeated option: the last one counts (scripts/paper.sh passes --out
+  // before the caller's arguments).
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  // A finite number >= 0 (> 0 when `positive`), passed to `set`.
+  auto number = [&app](const std::string& name, std::function<void(double)> set, bool positive,
+                       const std::string& type, const std::string& help) {
+    const std::string rule = std::string("must be a finite number ") + (positive ? "> 0" : ">= 0");
+    app.add_option_function<std::string>(
+           name,
+           [name, rule, positive, set](const std::string& text) {
+             const std::optional<double> v = FiniteNumber(text);
+             if (!v || *v < 0 || (positive && *v == 0)) throw Invalid(name, text, rule);
+             set(*v);
+           },
+           help)
+        ->type_name(type);
+  };
+  app.add_option("--out", a.out, "output folder (default results/paper)")->type_name("DIR");
+  app.add_option_function<std::string>(
+         "--variant",
+         [&a, &registry](const std::string& name) {
+           if (!registry.Has(name)) throw Invalid("--variant", name, "must be one of " + QuoteList(registry.names()));
+           a.variant = name;
+         },
+         "one variant (default nominal; the list is below)")
+      ->type_name("NAME");
+  // The flags take no value (no --all-variants=false).
+  app.add_flag("--all-variants", a.all_variants,
+               "every variant into DIR/<name>/, plus DIR/ablations.{md,csv}\n"
+               "and overlay figures DIR/figures/ablation_*.{png,svg}")
+      ->disable_flag_override();
+  number("--t-final", [&a](double v) { a.t_final = v; }, true, "T", "simulated time [s] (default 10)");
+  app.add_option_function<std::string>(
+         "--force-repeats",
+         [&a](const std::string& text) {
+           const std::optional<int> n = PositiveInt(text);
+           if (!n) throw Invalid("--force-repeats", text, "must be an integer >= 1 (at most " +
+                                                               std::to_string(INT_MAX) + ")");
+           a.force_repeats = *n;
+         },
+         "run the force profile N times back to back (long-horizon runs;\n"
+         "default 1: the paper's scenario, F_d = 0 after T_f)")
+      ->type_name("N");
+  number("--rtol", [&a](double v) { a.rtol = v; }, false, "R",
+         "relative tolerance of the integrator (default 1e-7; 0: absolute\n"
+         "tolerances only)");
+  number("--atol", [&a](double v) { a.atol = v; }, false, "A",
+         "absolute tolerance of every state (default 1e-9; the observer's\n"
+         "states 1e-6, see docs/performance.md §3); with --atol the observer's\n"
+         "states get A too, unless --observer-atol is given");
+  number("--observer-atol", [&a](double v) { a.observer_atol = v; }, false, "A",
+         "absolute tolerance of the observer's four states (0: the --atol value)");
+  app.add_option_function<std::string>(
+         "--integrator",
+         [&a](const std::string& name) {
+           try {
+             a.integrator = IntegratorKindFromString(name);
+           } catch (const Error& e) {
+             throw Invalid("--integrator", name, e.what());
+           }
+         },
+         "bdf (default), adams, erk, esdirk")
+      ->type_name("K");
+  app.add_option("--scripts", a.scripts, "where plot_paper.gp / plot_ablations.gp are (default: the source tree)")
+      ->type_name("DIR");
+  app.add_flag_callback("--no-figures", [&a] { a.figures = false; }, "skip gnuplot")->disable_flag_override();
+}
+
+/// The checks after parsing: --out names a folder; with --rtol 0 every
+/// absolute tolerance must be > 0 (SimulatorConfig's rule; the observer's
+/// falls back to --atol).
+void CheckTogether(const Args& a) {
+  if (a.out.empty()) throw Invalid("--out", a.out, "must name a folder");
+  const ClosedLoopOptions d = ClosedLoopOptions::Defaults();
+  const double rtol = a.rtol.value_or(d.simulator.rtol);
+  const double atol = a.atol.value_or(d.simulator.atol);
+  if (rtol == 0 && atol == 0)
+    throw Invalid("--atol", "0", "must be > 0 with --rtol 0 (no tolerance at all otherwise)");
+}
+
+/// --help's text after the options: what is written, the exit status and the variants.
+std::string HelpFooter(const VariantRegistry& registry) {
+  std::ostringstream s;
+  s << "Writes trace.csv (1 kHz, SI units), metrics.json, metrics.md, diagram.dot, diagram.svg\n"
+       "(when `dot` is installed) and figures/ (PNG + SVG via gnuplot, when installed).\n"
+       "--opt=value works as --opt value; a repeated option: the last one counts.\n"
+       "\n"
+       "Exit status: 0 when every run reached T (or a variant expected to diverge did);\n"
+       "1 when a run stopped early or failed, or its output could not be written;\n"
+       "2 for an invalid command line.\n"
+       "\nVariants:\n";
+  for (const auto& name : registry.names())
+    s << "  " << std::left << std::setw(34) << name << registry.Get(name).description << "\n";
+  return s.str();
 }
 
 void MakeDirs(const std::string& path) {
@@ -132,7 +200,7 @@ void MakeDirs(const std::string& path) {
     if (part.empty()) continue;
     p += part + "/";
     if (mkdir(p.c_str(), 0755) != 0 && errno != EEXIST)
-      throw Error("paper_reproduction: cannot create folder '" + p + "'");
+      throw Error("cannot create folder '" + p + "'");
   }
 }
 
@@ -301,13 +369,13 @@ VariantOutcome RunVariant(const Args& a, const VariantRegistry& registry, const 
   ClosedLoopOptions o = ClosedLoopOptions::Defaults();
   o.variant = variant;
   o.reference.force_repeats = a.force_repeats;
-  if (a.rtol > 0) o.simulator.rtol = a.rtol;
-  if (a.atol > 0) {
-    o.simulator.atol = a.atol;
+  if (a.rtol) o.simulator.rtol = *a.rtol;
+  if (a.atol) {
+    o.simulator.atol = *a.atol;
     o.observer_atol = 0.0;  // one absolute tolerance for every state...
   }
-  if (a.observer_atol >= 0) o.observer_atol = a.observer_atol;  // ...unless told otherwise
-  if (!a.integrator.empty()) o.simulator.integrator = IntegratorKindFromString(a.integrator);
+  if (a.observer_atol) o.observer_atol = *a.observer_atol;  // ...unless told otherwise
+  if (a.integrator) o.simulator.integrator = *a.integrator;
   MakeDirs(dir);
 
   // Diagram views first: they do not depend on the run. The views leave
@@ -413,13 +481,22 @@ void WriteComparison(const Args& a, const std::vector<VariantOutcome>& v) {
 
 int main(int argc, char** argv) {
   const VariantRegistry registry = VariantRegistry::BuiltIn();
+  CLI::App app{"the paper's hybrid force/position closed loop (docs/model.md)", kProgram};
+  Args a;
+  DeclareOptions(app, a, registry);
+  app.footer(HelpFooter(registry));
+  // A usage error: one line, the program's name once (CLI11's messages do not carry it).
+  app.failure_message([](const CLI::App* cli, const CLI::Error& e) {
+    return cli->get_name() + ": " + e.what() + " (see --help)\n";
+  });
   try {
-    bool help = false;
-    const Args a = Parse(argc, argv, registry, &help);
-    if (help) {
-      PrintHelp(registry);
-      return 0;
-    }
+    app.parse(argc, argv);
+    CheckTogether(a);
+  } catch (const CLI::ParseError& e) {
+    // --help arrives here too: app.exit prints it and returns 0.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
     MakeDirs(a.out);
     if (!a.all_variants) {
       const VariantOutcome o = RunVariant(a, registry, a.variant, a.out);
@@ -441,7 +518,7 @@ int main(int argc, char** argv) {
     std::cerr << "wrote " << a.out << "/ablations.md\n";
     return ok ? 0 : 1;
   } catch (const std::exception& e) {
-    std::cerr << "paper_reproduction: " << e.what() << "\n";
-    return 2;
+    std::cerr << kProgram << ": " << e.what() << "\n";
+    return 1;
   }
 }
