@@ -36,6 +36,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <iomanip>
 #include <iostream>
@@ -191,17 +192,26 @@ std::string HelpFooter(const VariantRegistry& registry) {
   return s.str();
 }
 
+/// Creates the folder `path` and its missing parents (like mkdir -p).
+/// Throws naming the folder that could not be made and the OS reason.
 void MakeDirs(const std::string& path) {
+  auto fail = [](const std::string& folder, int err) {
+    throw Error("cannot create folder '" + folder + "' (" + std::strerror(err) + ")");
+  };
   std::string p;
   std::stringstream ss(path);
   std::string part;
   if (!path.empty() && path[0] == '/') p = "/";
   while (std::getline(ss, part, '/')) {
     if (part.empty()) continue;
-    p += part + "/";
-    if (mkdir(p.c_str(), 0755) != 0 && errno != EEXIST)
-      throw Error("cannot create folder '" + p + "'");
+    p += part;
+    // An existing non-folder in the middle makes the next mkdir fail (ENOTDIR).
+    if (mkdir(p.c_str(), 0755) != 0 && errno != EEXIST) fail(p, errno);
+    p += "/";
   }
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) fail(path, errno);
+  if (!S_ISDIR(st.st_mode)) fail(path, EEXIST);
 }
 
 bool HaveProgram(const std::string& name) {
