@@ -16,6 +16,15 @@ if(BLOCKWORK_BUILD_TESTS)
   add_test(NAME readme_example COMMAND oscillator)
 endif()
 
+# The main job's command line: invalid values refused (exit status 2, one
+# line naming option and value), --out failures with the OS reason, and
+# --opt=value equal to --opt value.
+if(BLOCKWORK_BUILD_TESTS)
+  add_test(NAME paper_reproduction_options
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:paper_reproduction>
+                   -DWORK=${PROJECT_BINARY_DIR}/options_test -P ${CMAKE_CURRENT_SOURCE_DIR}/options_test.cmake)
+endif()
+
 # The main job's figures for a variant without the observer (needs gnuplot,
 # which scripts/setup.sh installs; not registered without it, and said so).
 if(BLOCKWORK_BUILD_TESTS)
