@@ -1,5 +1,7 @@
+# Command-line parsing: CLI11 (Debian libcli11-dev, header-only; scripts/setup.sh).
+find_package(CLI11 CONFIG REQUIRED)
 add_executable(paper_reproduction paper_reproduction.cc)
-target_link_libraries(paper_reproduction PRIVATE blockwork::diagrams)
+target_link_libraries(paper_reproduction PRIVATE blockwork::diagrams CLI11::CLI11)
 target_compile_options(paper_reproduction PRIVATE ${BLOCKWORK_WARNINGS})
 # Where scripts/plot_*.gp live (overridable at run time with --scripts DIR).
 target_compile_definitions(paper_reproduction PRIVATE BLOCKWORK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -12,6 +14,15 @@ if(BLOCKWORK_BUILD_TESTS)
   # The program checks its final state against the closed form and fails
   # through its exit code (a PASS_REGULAR_EXPRESSION would make CTest ignore it).
   add_test(NAME readme_example COMMAND oscillator)
+endif()
+
+# The main job's command line: invalid values refused (exit status 2, one
+# line naming option and value), --out failures with the OS reason, and
+# --opt=value equal to --opt value.
+if(BLOCKWORK_BUILD_TESTS)
+  add_test(NAME paper_reproduction_options
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:paper_reproduction>
+                   -DWORK=${PROJECT_BINARY_DIR}/options_test -P ${CMAKE_CURRENT_SOURCE_DIR}/options_test.cmake)
 endif()
 
 # The main job's figures for a variant without the observer (needs gnuplot,
