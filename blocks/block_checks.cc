@@ -96,11 +96,46 @@ void CheckFinite(const std::string& kind, const std::string& name, const std::st
   }
 }
 
+void CheckFinite(const std::string& kind, const std::string& name, const std::string& param,
+                 double value) {
+  if (!std::isfinite(value)) Throw(kind, name, param, FormatDouble(value), "a finite value");
+}
+
+void CheckAtLeast(const std::string& kind, const std::string& name, const std::string& param,
+                  double value, double minimum) {
+  if (!(value >= minimum) || !std::isfinite(value)) {
+    Throw(kind, name, param, FormatDouble(value), "a finite value >= " + FormatDouble(minimum));
+  }
+}
+
+void CheckNonNegativeOrInf(const std::string& kind, const std::string& name, const std::string& param,
+                           double value) {
+  if (!(value >= 0.0)) Throw(kind, name, param, FormatDouble(value), "a value >= 0 (inf allowed)");
+}
+
+void CheckZeroOrOne(const std::string& kind, const std::string& name, const std::string& param,
+                    const Vector& value) {
+  for (int i = 0; i < value.size(); ++i) {
+    if (!(value[i] == 0.0 || value[i] == 1.0)) {
+      Throw(kind, name, param, FormatVector(value),
+            "every entry 0 or 1 (entry " + std::to_string(i) + " is not)");
+    }
+  }
+}
+
 void CheckVectorSize(const std::string& kind, const std::string& name, const std::string& param,
                      const Vector& value, int expected) {
   if (value.size() != expected) {
     Throw(kind, name, param, "of size " + std::to_string(value.size()),
           "size " + std::to_string(expected));
+  }
+}
+
+void CheckVectorSizeOrEmpty(const std::string& kind, const std::string& name, const std::string& param,
+                            const Vector& value, int expected) {
+  if (value.size() != 0 && value.size() != expected) {
+    Throw(kind, name, param, "of size " + std::to_string(value.size()),
+          "size " + std::to_string(expected) + " or empty");
   }
 }
 

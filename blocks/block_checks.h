@@ -42,9 +42,25 @@ void CheckNonNegative(const std::string& kind, const std::string& name, const st
 /// Every entry finite (no NaN, no Inf).
 void CheckFinite(const std::string& kind, const std::string& name, const std::string& param,
                  const Vector& value);
+/// Finite (no NaN, no Inf).
+void CheckFinite(const std::string& kind, const std::string& name, const std::string& param,
+                 double value);
+/// Finite and >= minimum (CheckNonNegative is minimum 0).
+void CheckAtLeast(const std::string& kind, const std::string& name, const std::string& param,
+                  double value, double minimum);
+/// >= 0, +inf allowed (a cap that +inf switches off); NaN and -inf are not.
+void CheckNonNegativeOrInf(const std::string& kind, const std::string& name, const std::string& param,
+                           double value);
+/// Every entry exactly 0 or 1 (the diagonal of a selection matrix, a mask).
+void CheckZeroOrOne(const std::string& kind, const std::string& name, const std::string& param,
+                    const Vector& value);
 /// value.size() == expected.
 void CheckVectorSize(const std::string& kind, const std::string& name, const std::string& param,
                      const Vector& value, int expected);
+/// value.size() == expected or value is empty (an optional vector: empty
+/// means "not given").
+void CheckVectorSizeOrEmpty(const std::string& kind, const std::string& name, const std::string& param,
+                            const Vector& value, int expected);
 
 /// `context` if it is `self`'s own context, else `self`'s subsystem context
 /// inside the root context `context` (accessors accept either).
