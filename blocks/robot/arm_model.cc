@@ -6,28 +6,15 @@
 
 #include <cmath>
 #include <sstream>
-#include <string>
 
 namespace blockwork::robot {
 
-namespace {
-void RequirePositive(const char* who, const char* name, double value) {
-  if (!(value > 0.0) || !std::isfinite(value)) {
-    throw Error(std::string(who) + ": parameter '" + name + "' is " +
-                block_checks::FormatDouble(value) + "; expected a finite number > 0");
-  }
-}
-}  // namespace
-
-void ArmGeometry::Validate(const char* who) const {
-  RequirePositive(who, "m1", m1);
-  RequirePositive(who, "m2", m2);
-  RequirePositive(who, "l1", l1);
-  RequirePositive(who, "l2", l2);
-  if (!(g0 >= 0.0) || !std::isfinite(g0)) {
-    throw Error(std::string(who) + ": parameter 'g0' is " + block_checks::FormatDouble(g0) +
-                "; expected a finite number >= 0");
-  }
+void ArmGeometry::Validate(const std::string& kind, const std::string& name) const {
+  block_checks::CheckPositive(kind, name, "m1", m1);
+  block_checks::CheckPositive(kind, name, "m2", m2);
+  block_checks::CheckPositive(kind, name, "l1", l1);
+  block_checks::CheckPositive(kind, name, "l2", l2);
+  block_checks::CheckNonNegative(kind, name, "g0", g0);
 }
 
 Vec5 LinkParameters(const ArmGeometry& g) {

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include <string>
+
 namespace blockwork::robot {
 
 using Vec2 = Eigen::Vector2d;
@@ -22,8 +24,10 @@ struct ArmGeometry {
   double l1{0.44};
   double l2{0.38};
   double g0{9.81};
-  /// Throws blockwork::Error if a mass or length is not positive or g0 < 0.
-  void Validate(const char* who) const;
+  /// Throws blockwork::Error naming the block (`kind` '`name`') that holds
+  /// this geometry if a mass or length is not finite and > 0 or g0 is not
+  /// finite and >= 0.
+  void Validate(const std::string& kind, const std::string& name) const;
 };
 
 /// p = [(m1+m2) l1², m2 l2², m2 l1 l2, (m1+m2) l1 g0, m2 l2 g0].

@@ -9,7 +9,7 @@ constexpr const char* kKind = "ContactForceSensor";
 }
 
 void ContactForceSensorParams::Validate(const std::string& name) const {
-  block_checks::CheckFinite(kKind, name, "y_s", Vector::Constant(1, y_s));
+  block_checks::CheckFinite(kKind, name, "y_s", y_s);
   block_checks::CheckPositive(kKind, name, "K_s", K_s);
 }
 

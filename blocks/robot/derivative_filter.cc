@@ -1,22 +1,21 @@
 // Second-order state-variable derivative filter (spec §6). See derivative_filter.h.
 #include <blockwork/blocks/robot/derivative_filter.h>
 
-#include <cmath>
-#include <sstream>
+#include <blockwork/blocks/block_checks.h>
+
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace blockwork::robot {
 
+namespace {
+constexpr const char* kKind = "DerivativeFilter";
+}  // namespace
+
 void DerivativeFilterParams::Validate(const std::string& who) const {
-  if (size < 1) {
-    throw Error("DerivativeFilter '" + who + "': parameter 'size' is " + std::to_string(size) +
-                "; expected >= 1");
-  }
-  if (!std::isfinite(omega_f) || !(omega_f > 0.0)) {
-    std::ostringstream os;
-    os << "DerivativeFilter '" << who << "': parameter 'omega_f' is " << omega_f
-       << "; expected a finite number > 0";
-    throw Error(os.str());
-  }
+  block_checks::CheckSize(kKind, who, "size", size);
+  block_checks::CheckPositive(kKind, who, "omega_f", omega_f);
 }
 
 DerivativeFilter::DerivativeFilter(DerivativeFilterParams params, std::string name)

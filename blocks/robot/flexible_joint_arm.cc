@@ -19,8 +19,7 @@ Vec2 Thetad(const Context& c) { return c.continuous_state().segment<2>(6); }
 }  // namespace
 
 void FlexibleJointArmParams::Validate(const std::string& name) const {
-  const std::string who = std::string(kKind) + " '" + name + "'";
-  geometry.Validate(who.c_str());
+  geometry.Validate(kKind, name);
   block_checks::CheckPositive(kKind, name, "Hm", Vector(Hm));
   block_checks::CheckPositive(kKind, name, "Kj", Vector(Kj));
   block_checks::CheckFinite(kKind, name, "q0", Vector(q0));

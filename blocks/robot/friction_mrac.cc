@@ -18,8 +18,10 @@ void FrictionMracParams::Validate(const std::string& who) const {
   CheckNonNegative(kKind, who, "eta", eta);
   CheckPositive(kKind, who, "f_min", f_min);
   CheckPositive(kKind, who, "v_min", v_min);
-  block_checks::CheckFinite(kKind, who, "initial estimates [mu_hat0, lambda_hat0, rho_hat0, k_hat0]",
-                            Vector((Vector(4) << mu_hat0, lambda_hat0, rho_hat0, k_hat0).finished()));
+  block_checks::CheckFinite(kKind, who, "mu_hat0", mu_hat0);
+  block_checks::CheckFinite(kKind, who, "lambda_hat0", lambda_hat0);
+  block_checks::CheckFinite(kKind, who, "rho_hat0", rho_hat0);
+  block_checks::CheckFinite(kKind, who, "k_hat0", k_hat0);
   CheckPositive(kKind, who, "eps_v", eps_v);
   // With the tanh sign, μ_m = μ |tanh(ν/ε_v)| reads low near ν = 0: 24 % at
   // s = ε_v, 1 % at 2.6 ε_v. Below 3 ε_v the estimator would learn a wrong μ.

@@ -14,10 +14,10 @@ constexpr double kPi = 3.14159265358979323846;
 
 void HybridReferenceParams::Validate(const std::string& name) const {
   using block_checks::FormatDouble;
-  block_checks::CheckFinite(kKind, name, "x0", Vector::Constant(1, x0));
-  block_checks::CheckFinite(kKind, name, "A_x", Vector::Constant(1, A_x));
+  block_checks::CheckFinite(kKind, name, "x0", x0);
+  block_checks::CheckFinite(kKind, name, "A_x", A_x);
   block_checks::CheckPositive(kKind, name, "T_x", T_x);
-  block_checks::CheckFinite(kKind, name, "a_f", Vector::Constant(1, a_f));
+  block_checks::CheckFinite(kKind, name, "a_f", a_f);
   block_checks::CheckPositive(kKind, name, "T_f", T_f);
   block_checks::CheckNonNegative(kKind, name, "t1", t1);
   if (force_repeats < 1)
@@ -27,7 +27,7 @@ void HybridReferenceParams::Validate(const std::string& name) const {
                         "t1 <= t2 <= T_f (t1 = " + FormatDouble(t1) + ", T_f = " +
                             FormatDouble(T_f) + ")");
   }
-  block_checks::CheckFinite(kKind, name, "y_s", Vector::Constant(1, y_s));
+  block_checks::CheckFinite(kKind, name, "y_s", y_s);
   block_checks::CheckPositive(kKind, name, "K_s", K_s);
   // The spec's pieces join continuously only when the first sine peaks at t1
   // and the third one reaches zero at T_f; elsewhere F_d (hence y_d) jumps.

@@ -1,41 +1,28 @@
 // Joint torque controller (spec §6). See joint_torque_controller.h.
 #include <blockwork/blocks/robot/joint_torque_controller.h>
 
+#include <blockwork/blocks/block_checks.h>
+
 #include <cmath>
-#include <sstream>
 
 namespace blockwork::robot {
 
 namespace {
-
-void RequireDiag(const std::string& who, const char* param, const Vec2& v, bool allow_zero) {
-  for (int i = 0; i < 2; ++i) {
-    if (!std::isfinite(v(i)) || v(i) < 0.0 || (!allow_zero && v(i) == 0.0)) {
-      std::ostringstream os;
-      os << "JointTorqueController '" << who << "': parameter '" << param << "' entry " << i
-         << " is " << v(i) << "; expected a finite number " << (allow_zero ? ">= 0" : "> 0");
-      throw Error(os.str());
-    }
-  }
-}
-
+constexpr const char* kKind = "JointTorqueController";
 }  // namespace
 
 void JointTorqueControllerParams::Validate(const std::string& who) const {
-  RequireDiag(who, "h_m_hat", h_m_hat, false);
-  RequireDiag(who, "a_hat", a_hat, false);
-  RequireDiag(who, "d_h", d_h, true);
-  RequireDiag(who, "d_a", d_a, true);
-  RequireDiag(who, "p_j", p_j, true);
-  RequireDiag(who, "lambda_j", lambda_j, false);
-  RequireDiag(who, "n_j", n_j, true);
-  RequireDiag(who, "t_m", t_m, true);
-  if (!std::isfinite(phi_j) || phi_j < 0.0) {
-    std::ostringstream os;
-    os << "JointTorqueController '" << who << "': parameter 'phi_j' is " << phi_j
-       << "; expected a finite number >= 0 (0: exact sign)";
-    throw Error(os.str());
-  }
+  using block_checks::CheckNonNegative;
+  using block_checks::CheckPositive;
+  CheckPositive(kKind, who, "h_m_hat", Vector(h_m_hat));
+  CheckPositive(kKind, who, "a_hat", Vector(a_hat));
+  CheckNonNegative(kKind, who, "d_h", Vector(d_h));
+  CheckNonNegative(kKind, who, "d_a", Vector(d_a));
+  CheckNonNegative(kKind, who, "p_j", Vector(p_j));
+  CheckPositive(kKind, who, "lambda_j", Vector(lambda_j));
+  CheckNonNegative(kKind, who, "n_j", Vector(n_j));
+  CheckNonNegative(kKind, who, "t_m", Vector(t_m));
+  CheckNonNegative(kKind, who, "phi_j", phi_j);  // 0: the exact sign
 }
 
 JointTorqueController::JointTorqueController(JointTorqueControllerParams params, std::string name)

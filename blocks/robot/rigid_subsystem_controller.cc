@@ -1,52 +1,32 @@
 // Rigid-subsystem controller (spec §5). See rigid_subsystem_controller.h.
 #include <blockwork/blocks/robot/rigid_subsystem_controller.h>
 
+#include <blockwork/blocks/block_checks.h>
+
 #include <Eigen/LU>
 
-#include <cmath>
-#include <sstream>
+#include <utility>
 
 namespace blockwork::robot {
 
 namespace {
-
-[[noreturn]] void Fail(const std::string& who, const std::string& param, const std::string& what) {
-  throw Error("RigidSubsystemController '" + who + "': parameter '" + param + "' " + what);
-}
-
-template <class V>
-void RequireAll(const std::string& who, const char* param, const V& v, bool allow_zero) {
-  for (int i = 0; i < v.size(); ++i) {
-    const double x = v(i);
-    if (!std::isfinite(x) || x < 0.0 || (!allow_zero && x == 0.0)) {
-      std::ostringstream os;
-      os << "entry " << i << " is " << x << "; expected a finite number "
-         << (allow_zero ? ">= 0" : "> 0");
-      Fail(who, param, os.str());
-    }
-  }
-}
-
+constexpr const char* kKind = "RigidSubsystemController";
 }  // namespace
 
 void RigidSubsystemControllerParams::Validate(const std::string& who) const {
-  geometry.Validate(("RigidSubsystemController '" + who + "'").c_str());
-  for (int i = 0; i < 2; ++i) {
-    if (sigma(i) != 0.0 && sigma(i) != 1.0) {
-      Fail(who, "sigma", "must have entries 0 or 1 (a selection matrix)");
-    }
-  }
-  if (!std::isfinite(k_s) || !(k_s > 0.0)) Fail(who, "k_s", "must be a finite number > 0");
-  RequireAll(who, "lambda_r", lambda_r, false);
-  RequireAll(who, "r", r, true);
-  RequireAll(who, "gamma_r", gamma_r, true);
+  using block_checks::CheckNonNegative;
+  using block_checks::CheckPositive;
+  geometry.Validate(kKind, who);
+  block_checks::CheckZeroOrOne(kKind, who, "sigma", Vector(sigma));  // a selection matrix
+  CheckPositive(kKind, who, "k_s", k_s);
+  CheckPositive(kKind, who, "lambda_r", Vector(lambda_r));
+  CheckNonNegative(kKind, who, "r", Vector(r));
+  CheckNonNegative(kKind, who, "gamma_r", Vector(gamma_r));
+  block_checks::CheckVectorSizeOrEmpty(kKind, who, "p_hat0", p_hat0, 5);
   if (p_hat0.size() != 0) {
-    if (p_hat0.size() != 5) {
-      Fail(who, "p_hat0", "has size " + std::to_string(p_hat0.size()) + "; expected 5 or empty");
-    }
-    if (!p_hat0.allFinite()) Fail(who, "p_hat0", "must be finite");
-  } else if (!std::isfinite(p_hat0_scale)) {
-    Fail(who, "p_hat0_scale", "must be finite");
+    block_checks::CheckFinite(kKind, who, "p_hat0", p_hat0);
+  } else {
+    block_checks::CheckFinite(kKind, who, "p_hat0_scale", p_hat0_scale);  // used only without p_hat0
   }
 }
 

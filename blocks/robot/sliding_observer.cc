@@ -1,28 +1,17 @@
 // Sliding observer of τ_j and τ̇_j (spec §7). See sliding_observer.h.
 #include <blockwork/blocks/robot/sliding_observer.h>
 
+#include <blockwork/blocks/block_checks.h>
+
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <string>
 
 namespace blockwork::robot {
 
 namespace {
 
-[[noreturn]] void Fail(const std::string& who, const char* param, double value, const char* expected) {
-  std::ostringstream os;
-  os << "SlidingObserver '" << who << "': parameter '" << param << "' is " << value << "; expected "
-     << expected;
-  throw Error(os.str());
-}
-
-void RequireDiag(const std::string& who, const char* param, const Vec2& v, bool allow_zero) {
-  for (int i = 0; i < 2; ++i) {
-    if (!std::isfinite(v(i)) || v(i) < 0.0 || (!allow_zero && v(i) == 0.0)) {
-      Fail(who, param, v(i), allow_zero ? "a finite number >= 0" : "a finite number > 0");
-    }
-  }
-}
+constexpr const char* kKind = "SlidingObserver";
 
 double Sat(double x, double eps) {
   if (eps > 0.0) return std::clamp(x / eps, -1.0, 1.0);
@@ -32,23 +21,33 @@ double Sat(double x, double eps) {
 }  // namespace
 
 void SlidingObserverParams::Validate(const std::string& who) const {
-  RequireDiag(who, "gamma_1", gamma_1, false);
-  RequireDiag(who, "lambda_0", lambda_0, true);
-  RequireDiag(who, "delta_gain", delta_gain, false);
-  if (!std::isfinite(k1) || k1 < 0.0) Fail(who, "k1", k1, "a finite number >= 0");
-  if (!std::isfinite(k2) || !(k2 > 0.0)) Fail(who, "k2", k2, "a finite number > 0");
-  if (!std::isfinite(delta) || !(delta > 0.0)) Fail(who, "delta", delta, "a finite number > 0");
-  if (!std::isfinite(phi) || !(phi >= 1.0)) Fail(who, "phi", phi, "a finite number >= 1");
-  if (!std::isfinite(eps_o) || eps_o < 0.0) Fail(who, "eps_o", eps_o, "a finite number >= 0 (0: exact sign)");
-  if (std::isnan(c_u) || !(c_u >= 0.0)) Fail(who, "c_u", c_u, "a number >= 0 (+inf: no cap)");
-  RequireDiag(who, "h_m_hat", h_m_hat, false);
-  RequireDiag(who, "a_hat", a_hat, false);
-  RequireDiag(who, "d_h", d_h, true);
-  RequireDiag(who, "d_a", d_a, true);
+  using block_checks::CheckNonNegative;
+  using block_checks::CheckPositive;
+  CheckPositive(kKind, who, "gamma_1", Vector(gamma_1));
+  CheckNonNegative(kKind, who, "lambda_0", Vector(lambda_0));
+  CheckPositive(kKind, who, "delta_gain", Vector(delta_gain));
+  CheckNonNegative(kKind, who, "k1", k1);
+  CheckPositive(kKind, who, "k2", k2);
+  CheckPositive(kKind, who, "delta", delta);
+  block_checks::CheckAtLeast(kKind, who, "phi", phi, 1.0);
+  CheckNonNegative(kKind, who, "eps_o", eps_o);                // 0: the exact sign
+  block_checks::CheckNonNegativeOrInf(kKind, who, "c_u", c_u);  // inf: no cap
+  CheckPositive(kKind, who, "h_m_hat", Vector(h_m_hat));
+  CheckPositive(kKind, who, "a_hat", Vector(a_hat));
+  CheckNonNegative(kKind, who, "d_h", Vector(d_h));
+  CheckNonNegative(kKind, who, "d_a", Vector(d_a));
   for (int i = 0; i < 2; ++i) {
     // The box must hold only positive inertias and compliances, or A⁻¹ is unbounded.
-    if (!(d_a(i) < a_hat(i))) Fail(who, "d_a", d_a(i), "< a_hat (A must stay positive)");
-    if (!(d_h(i) < h_m_hat(i))) Fail(who, "d_h", d_h(i), "< h_m_hat (H_m must stay positive)");
+    if (!(d_a(i) < a_hat(i))) {
+      block_checks::Throw(kKind, who, "d_a", block_checks::FormatVector(Vector(d_a)),
+                          "every entry < a_hat = " + block_checks::FormatVector(Vector(a_hat)) +
+                              " (entry " + std::to_string(i) + " is not; A must stay positive)");
+    }
+    if (!(d_h(i) < h_m_hat(i))) {
+      block_checks::Throw(kKind, who, "d_h", block_checks::FormatVector(Vector(d_h)),
+                          "every entry < h_m_hat = " + block_checks::FormatVector(Vector(h_m_hat)) +
+                              " (entry " + std::to_string(i) + " is not; H_m must stay positive)");
+    }
   }
 }
 

@@ -289,7 +289,7 @@ TEST(BadInput, RobotParametersOutOfRangeAreRejectedAtConstruction) {
     robot::JointTorqueControllerParams p;
     p.phi_j = -0.1;
     EXPECT_EQ(ErrorOf([&] { robot::JointTorqueController c(p, "tc"); }),
-              "JointTorqueController 'tc': parameter 'phi_j' is -0.1; expected a finite number >= 0 (0: exact sign)");
+              "JointTorqueController 'tc': parameter 'phi_j' is -0.1; expected a finite value >= 0");
   }
   {
     robot::SlidingObserverParams p;

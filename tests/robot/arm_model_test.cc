@@ -4,6 +4,8 @@
 
 #include <blockwork/framework/types.h>
 
+#include "support/error_of.h"
+
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
@@ -205,20 +207,16 @@ TEST_F(ArmModelTest, InverseKinematicsOutOfReachThrows) {
 
 TEST_F(ArmModelTest, GeometryValidationNamesTheParameter) {
   ArmGeometry g;
-  EXPECT_NO_THROW(g.Validate("Arm 'a'"));
+  EXPECT_EQ(test::ErrorOf([&] { g.Validate("Arm", "a"); }), "(no error)");
   g.l2 = -0.1;
-  try {
-    g.Validate("Arm 'a'");
-    FAIL() << "expected Error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("Arm 'a'"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("'l2'"), std::string::npos) << e.what();
-  }
+  EXPECT_EQ(test::ErrorOf([&] { g.Validate("Arm", "a"); }),
+            "Arm 'a': parameter 'l2' is -0.1; expected a finite value > 0");
   ArmGeometry g2;
   g2.g0 = -1.0;
-  EXPECT_THROW(g2.Validate("x"), Error);
+  EXPECT_EQ(test::ErrorOf([&] { g2.Validate("Arm", "x"); }),
+            "Arm 'x': parameter 'g0' is -1; expected a finite value >= 0");
   g2.g0 = 0.0;  // gravity off is allowed
-  EXPECT_NO_THROW(g2.Validate("x"));
+  EXPECT_EQ(test::ErrorOf([&] { g2.Validate("Arm", "x"); }), "(no error)");
 }
 
 }  // namespace

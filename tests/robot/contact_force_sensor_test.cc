@@ -9,6 +9,7 @@
 #include <blockwork/framework/simulator.h>
 
 #include "support/allocation_counter.h"
+#include "support/error_of.h"
 
 #include <gtest/gtest.h>
 
@@ -111,7 +112,8 @@ TEST(ContactForceSensorValidation, NonPositiveStiffnessThrowsNamingIt) {
       EXPECT_NE(m.find("K_s"), std::string::npos) << m;
     }
   }
-  EXPECT_THROW(ContactForceSensor({std::nan(""), 100.0}), Error);
+  EXPECT_EQ(test::ErrorOf([] { ContactForceSensor s({std::nan(""), 100.0}, "sensor"); }),
+            "ContactForceSensor 'sensor': parameter 'y_s' is nan; expected a finite value");
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <blockwork/framework/simulator.h>
 
 #include "support/allocation_counter.h"
+#include "support/error_of.h"
 #include "support/evaluation_allocations.h"
 
 #include <gtest/gtest.h>
@@ -20,17 +21,12 @@ namespace {
 TEST(DerivativeFilter, ValidatesParameters) {
   DerivativeFilterParams p;
   p.omega_f = 0.0;
-  try {
-    DerivativeFilter f(p, "df");
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("DerivativeFilter 'df'"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("omega_f"), std::string::npos) << msg;
-  }
+  EXPECT_EQ(test::ErrorOf([&] { DerivativeFilter f(p, "df"); }),
+            "DerivativeFilter 'df': parameter 'omega_f' is 0; expected a finite value > 0");
   p = {};
   p.size = 0;
-  EXPECT_THROW(DerivativeFilter(p, "df"), Error);
+  EXPECT_EQ(test::ErrorOf([&] { DerivativeFilter f(p, "df"); }),
+            "DerivativeFilter 'df': parameter 'size' is 0; expected a size > 0");
 }
 
 TEST(DerivativeFilter, FeedthroughAndFixedInputDerivatives) {

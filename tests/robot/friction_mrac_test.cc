@@ -8,6 +8,7 @@
 #include <blockwork/framework/simulator.h>
 
 #include "support/allocation_counter.h"
+#include "support/error_of.h"
 #include "support/evaluation_allocations.h"
 
 #include <gtest/gtest.h>
@@ -39,6 +40,10 @@ TEST(FrictionMRAC, ValidatesParameters) {
   p = {};
   p.f_min = 0.0;
   EXPECT_THROW(FrictionMRAC(p, "mrac"), Error);
+  p = {};
+  p.k_hat0 = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(test::ErrorOf([&] { FrictionMRAC m(p, "mrac"); }),
+            "FrictionMRAC 'mrac': parameter 'k_hat0' is inf; expected a finite value");
 }
 
 TEST(FrictionMRAC, PortsStateAndFeedthrough) {

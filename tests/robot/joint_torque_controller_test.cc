@@ -6,6 +6,7 @@
 #include <blockwork/framework/simulator.h>
 
 #include "support/allocation_counter.h"
+#include "support/error_of.h"
 #include "support/evaluation_allocations.h"
 
 #include <gtest/gtest.h>
@@ -16,22 +17,27 @@ namespace blockwork::robot {
 namespace {
 
 TEST(JointTorqueController, ValidatesParameters) {
+  auto error = [](const JointTorqueControllerParams& p) {
+    return test::ErrorOf([&] { JointTorqueController c(p, "jtc"); });
+  };
   JointTorqueControllerParams p;
   p.phi_j = -1.0;
-  try {
-    JointTorqueController c(p, "jtc");
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("JointTorqueController 'jtc'"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("phi_j"), std::string::npos) << msg;
-  }
+  EXPECT_EQ(error(p), "JointTorqueController 'jtc': parameter 'phi_j' is -1; expected a finite value >= 0");
   p = {};
   p.a_hat = Vec2(0.012, 0.0);
-  EXPECT_THROW(JointTorqueController(p, "jtc"), Error);
+  EXPECT_EQ(error(p),
+            "JointTorqueController 'jtc': parameter 'a_hat' is [0.012, 0]; "
+            "expected every entry finite and > 0 (entry 1 is not)");
   p = {};
+  p.d_h(0) = -0.1;  // a bound may be 0, not negative
+  EXPECT_EQ(error(p),
+            "JointTorqueController 'jtc': parameter 'd_h' is [-0.1, 0.22]; "
+            "expected every entry finite and >= 0 (entry 0 is not)");
+  p = {};
+  p.d_h.setZero();
+  p.p_j.setZero();
   p.phi_j = 0.0;  // exact sign is a setting
-  EXPECT_NO_THROW(JointTorqueController(p, "jtc"));
+  EXPECT_EQ(error(p), "(no error)");
 }
 
 TEST(JointTorqueController, Feedthrough) {

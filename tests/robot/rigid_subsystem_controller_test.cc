@@ -10,6 +10,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include "support/allocation_counter.h"
+#include "support/error_of.h"
 #include "support/evaluation_allocations.h"
 
 #include <gtest/gtest.h>
@@ -36,28 +37,42 @@ void FixInputs(const RigidSubsystemController& ctrl, Context& c, const Vec2& q, 
 }
 
 TEST(RigidSubsystemController, ValidatesParameters) {
+  auto error = [](const RigidSubsystemControllerParams& p) {
+    return test::ErrorOf([&] { RigidSubsystemController c(p, "rc"); });
+  };
+  const std::string rc = "RigidSubsystemController 'rc': parameter ";
   RigidSubsystemControllerParams p;
   p.lambda_r = Vec2(250.0, 0.0);
-  try {
-    RigidSubsystemController bad(p, "rc");
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("RigidSubsystemController 'rc'"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("lambda_r"), std::string::npos) << msg;
-  }
+  EXPECT_EQ(error(p), rc + "'lambda_r' is [250, 0]; expected every entry finite and > 0 (entry 1 is not)");
   p = {};
   p.gamma_r(2) = -1.0;
-  EXPECT_THROW(RigidSubsystemController(p, "rc"), Error);
+  EXPECT_EQ(error(p),
+            rc + "'gamma_r' is [0.1, 0.1, -1, 0.1, 0.1]; expected every entry finite and >= 0 (entry 2 is not)");
+  p = {};
+  p.sigma = Vec2(1.0, 0.5);
+  EXPECT_EQ(error(p), rc + "'sigma' is [1, 0.5]; expected every entry 0 or 1 (entry 1 is not)");
+  p = {};
+  p.k_s = 0.0;
+  EXPECT_EQ(error(p), rc + "'k_s' is 0; expected a finite value > 0");
   p = {};
   p.p_hat0 = Vector::Ones(3);
-  EXPECT_THROW(RigidSubsystemController(p, "rc"), Error);
+  EXPECT_EQ(error(p), rc + "'p_hat0' is of size 3; expected size 5 or empty");
+  p.p_hat0 = Vector::Ones(5);
+  p.p_hat0(4) = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(error(p), rc + "'p_hat0' is [1, 1, 1, 1, inf]; expected every entry finite (entry 4 is not)");
+  p.p_hat0(4) = 1.0;
+  p.p_hat0_scale = std::numeric_limits<double>::quiet_NaN();  // unused when p_hat0 is given
+  EXPECT_EQ(error(p), "(no error)");
+  p.p_hat0.resize(0);
+  EXPECT_EQ(error(p), rc + "'p_hat0_scale' is nan; expected a finite value");
   p = {};
   p.geometry.m2 = 0.0;
-  EXPECT_THROW(RigidSubsystemController(p, "rc"), Error);
+  EXPECT_EQ(error(p), rc + "'m2' is 0; expected a finite value > 0");
   p = {};
   p.gamma_r.setZero();  // the no_adaptation ablation is a valid setting
-  EXPECT_NO_THROW(RigidSubsystemController(p, "rc"));
+  p.r.setZero();
+  p.sigma = Vec2(0.0, 1.0);
+  EXPECT_EQ(error(p), "(no error)");
 }
 
 TEST(RigidSubsystemController, PortsStateAndFeedthrough) {

@@ -677,9 +677,9 @@ TEST_F(RobotBlockTypes, ValidateErrorsNameTheBlock) {
                 HasSubstr(c.out_of_range.message));
   });
   EXPECT_THAT(ErrorOf([] { MakeBlock("flexible_joint_arm", "arm", {{"m2", {0.0}}}); }),
-              HasSubstr("FlexibleJointArm 'arm': parameter 'm2' is 0; expected a finite number > 0"));
+              HasSubstr("FlexibleJointArm 'arm': parameter 'm2' is 0; expected a finite value > 0"));
   EXPECT_THAT(ErrorOf([] { MakeBlock("rigid_subsystem_controller", "c", {{"sigma", {0.5}}}); }),
-              HasSubstr("RigidSubsystemController 'c': parameter 'sigma' must have entries 0 or 1"));
+              HasSubstr("RigidSubsystemController 'c': parameter 'sigma' is [0.5, 0.5]; expected every entry 0 or 1"));
   EXPECT_THAT(ErrorOf([] { MakeBlock("hybrid_reference", "r", {{"T_f", {8.0}}}); }),
               HasSubstr("HybridReference 'r': parameter 't1' is 2.5; expected T_f/4 = 2"));
   EXPECT_THAT(ErrorOf([] { MakeBlock("friction_mrac", "m", {{"v_min", {2e-3}}}); }),

@@ -6,6 +6,7 @@
 #include <blockwork/framework/simulator.h>
 
 #include "support/allocation_counter.h"
+#include "support/error_of.h"
 #include "support/evaluation_allocations.h"
 
 #include <gtest/gtest.h>
@@ -16,25 +17,39 @@ namespace blockwork::robot {
 namespace {
 
 TEST(SlidingObserver, ValidatesParameters) {
+  auto error = [](const SlidingObserverParams& p) {
+    return test::ErrorOf([&] { SlidingObserver o(p, "obs"); });
+  };
+  const std::string obs = "SlidingObserver 'obs': parameter ";
   SlidingObserverParams p;
   p.phi = 0.5;
-  try {
-    SlidingObserver o(p, "obs");
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("SlidingObserver 'obs'"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("'phi'"), std::string::npos) << msg;
-  }
+  EXPECT_EQ(error(p), obs + "'phi' is 0.5; expected a finite value >= 1");
+  p.phi = 1.0;  // the bound itself is allowed
+  EXPECT_EQ(error(p), "(no error)");
   p = {};
-  p.d_a = Vec2(0.02, 0.02);  // box would contain A ≤ 0
-  EXPECT_THROW(SlidingObserver(p, "obs"), Error);
+  p.d_a = Vec2(0.002, 0.02);  // box would contain A ≤ 0
+  EXPECT_EQ(error(p), obs + "'d_a' is [0.002, 0.02]; expected every entry < a_hat = [0.012, 0.012] "
+                            "(entry 1 is not; A must stay positive)");
+  p = {};
+  p.d_h = Vec2(1.2, 0.0);  // box would contain H_m = 0
+  EXPECT_EQ(error(p), obs + "'d_h' is [1.2, 0]; expected every entry < h_m_hat = [1.2, 1.2] "
+                            "(entry 0 is not; H_m must stay positive)");
   p = {};
   p.delta = 0.0;
-  EXPECT_THROW(SlidingObserver(p, "obs"), Error);
+  EXPECT_EQ(error(p), obs + "'delta' is 0; expected a finite value > 0");
   p = {};
+  p.gamma_1(1) = 0.0;
+  EXPECT_EQ(error(p), obs + "'gamma_1' is [20, 0]; expected every entry finite and > 0 (entry 1 is not)");
+  p = {};
+  p.c_u = -1.0;
+  EXPECT_EQ(error(p), obs + "'c_u' is -1; expected a value >= 0 (inf allowed)");
   p.c_u = 10.0;  // the noise ablation's cap
-  EXPECT_NO_THROW(SlidingObserver(p, "obs"));
+  EXPECT_EQ(error(p), "(no error)");
+  p = {};
+  p.eps_o = 0.0;  // the exact sign
+  p.k1 = 0.0;
+  p.lambda_0.setZero();
+  EXPECT_EQ(error(p), "(no error)");
 }
 
 TEST(SlidingObserver, DerivedUncertaintyBounds) {
