@@ -2,6 +2,7 @@
 #include <blockwork/blocks/robot/friction_mrac.h>
 
 #include <blockwork/blocks/block_checks.h>
+#include <blockwork/blocks/robot/switching.h>
 
 #include <cmath>
 
@@ -82,7 +83,7 @@ void FrictionMRAC::DoCalcTimeDerivatives(const Context& c, VectorRef derivatives
   const double nu = c.input(xd_)(0);
   const double nu_dot = c.input(xdd_)(0);
   const double s = std::abs(nu);
-  const double s_dot = (nu > 0.0 ? 1.0 : -1.0) * nu_dot;  // s > v_min > 0 here
+  const double s_dot = Sign(nu) * nu_dot;  // s > v_min > 0 here, so Sign(nu) is ±1
   const double f_t = c.input(f_s_)(0);
   const double w = std::abs(c.input(f_s_)(1));
   const double mu_m = std::abs(f_t) / w;

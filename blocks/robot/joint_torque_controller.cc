@@ -2,6 +2,7 @@
 #include <blockwork/blocks/robot/joint_torque_controller.h>
 
 #include <blockwork/blocks/block_checks.h>
+#include <blockwork/blocks/robot/switching.h>
 
 #include <cmath>
 
@@ -39,14 +40,6 @@ JointTorqueController::JointTorqueController(JointTorqueControllerParams params,
       &JointTorqueController::CalcU);
   s_out_ = DeclareVectorOutputPort("s", 2, Feedthrough::On({tau_j_, tau_j_dot_, tau_md_, tau_md_dot_}),
                                    &JointTorqueController::CalcS);
-}
-
-double JointTorqueController::Saturate(double x, double phi) {
-  if (phi > 0.0) {
-    const double r = x / phi;
-    return r > 1.0 ? 1.0 : (r < -1.0 ? -1.0 : r);
-  }
-  return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0);
 }
 
 void JointTorqueController::CalcS(const Context& c, VectorRef out) const {

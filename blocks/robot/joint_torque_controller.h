@@ -10,7 +10,8 @@
 // With A = H_m K_j⁻¹ the true torque dynamics are A τ̈_j = u − τ_j − H_m q̈,
 // so A ṡ = −P_J s − G_J sat(s/φ_J) + (Ĥ_m−H_m) q̈ + (Â−A)(τ̈_md − Λ_J ė_τ),
 // and G_J dominates the bracket. The spec adds Â τ̈_md (missing in the
-// paper's eq. 30) and its bound in G_J. φ_J = 0 gives the paper's sign(s).
+// paper's eq. 30) and its bound in G_J. sat(s/φ_J) is Saturate(s, φ_J) of
+// switching.h; φ_J = 0 gives the paper's sign(s).
 //
 // Inputs (all size 2): tau_j (measured), tau_j_dot (observer x̂_2), tau_md,
 //   tau_md_dot, tau_md_ddot, qdd (link acceleration).
@@ -54,9 +55,6 @@ class JointTorqueController final : public LeafSystem {
   InputPortIndex qdd_port() const { return qdd_; }
   OutputPortIndex u_port() const { return u_out_; }
   OutputPortIndex s_port() const { return s_out_; }
-
-  /// sat(x/φ) for φ > 0, sign(x) (with sign(0) = 0) for φ = 0.
-  static double Saturate(double x, double phi);
 
  private:
   void CalcU(const Context& context, VectorRef out) const;

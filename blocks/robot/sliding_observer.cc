@@ -2,6 +2,7 @@
 #include <blockwork/blocks/robot/sliding_observer.h>
 
 #include <blockwork/blocks/block_checks.h>
+#include <blockwork/blocks/robot/switching.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,11 +13,6 @@ namespace blockwork::robot {
 namespace {
 
 constexpr const char* kKind = "SlidingObserver";
-
-double Sat(double x, double eps) {
-  if (eps > 0.0) return std::clamp(x / eps, -1.0, 1.0);
-  return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0);
-}
 
 }  // namespace
 
@@ -117,7 +113,7 @@ void SlidingObserver::DoCalcTimeDerivatives(const Context& c, VectorRef derivati
   const Vec2 l2 = Lambda2Of(l1, u_minus_x1, qdd);  // one exp per evaluation, not two
   for (int i = 0; i < 2; ++i) {
     const double x1_err = x(i) - x1(i);
-    const double sw = Sat(x1_err, params_.eps_o);
+    const double sw = Saturate(x1_err, params_.eps_o);
     const double gamma_2 = l2(i) / l1(i) * params_.gamma_1(i);
     derivatives(i) = -params_.gamma_1(i) * x1_err - l1(i) * sw + x(2 + i);
     derivatives(2 + i) = -gamma_2 * x1_err - l2(i) * sw + a_hat_inv_(i) * u_minus_x1(i) -

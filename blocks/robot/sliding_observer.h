@@ -8,7 +8,7 @@
 //   Λ_1(t) = Λ_0 e^(−k_1 t) + k_2 I                                      (eq. 51)
 //   Λ_2,ii = φ Λ_1,ii [Δ_ii + (D_Ainv,ii min(|u_i − x_1,i|, c_u) + D_K,ii |q̈_i|) / δ]  (eq. 48)
 //   Γ_2 = Λ_1⁻¹ Λ_2 Γ_1                                                  (eq. 48)
-//   K̂_j = Â⁻¹ Ĥ_m.
+//   K̂_j = Â⁻¹ Ĥ_m,  sat(x̃_1/ε_o) = Saturate(x̃_1, ε_o) of switching.h (ε_o = 0: sign).
 // The model is A τ̈_j = u − τ_j − H_m q̈ (A = H_m K_j⁻¹), i.e.
 // τ̈_j = A⁻¹(u − τ_j) − K_j q̈; the uncertainty terms of eq. (37) are
 // (Â⁻¹ − A⁻¹)(u − x_1) and −(K̂_j − K_j) q̈, bounded by

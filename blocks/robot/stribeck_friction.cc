@@ -31,11 +31,6 @@ double FrictionCoefficient(const StribeckFrictionParams& p, double s) {
   return p.mu_c + (p.rho / p.k) * s + (p.mu_s - p.mu_c) * std::exp(-p.k * s);
 }
 
-double SignFunction(SignMode mode, double nu, double eps_v) {
-  if (mode == SignMode::kTanh) return std::tanh(nu / eps_v);
-  return nu > 0.0 ? 1.0 : (nu < 0.0 ? -1.0 : 0.0);
-}
-
 StribeckFriction::StribeckFriction(StribeckFrictionParams params, std::string name)
     : LeafSystem(name), params_(params) {
   params_.Validate(name);

@@ -17,13 +17,12 @@
 //          ε_v 1e-3 m/s}.
 #pragma once
 
+#include <blockwork/blocks/robot/switching.h>
 #include <blockwork/framework/leaf_system.h>
 
 #include <string>
 
 namespace blockwork::robot {
-
-enum class SignMode { kExact, kTanh };
 
 struct StribeckFrictionParams {
   double mu_s{0.2};    // static coefficient μ(0)
@@ -39,9 +38,8 @@ struct StribeckFrictionParams {
 };
 
 /// μ(s) = μ_c + (ρ/k) s + (μ_s − μ_c) e^(−k s), for sliding speed s ≥ 0.
+/// (sgn(ν) is SignFunction of switching.h, shared with FrictionMRAC.)
 double FrictionCoefficient(const StribeckFrictionParams& p, double s);
-/// sgn(ν) (0 at ν = 0) or tanh(ν/ε_v).
-double SignFunction(SignMode mode, double nu, double eps_v);
 
 class StribeckFriction final : public LeafSystem {
  public:

@@ -115,10 +115,6 @@ TEST(JointTorqueController, SmallBoundaryLayerMatchesSignLaw) {
   const Vec2 hand_layer = HandLaw(near, &Sat, 1.0);
   EXPECT_NEAR(u_layer(0), hand_layer(0), 1e-10 * std::abs(hand_layer(0)));
   EXPECT_NEAR(u_layer(1), hand_layer(1), 1e-10 * std::abs(hand_layer(1)));
-  // s = 0 exactly with the exact sign: no switching term.
-  EXPECT_EQ(JointTorqueController::Saturate(0.0, 0.0), 0.0);
-  EXPECT_EQ(JointTorqueController::Saturate(-3.0, 0.0), -1.0);
-  EXPECT_EQ(JointTorqueController::Saturate(0.25, 0.5), 0.5);
 }
 
 // Flexible subsystem alone: link motion q(t) is prescribed, the motor obeys

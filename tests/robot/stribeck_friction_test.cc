@@ -78,18 +78,6 @@ TEST(StribeckFrictionModel, ClosedFormSlopeIsTheDifferentialFormsRightHandSide) 
   }
 }
 
-TEST(StribeckFrictionModel, SignFunctions) {
-  EXPECT_EQ(SignFunction(SignMode::kExact, 0.3, 1e-3), 1.0);
-  EXPECT_EQ(SignFunction(SignMode::kExact, -1e-12, 1e-3), -1.0);
-  EXPECT_EQ(SignFunction(SignMode::kExact, 0.0, 1e-3), 0.0);
-  EXPECT_EQ(SignFunction(SignMode::kTanh, 0.0, 1e-3), 0.0);
-  EXPECT_NEAR(SignFunction(SignMode::kTanh, 1e-3, 1e-3), std::tanh(1.0), 1e-15);
-  EXPECT_NEAR(SignFunction(SignMode::kTanh, -2e-3, 1e-3), -std::tanh(2.0), 1e-15);
-  // Far from zero the regularization is invisible.
-  EXPECT_NEAR(SignFunction(SignMode::kTanh, 0.02, 1e-3), 1.0, 1e-15);
-  EXPECT_NEAR(SignFunction(SignMode::kTanh, -0.02, 1e-3), -1.0, 1e-15);
-}
-
 class StribeckFrictionBlockTest : public ::testing::Test {
  protected:
   void Set(const StribeckFriction& b, Context& c, double nu, double f_n) {

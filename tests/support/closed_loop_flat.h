@@ -1,11 +1,12 @@
-// The paper's 25-state closed loop (spec closed-loop.md §1–§8) written as
+// The paper's 25-state closed loop (docs/model.md §1–§8) written as
 // one flat C++ function: the baseline that the diagram
 // (diagrams/paper_closed_loop.h, nominal variant, torque noise 0) is
 // measured against. Benchmarks and tests only.
 //
 // It evaluates the blocks' equations in the blocks' own order with the same
 // math kernels (blocks/robot/arm_model.h, EvaluateHybridReference,
-// FrictionCoefficient, SignFunction, DeriveObserverBounds), so it agrees
+// FrictionCoefficient, DeriveObserverBounds, and blocks/robot/switching.h's
+// Sign, Saturate, SignFunction), so it agrees
 // with the diagram's derivatives to rounding. The state offsets are read
 // from the diagram once, so the flat function takes the diagram's state
 // vector as is.
@@ -16,6 +17,7 @@
 #include <blockwork/blocks/robot/joint_torque_controller.h>
 #include <blockwork/blocks/robot/sliding_observer.h>
 #include <blockwork/blocks/robot/stribeck_friction.h>
+#include <blockwork/blocks/robot/switching.h>
 #include <blockwork/diagrams/paper_closed_loop.h>
 
 #include <Eigen/LU>
@@ -122,7 +124,7 @@ class FlatClosedLoop {
                          jp.t_m(i) + jp.n_j(i);
       u(i) = tau_j_meas(i) + jp.h_m_hat(i) * qdd(i) + jp.a_hat(i) * tau_md_ddot(i) -
              jp.a_hat(i) * jp.lambda_j(i) * ed_tau(i) - jp.p_j(i) * s(i) -
-             g_j * JointTorqueController::Saturate(s(i), jp.phi_j);
+             g_j * Saturate(s(i), jp.phi_j);
     }
 
     // ---- derivatives --------------------------------------------------------
@@ -150,8 +152,7 @@ class FlatClosedLoop {
       const double l2 =
           op.phi * l1(i) * (op.delta_gain(i) + (bounds_.d_ainv(i) * du + bounds_.d_k(i) * std::abs(qdd(i))) / op.delta);
       const double x1_err = x[observer_ + i] - tau_j_meas(i);
-      const double sw = op.eps_o > 0.0 ? std::clamp(x1_err / op.eps_o, -1.0, 1.0)
-                                       : (x1_err > 0.0 ? 1.0 : (x1_err < 0.0 ? -1.0 : 0.0));
+      const double sw = Saturate(x1_err, op.eps_o);
       const double gamma_2 = l2 / l1(i) * op.gamma_1(i);
       xdot[observer_ + i] = -op.gamma_1(i) * x1_err - l1(i) * sw + x[observer_ + 2 + i];
       xdot[observer_ + 2 + i] =
@@ -165,7 +166,7 @@ class FlatClosedLoop {
       for (int i = 0; i < 4; ++i) xdot[mrac_ + i] = 0.0;
     } else {
       const double lambda_hat = x[mrac_ + 1], rho_hat = x[mrac_ + 2], k_hat = x[mrac_ + 3];
-      const double s_dot = (nu > 0.0 ? 1.0 : -1.0) * Xdd(0);
+      const double s_dot = Sign(nu) * Xdd(0);  // s > v_min > 0 here, so Sign(nu) is ±1
       const double mu_m = std::abs(F_s(0)) / w_s;
       const double mu_err = mu_hat - mu_m;
       const double coupling = w_s * sgn * s_prime(0);
