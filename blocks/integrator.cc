@@ -21,10 +21,8 @@ void Integrator::Init(const Vector& initial_value) {
   block_checks::CheckFinite("Integrator", name(), "initial_value", initial_value);
   DeclareContinuousState(initial_value);
   u_ = DeclareInputPort("u", size_);
-  y_ = DeclareVectorOutputPort("y", size_, Feedthrough::None(), &Integrator::CalcY);
+  y_ = DeclareStateOutputPort("y", 0, size_);  // a view of the state: nothing computes or copies y
 }
-
-void Integrator::CalcY(const Context& context, VectorRef y) const { y = context.continuous_state(); }
 
 void Integrator::DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const {
   derivatives = context.input(u_);

@@ -1,7 +1,8 @@
 // Integrator: vector integrator with an initial value.
 //
 //   input ports:  u (size n)
-//   output ports: y (size n), Feedthrough::None (the output is the state)
+//   output ports: y (size n), a view of the state (no computation, no
+//                 feedthrough)
 //   state:        continuous x (size n), default x(t0) = initial_value
 //   parameters:   initial_value (the default continuous state; change the
 //                 context's continuous state to start elsewhere)
@@ -29,7 +30,6 @@ class Integrator final : public LeafSystem {
 
  private:
   void Init(const Vector& initial_value);
-  void CalcY(const Context& context, VectorRef y) const;
   void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;
 
   int size_;

@@ -25,6 +25,8 @@ TEST(Integrator, DerivativeIsInputAndOutputIsState) {
   EXPECT_EQ(integ.num_continuous_states(), 2);
   EXPECT_TRUE(integ.get_output_port().feedthrough().empty());  // output is the state
   EXPECT_FALSE(integ.get_output_port().HasDirectFeedthrough(integ.u()));
+  EXPECT_TRUE(integ.get_output_port().is_state_view());  // y is x itself: nothing computes it
+  EXPECT_EQ(integ.get_output_port().state_offset(), 0);
   auto ctx = integ.CreateDefaultContext();
   EXPECT_EQ(ctx->continuous_state(), Vec({1.0, -2.0}));
   EXPECT_EQ(integ.get_output_port().Eval(*ctx), Vec({1.0, -2.0}));
