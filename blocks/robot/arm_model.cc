@@ -1,4 +1,4 @@
-// Rigid-body model of the 2-DOF planar arm (spec §1). See arm_model.h.
+// Rigid-body model of the 2-DOF planar arm (docs/model.md §1). See arm_model.h.
 #include <blockwork/blocks/robot/arm_model.h>
 
 #include <blockwork/blocks/block_checks.h>

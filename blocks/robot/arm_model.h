@@ -1,4 +1,4 @@
-// Rigid-body model of the 2-DOF planar arm with point masses (spec §1), as
+// Rigid-body model of the 2-DOF planar arm with point masses (docs/model.md §1), as
 // free functions that the plant block and the controllers share.
 //
 //   M(q) q̈ + C(q,q̇) q̇ + G(q) = τ_j − Jᵀ(q) F_s       (paper eq. 1, joint space)
@@ -17,7 +17,7 @@ using Mat2 = Eigen::Matrix2d;
 using Vec5 = Eigen::Matrix<double, 5, 1>;
 using Mat25 = Eigen::Matrix<double, 2, 5>;
 
-/// Link geometry and masses (spec §1 table). All values SI.
+/// Link geometry and masses (docs/model.md §1). All values SI.
 struct ArmGeometry {
   double m1{26.3};
   double m2{15.0};

@@ -1,4 +1,4 @@
-// Second-order state-variable derivative filter (spec §6). See derivative_filter.h.
+// Second-order state-variable derivative filter (docs/model.md §6). See derivative_filter.h.
 #include <blockwork/blocks/robot/derivative_filter.h>
 
 #include <blockwork/blocks/block_checks.h>

@@ -1,4 +1,4 @@
-// Friction MRAC (spec §8). See friction_mrac.h.
+// Friction MRAC (docs/model.md §8). See friction_mrac.h.
 #include <blockwork/blocks/robot/friction_mrac.h>
 
 #include <blockwork/blocks/block_checks.h>

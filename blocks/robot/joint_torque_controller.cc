@@ -1,4 +1,4 @@
-// Joint torque controller (spec §6). See joint_torque_controller.h.
+// Joint torque controller (docs/model.md §6). See joint_torque_controller.h.
 #include <blockwork/blocks/robot/joint_torque_controller.h>
 
 #include <blockwork/blocks/block_checks.h>

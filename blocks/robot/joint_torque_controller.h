@@ -1,6 +1,6 @@
 // JointTorqueController: sliding-mode controller of the flexible (motor +
 // spring) subsystem that makes the joint torque τ_j track τ_md.
-// Spec §6, paper eqs. (27)–(33).
+// docs/model.md §6, paper eqs. (27)–(33).
 //
 //   e_τ = τ_j − τ_md,   ė_τ = τ̇_j − τ̇_md   (τ̇_j from the observer)
 //   s   = ė_τ + Λ_J e_τ                                              (eq. 27)
@@ -17,7 +17,7 @@
 //   tau_md_dot, tau_md_ddot, qdd (link acceleration).
 // Outputs: u (2, motor torque; reads every input — a static law),
 //          s (2, sliding variable; reads tau_j, tau_j_dot, tau_md, tau_md_dot).
-// State: none. u is not saturated (spec §6 Decision).
+// State: none. u is not saturated (docs/model.md §6).
 #pragma once
 
 #include <blockwork/blocks/robot/arm_model.h>

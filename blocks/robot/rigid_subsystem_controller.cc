@@ -1,4 +1,4 @@
-// Rigid-subsystem controller (spec §5). See rigid_subsystem_controller.h.
+// Rigid-subsystem controller (docs/model.md §5). See rigid_subsystem_controller.h.
 #include <blockwork/blocks/robot/rigid_subsystem_controller.h>
 
 #include <blockwork/blocks/block_checks.h>

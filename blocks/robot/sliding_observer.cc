@@ -1,4 +1,4 @@
-// Sliding observer of τ_j and τ̇_j (spec §7). See sliding_observer.h.
+// Sliding observer of τ_j and τ̇_j (docs/model.md §7). See sliding_observer.h.
 #include <blockwork/blocks/robot/sliding_observer.h>
 
 #include <blockwork/blocks/block_checks.h>

@@ -1,6 +1,6 @@
 // SlidingObserver: sliding-mode observer of the joint torque x_1 = τ_j and
 // its time derivative x_2 = τ̇_j, robust to the uncertainty of H_m and A.
-// Spec §7, paper eqs. (36)–(51).
+// docs/model.md §7, paper eqs. (36)–(51).
 //
 //   x̃_1 = x̂_1 − x_1
 //   dx̂_1/dt = −Γ_1 x̃_1 − Λ_1(t) sat(x̃_1/ε_o) + x̂_2                    (eq. 36)

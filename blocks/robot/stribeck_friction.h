@@ -1,4 +1,4 @@
-// StribeckFriction: friction between the tool and the surface (spec §3;
+// StribeckFriction: friction between the tool and the surface (docs/model.md §3;
 // paper eq. 5, read with ṡ = d|ν|/dt in place of ν·dν/dt).
 //
 //   ν = ẋ_x (sliding velocity),  s = |ν|,  w = |f_n| (normal load)
@@ -31,7 +31,7 @@ struct StribeckFrictionParams {
   double k{10.0};      // decay rate of the Stribeck term [s/m]
   SignMode sign_mode{SignMode::kTanh};
   double eps_v{1e-3};  // tanh regularization width [m/s]
-  /// λ = k μ_c + ρ/k (derived, spec §3).
+  /// λ = k μ_c + ρ/k (derived, docs/model.md §3).
   double lambda() const { return k * mu_c + rho / k; }
   /// Requires 0 ≤ μ_c ≤ μ_s, ρ ≥ 0, k > 0, ε_v > 0, all finite.
   void Validate(const std::string& name) const;

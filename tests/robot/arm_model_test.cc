@@ -1,4 +1,4 @@
-// Tests of the rigid-body arm model (spec §1): regressor identity,
+// Tests of the rigid-body arm model (docs/model.md §1): regressor identity,
 // Christoffel structure, gravity as a potential gradient, kinematics.
 #include <blockwork/blocks/robot/arm_model.h>
 

@@ -1,4 +1,4 @@
-// Tests of the ContactForceSensor block (spec §2): unilateral spring force,
+// Tests of the ContactForceSensor block (docs/model.md §2): unilateral spring force,
 // contact indicator, penetration witness.
 #include <blockwork/blocks/robot/contact_force_sensor.h>
 

@@ -1,4 +1,4 @@
-// Tests of DerivativeFilter (spec §6): critically damped second-order
+// Tests of DerivativeFilter (docs/model.md §6): critically damped second-order
 // state-variable filter, Y/U = ω_f²/(s+ω_f)².
 #include <blockwork/blocks/robot/derivative_filter.h>
 

@@ -1,4 +1,4 @@
-// Tests of FrictionMRAC (spec §8, paper eq. 14 made consistent).
+// Tests of FrictionMRAC (docs/model.md §8, paper eq. 14 made consistent).
 #include <blockwork/blocks/robot/friction_mrac.h>
 
 #include <blockwork/blocks/robot/arm_model.h>
@@ -117,7 +117,7 @@ TEST(FrictionMRAC, EstimatedForceUsesSharedSignFunction) {
 // dμ/dt = ṡ (λ + ρ s − k μ),
 //   d/dt [½ μ̃² + ½ ρ_f (λ̃² + ρ̃² + k̃²)] = −(η + |k̂ṡ| + k̂ṡ) μ̃² − μ̃ w sgn(ν) s'_x,
 // whose last term cancels the controller's s'ᵀ(F̂_t − F_t) = s'_x w sgn(ν) μ̃
-// (spec §8). Check the identity at arbitrary estimates.
+// (docs/model.md §8). Check the identity at arbitrary estimates.
 TEST(FrictionMRAC, UpdateLawMakesLyapunovDerivativeExact) {
   const StribeckFrictionParams fp;  // the true friction
   FrictionMracParams p;

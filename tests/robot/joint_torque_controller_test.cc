@@ -1,4 +1,4 @@
-// Tests of JointTorqueController (spec §6, paper eqs. 27–33).
+// Tests of JointTorqueController (docs/model.md §6, paper eqs. 27–33).
 #include <blockwork/blocks/robot/joint_torque_controller.h>
 
 #include <blockwork/blocks/time_function_source.h>

@@ -1,4 +1,4 @@
-// Tests of RigidSubsystemController (spec §5, paper eqs. 8–13).
+// Tests of RigidSubsystemController (docs/model.md §5, paper eqs. 8–13).
 #include <blockwork/blocks/robot/rigid_subsystem_controller.h>
 
 #include <blockwork/blocks/constant.h>
@@ -93,7 +93,7 @@ TEST(RigidSubsystemController, PortsStateAndFeedthrough) {
     EXPECT_FALSE(s.HasDirectFeedthrough(ctrl.f_n_port()));
     EXPECT_FALSE(s.HasDirectFeedthrough(ctrl.ft_hat_port()));
   }
-  // p̂(0) = 0.8 p (spec §5).
+  // p̂(0) = 0.8 p (docs/model.md §5).
   auto c = ctrl.CreateDefaultContext();
   const Vec5 p = LinkParameters(ArmGeometry{});
   for (int i = 0; i < 5; ++i) EXPECT_DOUBLE_EQ(c->continuous_state()(i), 0.8 * p(i));

@@ -1,4 +1,4 @@
-// Tests of SlidingObserver (spec §7, paper eqs. 36–51).
+// Tests of SlidingObserver (docs/model.md §7, paper eqs. 36–51).
 #include <blockwork/blocks/robot/sliding_observer.h>
 
 #include <blockwork/blocks/time_function_source.h>

@@ -1,4 +1,4 @@
-// Tests of the StribeckFriction block and its free functions (spec §3).
+// Tests of the StribeckFriction block and its free functions (docs/model.md §3).
 #include <blockwork/blocks/robot/stribeck_friction.h>
 
 #include <blockwork/framework/context.h>
@@ -17,7 +17,7 @@ namespace {
 TEST(StribeckFrictionModel, StaticValueAndDerivedLambda) {
   const StribeckFrictionParams p;
   EXPECT_EQ(FrictionCoefficient(p, 0.0), p.mu_s);
-  EXPECT_NEAR(p.lambda(), 1.6, 1e-15);  // k μ_c + ρ/k, spec §3
+  EXPECT_NEAR(p.lambda(), 1.6, 1e-15);  // k μ_c + ρ/k, docs/model.md §3
   // μ_c = λ/k − ρ/k² (the paper's eq. 5 relation).
   EXPECT_NEAR(p.lambda() / p.k - p.rho / (p.k * p.k), p.mu_c, 1e-15);
 }
