@@ -1,4 +1,4 @@
-// Rigid-body model of the 2-DOF planar arm with point masses (spec §1), as
+// Rigid-body model of the 2-DOF planar arm with point masses (docs/model.md §1), as
 // free functions that the plant block and the controllers share.
 //
 //   M(q) q̈ + C(q,q̇) q̇ + G(q) = τ_j − Jᵀ(q) F_s       (paper eq. 1, joint space)
@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include <string>
+
 namespace blockwork::robot {
 
 using Vec2 = Eigen::Vector2d;
@@ -15,15 +17,17 @@ using Mat2 = Eigen::Matrix2d;
 using Vec5 = Eigen::Matrix<double, 5, 1>;
 using Mat25 = Eigen::Matrix<double, 2, 5>;
 
-/// Link geometry and masses (spec §1 table). All values SI.
+/// Link geometry and masses (docs/model.md §1). All values SI.
 struct ArmGeometry {
   double m1{26.3};
   double m2{15.0};
   double l1{0.44};
   double l2{0.38};
   double g0{9.81};
-  /// Throws blockwork::Error if a mass or length is not positive or g0 < 0.
-  void Validate(const char* who) const;
+  /// Throws blockwork::Error naming the block (`kind` '`name`') that holds
+  /// this geometry if a mass or length is not finite and > 0 or g0 is not
+  /// finite and >= 0.
+  void Validate(const std::string& kind, const std::string& name) const;
 };
 
 /// p = [(m1+m2) l1², m2 l2², m2 l1 l2, (m1+m2) l1 g0, m2 l2 g0].

@@ -1,7 +1,8 @@
-// Friction MRAC (spec §8). See friction_mrac.h.
+// Friction MRAC (docs/model.md §8). See friction_mrac.h.
 #include <blockwork/blocks/robot/friction_mrac.h>
 
 #include <blockwork/blocks/block_checks.h>
+#include <blockwork/blocks/robot/switching.h>
 
 #include <cmath>
 
@@ -18,8 +19,10 @@ void FrictionMracParams::Validate(const std::string& who) const {
   CheckNonNegative(kKind, who, "eta", eta);
   CheckPositive(kKind, who, "f_min", f_min);
   CheckPositive(kKind, who, "v_min", v_min);
-  block_checks::CheckFinite(kKind, who, "initial estimates [mu_hat0, lambda_hat0, rho_hat0, k_hat0]",
-                            Vector((Vector(4) << mu_hat0, lambda_hat0, rho_hat0, k_hat0).finished()));
+  block_checks::CheckFinite(kKind, who, "mu_hat0", mu_hat0);
+  block_checks::CheckFinite(kKind, who, "lambda_hat0", lambda_hat0);
+  block_checks::CheckFinite(kKind, who, "rho_hat0", rho_hat0);
+  block_checks::CheckFinite(kKind, who, "k_hat0", k_hat0);
   CheckPositive(kKind, who, "eps_v", eps_v);
   // With the tanh sign, μ_m = μ |tanh(ν/ε_v)| reads low near ν = 0: 24 % at
   // s = ε_v, 1 % at 2.6 ε_v. Below 3 ε_v the estimator would learn a wrong μ.
@@ -80,7 +83,7 @@ void FrictionMRAC::DoCalcTimeDerivatives(const Context& c, VectorRef derivatives
   const double nu = c.input(xd_)(0);
   const double nu_dot = c.input(xdd_)(0);
   const double s = std::abs(nu);
-  const double s_dot = (nu > 0.0 ? 1.0 : -1.0) * nu_dot;  // s > v_min > 0 here
+  const double s_dot = Sign(nu) * nu_dot;  // s > v_min > 0 here, so Sign(nu) is ±1
   const double f_t = c.input(f_s_)(0);
   const double w = std::abs(c.input(f_s_)(1));
   const double mu_m = std::abs(f_t) / w;

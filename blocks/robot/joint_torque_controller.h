@@ -1,6 +1,6 @@
 // JointTorqueController: sliding-mode controller of the flexible (motor +
 // spring) subsystem that makes the joint torque τ_j track τ_md.
-// Spec §6, paper eqs. (27)–(33).
+// docs/model.md §6, paper eqs. (27)–(33).
 //
 //   e_τ = τ_j − τ_md,   ė_τ = τ̇_j − τ̇_md   (τ̇_j from the observer)
 //   s   = ė_τ + Λ_J e_τ                                              (eq. 27)
@@ -10,13 +10,14 @@
 // With A = H_m K_j⁻¹ the true torque dynamics are A τ̈_j = u − τ_j − H_m q̈,
 // so A ṡ = −P_J s − G_J sat(s/φ_J) + (Ĥ_m−H_m) q̈ + (Â−A)(τ̈_md − Λ_J ė_τ),
 // and G_J dominates the bracket. The spec adds Â τ̈_md (missing in the
-// paper's eq. 30) and its bound in G_J. φ_J = 0 gives the paper's sign(s).
+// paper's eq. 30) and its bound in G_J. sat(s/φ_J) is Saturate(s, φ_J) of
+// switching.h; φ_J = 0 gives the paper's sign(s).
 //
 // Inputs (all size 2): tau_j (measured), tau_j_dot (observer x̂_2), tau_md,
 //   tau_md_dot, tau_md_ddot, qdd (link acceleration).
 // Outputs: u (2, motor torque; reads every input — a static law),
 //          s (2, sliding variable; reads tau_j, tau_j_dot, tau_md, tau_md_dot).
-// State: none. u is not saturated (spec §6 Decision).
+// State: none. u is not saturated (docs/model.md §6).
 #pragma once
 
 #include <blockwork/blocks/robot/arm_model.h>
@@ -54,9 +55,6 @@ class JointTorqueController final : public LeafSystem {
   InputPortIndex qdd_port() const { return qdd_; }
   OutputPortIndex u_port() const { return u_out_; }
   OutputPortIndex s_port() const { return s_out_; }
-
-  /// sat(x/φ) for φ > 0, sign(x) (with sign(0) = 0) for φ = 0.
-  static double Saturate(double x, double phi);
 
  private:
   void CalcU(const Context& context, VectorRef out) const;

@@ -1,4 +1,4 @@
-// StribeckFriction: friction between the tool and the surface (spec §3;
+// StribeckFriction: friction between the tool and the surface (docs/model.md §3;
 // paper eq. 5, read with ṡ = d|ν|/dt in place of ν·dν/dt).
 //
 //   ν = ẋ_x (sliding velocity),  s = |ν|,  w = |f_n| (normal load)
@@ -17,13 +17,12 @@
 //          ε_v 1e-3 m/s}.
 #pragma once
 
+#include <blockwork/blocks/robot/switching.h>
 #include <blockwork/framework/leaf_system.h>
 
 #include <string>
 
 namespace blockwork::robot {
-
-enum class SignMode { kExact, kTanh };
 
 struct StribeckFrictionParams {
   double mu_s{0.2};    // static coefficient μ(0)
@@ -32,16 +31,15 @@ struct StribeckFrictionParams {
   double k{10.0};      // decay rate of the Stribeck term [s/m]
   SignMode sign_mode{SignMode::kTanh};
   double eps_v{1e-3};  // tanh regularization width [m/s]
-  /// λ = k μ_c + ρ/k (derived, spec §3).
+  /// λ = k μ_c + ρ/k (derived, docs/model.md §3).
   double lambda() const { return k * mu_c + rho / k; }
   /// Requires 0 ≤ μ_c ≤ μ_s, ρ ≥ 0, k > 0, ε_v > 0, all finite.
   void Validate(const std::string& name) const;
 };
 
 /// μ(s) = μ_c + (ρ/k) s + (μ_s − μ_c) e^(−k s), for sliding speed s ≥ 0.
+/// (sgn(ν) is SignFunction of switching.h, shared with FrictionMRAC.)
 double FrictionCoefficient(const StribeckFrictionParams& p, double s);
-/// sgn(ν) (0 at ν = 0) or tanh(ν/ε_v).
-double SignFunction(SignMode mode, double nu, double eps_v);
 
 class StribeckFriction final : public LeafSystem {
  public:

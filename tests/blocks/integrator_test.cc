@@ -28,6 +28,8 @@ TEST(Integrator, DerivativeIsInputAndOutputIsState) {
   EXPECT_FALSE(integ.get_output_port().HasDirectFeedthrough(integ.u()));
   auto ctx = integ.CreateDefaultContext();
   EXPECT_EQ(ctx->continuous_state(), Vec({1.0, -2.0}));
+  // y is x itself (a state view): its value lives in the state, nothing computes it.
+  EXPECT_EQ(integ.get_output_port().Eval(*ctx).data(), ctx->continuous_state().data());
   EXPECT_EQ(integ.get_output_port().Eval(*ctx), Vec({1.0, -2.0}));
   ctx->FixInputPortValue(integ.u(), Vec({3.0, 4.0}));
   EXPECT_EQ(test::Derivatives(integ, *ctx), Vec({3.0, 4.0}));

@@ -1,4 +1,4 @@
-// Tests of FrictionMRAC (spec §8, paper eq. 14 made consistent).
+// Tests of FrictionMRAC (docs/model.md §8, paper eq. 14 made consistent).
 #include <blockwork/blocks/robot/friction_mrac.h>
 
 #include <blockwork/blocks/robot/arm_model.h>
@@ -8,6 +8,7 @@
 #include <blockwork/framework/simulator.h>
 
 #include "support/allocation_counter.h"
+#include "support/error_of.h"
 #include "support/evaluate.h"
 #include "support/evaluation_allocations.h"
 
@@ -40,6 +41,10 @@ TEST(FrictionMRAC, ValidatesParameters) {
   p = {};
   p.f_min = 0.0;
   EXPECT_THROW(FrictionMRAC(p, "mrac"), Error);
+  p = {};
+  p.k_hat0 = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(test::ErrorOf([&] { FrictionMRAC m(p, "mrac"); }),
+            "FrictionMRAC 'mrac': parameter 'k_hat0' is inf; expected a finite value");
 }
 
 TEST(FrictionMRAC, PortsStateAndFeedthrough) {
@@ -113,7 +118,7 @@ TEST(FrictionMRAC, EstimatedForceUsesSharedSignFunction) {
 // dμ/dt = ṡ (λ + ρ s − k μ),
 //   d/dt [½ μ̃² + ½ ρ_f (λ̃² + ρ̃² + k̃²)] = −(η + |k̂ṡ| + k̂ṡ) μ̃² − μ̃ w sgn(ν) s'_x,
 // whose last term cancels the controller's s'ᵀ(F̂_t − F_t) = s'_x w sgn(ν) μ̃
-// (spec §8). Check the identity at arbitrary estimates.
+// (docs/model.md §8). Check the identity at arbitrary estimates.
 TEST(FrictionMRAC, UpdateLawMakesLyapunovDerivativeExact) {
   const StribeckFrictionParams fp;  // the true friction
   FrictionMracParams p;

@@ -1,4 +1,4 @@
-// Tests of the StribeckFriction block and its free functions (spec §3).
+// Tests of the StribeckFriction block and its free functions (docs/model.md §3).
 #include <blockwork/blocks/robot/stribeck_friction.h>
 
 #include <blockwork/framework/context.h>
@@ -17,7 +17,7 @@ namespace {
 TEST(StribeckFrictionModel, StaticValueAndDerivedLambda) {
   const StribeckFrictionParams p;
   EXPECT_EQ(FrictionCoefficient(p, 0.0), p.mu_s);
-  EXPECT_NEAR(p.lambda(), 1.6, 1e-15);  // k μ_c + ρ/k, spec §3
+  EXPECT_NEAR(p.lambda(), 1.6, 1e-15);  // k μ_c + ρ/k, docs/model.md §3
   // μ_c = λ/k − ρ/k² (the paper's eq. 5 relation).
   EXPECT_NEAR(p.lambda() / p.k - p.rho / (p.k * p.k), p.mu_c, 1e-15);
 }
@@ -76,18 +76,6 @@ TEST(StribeckFrictionModel, ClosedFormSlopeIsTheDifferentialFormsRightHandSide) 
     const double slope = (FrictionCoefficient(p, s + h) - FrictionCoefficient(p, s - h)) / (2 * h);
     EXPECT_NEAR(slope, p.lambda() + p.rho * s - p.k * FrictionCoefficient(p, s), 1e-8) << s;
   }
-}
-
-TEST(StribeckFrictionModel, SignFunctions) {
-  EXPECT_EQ(SignFunction(SignMode::kExact, 0.3, 1e-3), 1.0);
-  EXPECT_EQ(SignFunction(SignMode::kExact, -1e-12, 1e-3), -1.0);
-  EXPECT_EQ(SignFunction(SignMode::kExact, 0.0, 1e-3), 0.0);
-  EXPECT_EQ(SignFunction(SignMode::kTanh, 0.0, 1e-3), 0.0);
-  EXPECT_NEAR(SignFunction(SignMode::kTanh, 1e-3, 1e-3), std::tanh(1.0), 1e-15);
-  EXPECT_NEAR(SignFunction(SignMode::kTanh, -2e-3, 1e-3), -std::tanh(2.0), 1e-15);
-  // Far from zero the regularization is invisible.
-  EXPECT_NEAR(SignFunction(SignMode::kTanh, 0.02, 1e-3), 1.0, 1e-15);
-  EXPECT_NEAR(SignFunction(SignMode::kTanh, -0.02, 1e-3), -1.0, 1e-15);
 }
 
 class StribeckFrictionBlockTest : public ::testing::Test {
