@@ -139,6 +139,20 @@ void CheckVectorSizeOrEmpty(const std::string& kind, const std::string& name, co
   }
 }
 
+void CheckLimits(const std::string& kind, const std::string& name, const Vector& lower, const Vector& upper) {
+  if (lower.size() == 0) Throw(kind, name, "lower", "empty", "at least one entry");
+  CheckVectorSize(kind, name, "upper", upper, static_cast<int>(lower.size()));
+  for (int i = 0; i < lower.size(); ++i) {
+    if (std::isnan(lower[i])) Throw(kind, name, "lower", FormatVector(lower), "no NaN entries");
+    if (std::isnan(upper[i])) Throw(kind, name, "upper", FormatVector(upper), "no NaN entries");
+    if (lower[i] > upper[i]) {
+      Throw(kind, name, "lower", FormatVector(lower),
+            "lower <= upper entrywise, but lower[" + std::to_string(i) + "] = " + FormatDouble(lower[i]) +
+                " > upper[" + std::to_string(i) + "] = " + FormatDouble(upper[i]));
+    }
+  }
+}
+
 const Context& OwnContext(const System& self, const Context& context) {
   if (&context.system() == &self) return context;
   return context.GetSubsystemContext(self);

@@ -61,6 +61,10 @@ void CheckVectorSize(const std::string& kind, const std::string& name, const std
 /// means "not given").
 void CheckVectorSizeOrEmpty(const std::string& kind, const std::string& name, const std::string& param,
                             const Vector& value, int expected);
+/// Limits of a range block (Saturation, RangeStop): `lower` not empty,
+/// `upper` of the same size, no NaN (±inf allowed: a one-sided limit) and
+/// lower_i <= upper_i.
+void CheckLimits(const std::string& kind, const std::string& name, const Vector& lower, const Vector& upper);
 
 /// `context` if it is `self`'s own context, else `self`'s subsystem context
 /// inside the root context `context` (accessors accept either).

@@ -10,6 +10,7 @@
 #include <blockwork/blocks/integrator.h>
 #include <blockwork/blocks/mux.h>
 #include <blockwork/blocks/product.h>
+#include <blockwork/blocks/range_stop.h>
 #include <blockwork/blocks/saturation.h>
 #include <blockwork/blocks/signal_logger.h>
 #include <blockwork/blocks/zero_order_hold.h>
@@ -242,10 +243,12 @@ std::unique_ptr<System> MakeDemux(const BlockArguments& a) {
   return std::make_unique<Demux>(a.integer("input_size", sum), sizes, a.name());
 }
 
-std::unique_ptr<System> MakeSaturation(const BlockArguments& a) {
+// A block with `lower` and `upper` limits (Saturation, RangeStop).
+template <class Block>
+std::unique_ptr<System> MakeWithLimits(const BlockArguments& a) {
   const int size = a.has("size") ? a.integer("size")
                                  : static_cast<int>(std::max(a.vector("lower").size(), a.vector("upper").size()));
-  return std::make_unique<Saturation>(a.vector("lower", size), a.vector("upper", size), a.name());
+  return std::make_unique<Block>(a.vector("lower", size), a.vector("upper", size), a.name());
 }
 
 std::unique_ptr<System> MakeZoh(const BlockArguments& a) {
@@ -316,7 +319,11 @@ BlockRegistry BlockRegistry::WithPrimitiveBlocks() {
   r.Register("saturation", {"y = min(max(u, lower), upper)",
                             {Req("lower", "lower limits"), Req("upper", "upper limits"),
                              Opt("size", "size, when the limits are single numbers")},
-                            MakeSaturation});
+                            MakeWithLimits<Saturation>});
+  r.Register("range_stop", {"ends the run when an entry of u leaves [lower, upper] (the crossing is located)",
+                            {Req("lower", "lower limits (-inf: none)"), Req("upper", "upper limits (inf: none)"),
+                             Opt("size", "size, when the limits are single numbers")},
+                            MakeWithLimits<RangeStop>});
   r.Register("zero_order_hold", {"samples u at offset + k*period and holds it",
                                  {Req("period", "sample period > 0"), Opt("offset", "first sample time (default 0)"),
                                   Opt("size", "size"), Opt("initial_value", "output before the first sample")},

@@ -12,7 +12,7 @@
 // seeds) must be integral values.
 //
 // Primitive types: constant, gain, adder, integrator, mux, demux,
-// saturation, zero_order_hold, gaussian_noise, first_order_lag, product,
+// saturation, range_stop, zero_order_hold, gaussian_noise, first_order_lag, product,
 // signal_logger (see BlockRegistry::Describe or each type's description for
 // its parameters). Other libraries add theirs with RegisterBlock (or
 // BlockRegistry::Register); the robot blocks with RegisterRobotBlockTypes

@@ -87,7 +87,7 @@ void SignalLogger::Init() {
   log_ = DeclareAbstractState(SignalLog(size_));
   const InputPortIndex u = u_;
   const AbstractStateIndex log = log_;
-  ContextHandler record = [u, log](Context& c) {
+  auto record = [u, log](Context& c) {
     c.get_mutable_abstract_state<SignalLog>(log).Append(c.time(), c.input(u));
   };
   if (per_step()) {

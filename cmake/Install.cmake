@@ -17,7 +17,7 @@ install(TARGETS ${_bw_targets} EXPORT blockworkTargets
 # (the SUNDIALS back-ends; SUNDIALS is a private dependency) and are not
 # installed.
 foreach(dir framework blocks blocks/robot diagrams)
-  file(GLOB _headers ${PROJECT_SOURCE_DIR}/${dir}/*.h)
+  file(GLOB _headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.h)
   if(_headers)
     install(FILES ${_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/blockwork/${dir})
   endif()

@@ -218,7 +218,17 @@ void CheckTiming(const std::string& who, const char* what, double period, double
 }
 }  // namespace
 
-void LeafSystem::DeclarePeriodicDiscreteUpdate(double period, double offset, DiscreteUpdateFn update) {
+std::string LeafSystem::UpdateWhat() const {
+  return "DeclarePeriodicDiscreteUpdate: system '" + name() + "': the update";
+}
+
+std::string LeafSystem::PublishWhat() const { return "DeclarePeriodicPublish: system '" + name() + "': the publish"; }
+
+std::string LeafSystem::WitnessWhat(const std::string& witness) const {
+  return "DeclareWitnessFunction: witness '" + witness + "' of system '" + name() + "': the handler";
+}
+
+void LeafSystem::AddPeriodicDiscreteUpdate(double period, double offset, DiscreteUpdateFn update) {
   CheckTiming(name(), "DeclarePeriodicDiscreteUpdate", period, offset, false);
   if (num_discrete_states() == 0)
     throw Error("DeclarePeriodicDiscreteUpdate: system '" + name() +
@@ -227,42 +237,29 @@ void LeafSystem::DeclarePeriodicDiscreteUpdate(double period, double offset, Dis
   updates_.push_back(std::move(update));
 }
 
-void LeafSystem::DeclarePeriodicPublish(double period, double offset, ContextHandler publish) {
-  CheckTiming(name(), "DeclarePeriodicPublish", period, offset, false);
+void LeafSystem::AddPublish(double period, double offset, bool per_step, ContextHandler publish) {
+  if (!per_step) CheckTiming(name(), "DeclarePeriodicPublish", period, offset, false);
   publish_timings_.push_back({period, offset});
   publishes_.push_back(std::move(publish));
 }
 
-void LeafSystem::DeclarePerStepPublish(ContextHandler publish) {
-  publish_timings_.push_back({0.0, 0.0});
-  publishes_.push_back(std::move(publish));
-}
-
-void LeafSystem::DeclareWitnessFunction(std::string name, CrossingDirection direction, WitnessGuard guard,
-                                        ContextHandler handler) {
-  if (!guard) throw Error("DeclareWitnessFunction: witness '" + name + "' of system '" + this->name() +
-                          "' needs a guard function");
+void LeafSystem::AddWitnessFunction(std::string name, CrossingDirection direction, WitnessGuard guard,
+                                    ContextHandler handler, const Feedthrough* reads, std::vector<CacheIndex> caches) {
+  const std::string what = "witness '" + name + "'";
+  if (!guard) throw Error("DeclareWitnessFunction: " + what + " of system '" + this->name() + "' needs a guard function");
   WitnessDeclaration w;
+  if (reads != nullptr) {
+    w.inputs = ResolveFeedthrough("DeclareWitnessFunction", what, *reads);
+    ResolveCaches("DeclareWitnessFunction", what, caches, &w.inputs, &w.caches);
+    w.reads_declared = true;
+  }
   w.name = std::move(name);
   w.direction = direction;
   witness_declarations_.push_back(std::move(w));
   witnesses_.push_back({std::move(guard), std::move(handler)});
 }
 
-void LeafSystem::DeclareWitnessFunction(std::string name, CrossingDirection direction, Feedthrough reads,
-                                        WitnessGuard guard, ContextHandler handler, std::vector<CacheIndex> caches) {
-  const std::string what = "witness '" + name + "'";
-  std::vector<InputPortIndex> inputs = ResolveFeedthrough("DeclareWitnessFunction", what, reads);
-  std::vector<CacheIndex> all_caches;
-  ResolveCaches("DeclareWitnessFunction", what, caches, &inputs, &all_caches);
-  DeclareWitnessFunction(std::move(name), direction, std::move(guard), std::move(handler));
-  WitnessDeclaration& w = witness_declarations_.back();
-  w.reads_declared = true;
-  w.inputs = std::move(inputs);
-  w.caches = std::move(all_caches);
-}
-
-void LeafSystem::DeclareInitializationEvent(ContextHandler handler) { init_events_.push_back(std::move(handler)); }
+void LeafSystem::AddInitializationEvent(ContextHandler handler) { init_events_.push_back(std::move(handler)); }
 
 void LeafSystem::DeclareTimeBreakpoints(std::vector<double> times) {
   for (double t : times)
@@ -321,7 +318,14 @@ void PrepareInputs(const Context& context) {
 }
 }  // namespace
 
-void LeafSystem::CalcDiscreteUpdate(const Context& context, VectorRef next) const {
+namespace {
+// The most severe of `worst` and `status` (the earlier one on a tie).
+void KeepMoreSevere(EventStatus* worst, EventStatus status) {
+  if (status.severity() > worst->severity()) *worst = std::move(status);
+}
+}  // namespace
+
+EventStatus LeafSystem::CalcDiscreteUpdate(const Context& context, VectorRef next) const {
   ValidateContext(context, "CalcDiscreteUpdate");
   if (next.size() != num_discrete_states())
     throw Error("CalcDiscreteUpdate: system '" + path_name() + "' has " + std::to_string(num_discrete_states()) +
@@ -329,7 +333,12 @@ void LeafSystem::CalcDiscreteUpdate(const Context& context, VectorRef next) cons
   PrepareInputs(context);
   if (context.is_root()) CalcAllCaches(context);
   next = context.discrete_state();
-  for (const auto& u : updates_) u(context, next);
+  EventStatus worst = EventStatus::DidNothing();
+  for (const auto& u : updates_) {
+    KeepMoreSevere(&worst, u(context, next));
+    if (worst.failed()) break;
+  }
+  return worst;
 }
 
 namespace {
@@ -349,26 +358,37 @@ double LeafSystem::CalcWitnessValue(const Context& context, int witness) const {
   return witnesses_[witness].guard(context);
 }
 
-void LeafSystem::HandleWitness(Context& context, int witness) const {
+EventStatus LeafSystem::HandleWitness(Context& context, int witness) const {
   ValidateContext(context, "HandleWitness");
   CheckWitnessIndex(*this, witness, "HandleWitness");
   PrepareInputs(context);
   if (context.is_root()) CalcAllCaches(context);
-  witnesses_[witness].handler(context);
+  return witnesses_[witness].handler(context);
 }
 
-void LeafSystem::Publish(Context& context) const {
+namespace {
+EventStatus RunAll(const std::vector<ContextHandler>& handlers, Context& context) {
+  EventStatus worst = EventStatus::DidNothing();
+  for (const auto& h : handlers) {
+    KeepMoreSevere(&worst, h(context));
+    if (worst.failed()) break;
+  }
+  return worst;
+}
+}  // namespace
+
+EventStatus LeafSystem::Publish(Context& context) const {
   ValidateContext(context, "Publish");
   PrepareInputs(context);
   if (context.is_root()) CalcAllCaches(context);
-  for (const auto& p : publishes_) p(context);
+  return RunAll(publishes_, context);
 }
 
-void LeafSystem::RunInitializationEvents(Context& context) const {
+EventStatus LeafSystem::RunInitializationEvents(Context& context) const {
   ValidateContext(context, "RunInitializationEvents");
   PrepareInputs(context);
   if (context.is_root()) CalcAllCaches(context);
-  for (const auto& h : init_events_) h(context);
+  return RunAll(init_events_, context);
 }
 
 }  // namespace blockwork

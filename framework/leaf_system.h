@@ -31,6 +31,7 @@
 #pragma once
 
 #include <blockwork/framework/context.h>
+#include <blockwork/framework/event_status.h>
 #include <blockwork/framework/system.h>
 #include <blockwork/framework/types.h>
 
@@ -48,11 +49,37 @@ class LeafSystemAccess;
 
 /// Writes the next discrete state (whole discrete state of the block; it
 /// starts equal to the current one) from the current context.
-using DiscreteUpdateFn = std::function<void(const Context&, VectorRef next_discrete_state)>;
+using DiscreteUpdateFn = std::function<EventStatus(const Context&, VectorRef next_discrete_state)>;
 /// A publish or event handler that may change the block's own context.
-using ContextHandler = std::function<void(Context&)>;
+using ContextHandler = std::function<EventStatus(Context&)>;
 /// A witness (zero-crossing) function of time, state and inputs.
 using WitnessGuard = std::function<double(const Context&)>;
+
+namespace internal {
+template <class T>
+struct IsStdFunction : std::false_type {};
+template <class R, class... A>
+struct IsStdFunction<std::function<R(A...)>> : std::true_type {};
+
+/// `f` as a handler returning EventStatus: a void `f` reports Succeeded.
+/// Throws (naming `what`) if `f` is an empty std::function or a null pointer.
+template <class... Args, class F>
+std::function<EventStatus(Args...)> StatusHandler(F&& f, const std::string& what) {
+  using D = std::decay_t<F>;
+  if constexpr (std::is_pointer_v<D> || IsStdFunction<D>::value)
+    if (!f) throw Error(what + " is empty");
+  if constexpr (std::is_void_v<std::invoke_result_t<D&, Args...>>) {
+    return [g = D(std::forward<F>(f))](Args... args) mutable {
+      g(std::forward<Args>(args)...);
+      return EventStatus::Succeeded();
+    };
+  } else {
+    static_assert(std::is_same_v<std::invoke_result_t<D&, Args...>, EventStatus>,
+                  "an event handler returns void or blockwork::EventStatus");
+    return std::function<EventStatus(Args...)>(std::forward<F>(f));
+  }
+}
+}  // namespace internal
 
 class LeafSystem : public System {
  public:
@@ -107,18 +134,21 @@ class LeafSystem : public System {
   // a diagram's; a context of another system throws. The simulator runs the
   // same handlers, in the order docs/simulator.md gives.
 
+  // Each returns the most severe status its handlers reported (the first
+  // at that severity), and stops at the first failure.
+
   /// Applies every periodic discrete update in declaration order (as if all
   /// were due) to `next` (size num_discrete_states()), which starts as the
   /// current discrete state.
-  void CalcDiscreteUpdate(const Context& context, VectorRef next) const;
+  EventStatus CalcDiscreteUpdate(const Context& context, VectorRef next) const;
   /// The value of witness function `witness` (0-based, declaration order).
   double CalcWitnessValue(const Context& context, int witness) const;
   /// Runs the handler of witness function `witness`, as at its crossing.
-  void HandleWitness(Context& context, int witness) const;
+  EventStatus HandleWitness(Context& context, int witness) const;
   /// Runs every publish handler (periodic and per-step) in declaration order.
-  void Publish(Context& context) const;
+  EventStatus Publish(Context& context) const;
   /// Runs this block's initialization events in declaration order.
-  void RunInitializationEvents(Context& context) const;
+  EventStatus RunInitializationEvents(Context& context) const;
 
  protected:
   /// Throws if `name` is not a valid system name (see System).
@@ -218,35 +248,62 @@ class LeafSystem : public System {
     return AbstractStateIndex(static_cast<int>(abstract_models_.size()) - 1);
   }
 
-  /// A discrete update at t = offset + k * period, k = 0, 1, ... (offset >= 0).
-  void DeclarePeriodicDiscreteUpdate(double period, double offset, DiscreteUpdateFn update);
+  // Event handlers: any callable, or a const member function of the block,
+  // returning void (reports EventStatus::Succeeded()) or EventStatus (see
+  // framework/event_status.h: a handler can end the run, or fail it).
+
+  /// A discrete update at t = offset + k * period, k = 0, 1, ... (offset >=
+  /// 0): `update(context, next)` writes the block's next discrete state.
+  template <class F>
+  void DeclarePeriodicDiscreteUpdate(double period, double offset, F&& update) {
+    AddPeriodicDiscreteUpdate(
+        period, offset,
+        internal::StatusHandler<const Context&, VectorRef>(std::forward<F>(update), UpdateWhat()));
+  }
   /// The same with a const member function of the block as the update.
-  template <class S>
-  void DeclarePeriodicDiscreteUpdate(double period, double offset,
-                                     void (S::*update)(const Context&, VectorRef) const) {
+  template <class S, class R>
+  void DeclarePeriodicDiscreteUpdate(double period, double offset, R (S::*update)(const Context&, VectorRef) const) {
     const S* self = static_cast<const S*>(this);
     DeclarePeriodicDiscreteUpdate(period, offset,
-                                  [self, update](const Context& c, VectorRef x) { (self->*update)(c, x); });
+                                  [self, update](const Context& c, VectorRef x) { return (self->*update)(c, x); });
   }
   /// A publish at t = offset + k * period (read-only work such as logging).
-  void DeclarePeriodicPublish(double period, double offset, ContextHandler publish);
+  template <class F>
+  void DeclarePeriodicPublish(double period, double offset, F&& publish) {
+    AddPublish(period, offset, false, internal::StatusHandler<Context&>(std::forward<F>(publish), PublishWhat()));
+  }
   /// A publish after every integrator step and at the initial time.
-  void DeclarePerStepPublish(ContextHandler publish);
+  template <class F>
+  void DeclarePerStepPublish(F&& publish) {
+    AddPublish(0.0, 0.0, true, internal::StatusHandler<Context&>(std::forward<F>(publish), PublishWhat()));
+  }
   /// A zero-crossing function: the simulator locates the time where `guard`
-  /// crosses zero in `direction` and then calls `handler`.
-  void DeclareWitnessFunction(std::string name, CrossingDirection direction, WitnessGuard guard,
-                              ContextHandler handler);
+  /// crosses zero in `direction` and then calls `handler(context)`.
+  template <class H>
+  void DeclareWitnessFunction(std::string name, CrossingDirection direction, WitnessGuard guard, H&& handler) {
+    ContextHandler h = internal::StatusHandler<Context&>(std::forward<H>(handler), WitnessWhat(name));
+    AddWitnessFunction(std::move(name), direction, std::move(guard), std::move(h), nullptr, {});
+  }
   /// The same for a guard that reads only the inputs `reads` (and the cache
   /// entries `caches`; Feedthrough::None() for a guard on state and time):
   /// before calling the guards, the simulator then evaluates only what those
   /// depend on, not everything upstream of the block (its guards run at every
   /// step). As with a port's feedthrough, the declaration is trusted: an input
   /// the guard reads but does not declare holds the last evaluation's value.
+  template <class H>
   void DeclareWitnessFunction(std::string name, CrossingDirection direction, Feedthrough reads, WitnessGuard guard,
-                              ContextHandler handler, std::vector<CacheIndex> caches = {});
+                              H&& handler, std::vector<CacheIndex> caches = {}) {
+    ContextHandler h = internal::StatusHandler<Context&>(std::forward<H>(handler), WitnessWhat(name));
+    AddWitnessFunction(std::move(name), direction, std::move(guard), std::move(h), &reads, std::move(caches));
+  }
   /// Runs once before the first step, in schedule order (upstream blocks'
   /// outputs are already valid), e.g. to start a filter at rest on its input.
-  void DeclareInitializationEvent(ContextHandler handler);
+  template <class F>
+  void DeclareInitializationEvent(F&& handler) {
+    AddInitializationEvent(
+        internal::StatusHandler<Context&>(std::forward<F>(handler), "DeclareInitializationEvent: system '" + name() +
+                                                                     "': the handler"));
+  }
   /// Known times where an output is not smooth: the simulator stops exactly
   /// there and restarts the integrator.
   void DeclareTimeBreakpoints(std::vector<double> times);
@@ -273,6 +330,15 @@ class LeafSystem : public System {
 
   /// Blocks with continuous state override this.
   virtual void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const;
+
+  void AddPeriodicDiscreteUpdate(double period, double offset, DiscreteUpdateFn update);
+  void AddPublish(double period, double offset, bool per_step, ContextHandler publish);
+  void AddWitnessFunction(std::string name, CrossingDirection direction, WitnessGuard guard, ContextHandler handler,
+                          const Feedthrough* reads, std::vector<CacheIndex> caches);
+  void AddInitializationEvent(ContextHandler handler);
+  std::string UpdateWhat() const;
+  std::string PublishWhat() const;
+  std::string WitnessWhat(const std::string& witness) const;
 
   CacheIndex AddCacheEntry(std::string name, Feedthrough inputs, std::vector<CacheIndex> caches, std::any model,
                            std::function<void(const Context&, void*)> calc, void* (*value_in)(std::any&),

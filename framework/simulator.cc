@@ -205,12 +205,18 @@ struct Simulator::Impl {
   // stepping
   double NextEventTime() const;
   int Step(double t_stop, double* t_ret);
-  void DensePublishes(double t_prev, double t_cur);
+  /// Runs the periodic publishes due strictly inside (t_prev, t_cur) on the
+  /// dense output; returns t_cur, or the time of a publish that reached
+  /// termination (the context is left there).
+  double DensePublishes(double t_prev, double t_cur);
   bool ProcessEventsAt(double t, bool root_found);
   void CheckWitnessEvents(double t);
   bool GuardChangeAtRoot(std::size_t j, double t, double interval, double* change, double* d);
   void RunInitializationEvents();
   void RunPublishesAt(double t);
+  /// Acts on a handler's status: throws for a failure, records the first
+  /// termination of the instant.
+  void Report(const EventStatus& status, int leaf, const char* event, double t);
   void DetectExternalChanges();
 
   // errors, statistics
@@ -286,6 +292,10 @@ struct Simulator::Impl {
   Vector jac_delta;
   long own_rhs_evals{0};  // RHS evaluations SUNDIALS does not count (ours)
   long own_root_evals{0};  // witness evaluations SUNDIALS does not count (the Zeno direction check)
+
+  // The first EventStatus::ReachedTermination not yet returned by AdvanceTo.
+  bool termination_pending{false};
+  std::string termination_reason, termination_block;
 
   bool initialized{false};
   bool integrating{false};
@@ -1046,6 +1056,21 @@ std::string Simulator::Impl::NonFiniteDerivativeMessage(double t, ConstVectorMap
 
 // ---- the event loop -------------------------------------------------------------
 
+void Simulator::Impl::Report(const EventStatus& status, int leaf, const char* event, double t) {
+  if (status.severity() < EventStatus::Severity::kReachedTermination) return;
+  const std::string block = system.leaves()[leaf]->path_name();
+  if (status.failed()) {
+    SyncStats();
+    throw Error("Simulator: " + std::string(event) + " of block '" + block + "' failed at t = " + Num(t) + ": " +
+                status.message());
+  }
+  if (termination_pending) return;  // the first one of the instant is reported
+  termination_pending = true;
+  termination_block = block;
+  termination_reason = "block '" + block + "' reached termination at t = " + Num(t) + " (" + event + "): " +
+                       status.message();
+}
+
 void Simulator::Impl::RunInitializationEvents() {
   // Leaf order chosen by the diagram so that a block's initialization sees
   // the outputs of the blocks it reads directly already initialized.
@@ -1056,7 +1081,7 @@ void Simulator::Impl::RunInitializationEvents() {
     const LeafSystem& leaf = *system.leaves()[k];
     for (const ContextHandler& handler : LeafSystemAccess::initialization_events(leaf)) {
       SystemAccess::CalcAllOutputs(system, context);
-      handler(ContextAccess::leaf_context(context, k));
+      Report(handler(ContextAccess::leaf_context(context, k)), k, "initialization event", context.time());
     }
   }
 }
@@ -1073,6 +1098,7 @@ void Simulator::Impl::Initialize() {
   t_init = t0;
   pending = nullptr;
   sundials_message.clear();
+  termination_pending = false;
   ResetSampleCounters(t0);
   RunInitializationEvents();
   ProcessEventsAt(t0, false);
@@ -1101,8 +1127,7 @@ int Simulator::Impl::Step(double t_stop, double* t_ret) {
   return ARKStepEvolve(mem, t_stop, y, t_ret, ARK_ONE_STEP);
 }
 
-void Simulator::Impl::DensePublishes(double t_prev, double t_cur) {
-  (void)t_prev;  // every periodic publish time is > t_prev by construction
+double Simulator::Impl::DensePublishes(double t_prev, double t_cur) {
   bool moved = false;
   for (;;) {
     double tp = kInf;
@@ -1117,23 +1142,25 @@ void Simulator::Impl::DensePublishes(double t_prev, double t_cur) {
     moved = true;
     for (Publish& p : publishes) {
       if (p.per_step || p.next != tp) continue;
-      (*p.publish)(ContextAccess::leaf_context(context, p.leaf));
+      Report((*p.publish)(ContextAccess::leaf_context(context, p.leaf)), p.leaf, "periodic publish", tp);
       ++p.k;
       p.next = SampleTime(p.timing.period, p.timing.offset, p.k);
     }
+    if (termination_pending) return tp;  // the run ends here, at the publish's state
   }
   if (moved) {  // back to the state at the end of the step
     if (nx > 0) context.get_mutable_continuous_state() = ConstVectorMap(N_VGetArrayPointer(y), nx);
     context.SetTime(t_cur);
   }
+  return t_cur;
 }
 
 void Simulator::Impl::RunPublishesAt(double t) {
   for (Publish& p : publishes) {
     if (p.per_step) {
-      (*p.publish)(ContextAccess::leaf_context(context, p.leaf));
+      Report((*p.publish)(ContextAccess::leaf_context(context, p.leaf)), p.leaf, "per-step publish", t);
     } else if (p.next <= t) {
-      (*p.publish)(ContextAccess::leaf_context(context, p.leaf));
+      Report((*p.publish)(ContextAccess::leaf_context(context, p.leaf)), p.leaf, "periodic publish", t);
       ++p.k;
       p.next = SampleTime(p.timing.period, p.timing.offset, p.k);
     }
@@ -1289,8 +1316,9 @@ bool Simulator::Impl::ProcessEventsAt(double t, bool root_found) {
     eval_outputs();
     for (std::size_t j = 0; j < witnesses.size(); ++j) {
       if (roots_found[j] == 0) continue;
-      (*witnesses[j].handler)(ContextAccess::leaf_context(context, witnesses[j].leaf));
+      const EventStatus status = (*witnesses[j].handler)(ContextAccess::leaf_context(context, witnesses[j].leaf));
       ++stats.witness_events;
+      Report(status, witnesses[j].leaf, "witness handler", t);
     }
     outputs_valid = false;
     need_reinit = event = true;
@@ -1307,8 +1335,9 @@ bool Simulator::Impl::ProcessEventsAt(double t, bool root_found) {
     for (Update& u : updates) {
       if (!(u.next <= t)) continue;
       VectorRef next(xd_scratch.segment(xd_offset[u.leaf], leaves[u.leaf]->num_discrete_states()));
-      (*u.update)(ContextAccess::leaf_context(context, u.leaf), next);
+      const EventStatus status = (*u.update)(ContextAccess::leaf_context(context, u.leaf), next);
       ++stats.discrete_updates;
+      Report(status, u.leaf, "periodic discrete update", t);  // a failure throws before the commit
       ++u.k;
       u.next = SampleTime(u.timing.period, u.timing.offset, u.k);
     }
@@ -1367,7 +1396,7 @@ SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
   DetectExternalChanges();
   steps_since_event = 0;
   SimulationResult result;
-  while (t < t_final) {
+  while (t < t_final && !termination_pending) {  // a termination at Initialize returns at once
     const double t_stop = std::min(NextEventTime(), t_final);
     bool root_found = false;
     // Two event times within roundoff of each other: SUNDIALS refuses to
@@ -1393,7 +1422,14 @@ SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
       if (nx > 0) context.get_mutable_continuous_state() = ConstVectorMap(N_VGetArrayPointer(y), nx);
       context.SetTime(t_ret);
       if (config.check_finite) CheckOutputsFinite(t_ret, false);
-      if (has_periodic_publishes) DensePublishes(t, t_ret);
+      if (has_periodic_publishes) {
+        const double t_end = DensePublishes(t, t_ret);
+        if (termination_pending) {  // a publish inside the step ended the run at t_end
+          t = t_end;
+          need_reinit = true;  // the integrator is past t_end
+          break;
+        }
+      }
       if (++steps_since_event > config.max_steps) {
         SyncStats();
         throw Error("Simulator: more than SimulatorConfig.max_steps = " + std::to_string(config.max_steps) +
@@ -1408,14 +1444,23 @@ SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
       if (integrating) need_reinit = true;
     }
     if (ProcessEventsAt(t, root_found)) steps_since_event = 0;
+    if (termination_pending) break;
     if (sim.monitor_) {
       MonitorStatus status = sim.monitor_(context);
       if (status.stop) {
         result.stopped_early = true;
+        result.reason = SimulationResult::Reason::kMonitor;
         result.stop_reason = status.reason.empty() ? "stopped by the monitor" : status.reason;
         break;
       }
     }
+  }
+  if (termination_pending) {
+    termination_pending = false;
+    result.stopped_early = true;
+    result.reason = SimulationResult::Reason::kReachedTermination;
+    result.stop_reason = std::move(termination_reason);
+    result.stopped_by = std::move(termination_block);
   }
   SystemAccess::CalcAllOutputs(system, context);
   SyncStats();

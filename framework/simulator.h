@@ -21,6 +21,7 @@
 #pragma once
 
 #include <blockwork/framework/context.h>
+#include <blockwork/framework/event_status.h>
 #include <blockwork/framework/system.h>
 
 #include <functional>
@@ -147,10 +148,19 @@ struct MonitorStatus {
 };
 using Monitor = std::function<MonitorStatus(const Context&)>;
 
+/// What AdvanceTo returns.
 struct SimulationResult {
-  double t_final{0.0};       // time reached
-  bool stopped_early{false};
-  std::string stop_reason;   // empty when t_final was reached
+  /// Why the run ended.
+  enum class Reason {
+    kReachedFinalTime,   ///< t_final was reached
+    kMonitor,            ///< the monitor returned MonitorStatus::Stop
+    kReachedTermination  ///< an event handler returned EventStatus::ReachedTermination
+  };
+  double t_final{0.0};        ///< time reached
+  bool stopped_early{false};  ///< true unless the reason is kReachedFinalTime
+  Reason reason{Reason::kReachedFinalTime};
+  std::string stop_reason;    ///< why, in words; empty when t_final was reached
+  std::string stopped_by;     ///< path of the block that reached termination, else empty
 };
 
 class Simulator {
@@ -185,6 +195,14 @@ class Simulator {
   /// Simulates up to t_final (>= the current time), processing the events
   /// at t_final too. May be called repeatedly; changes made to the context's
   /// state between calls are picked up (the integrator restarts).
+  ///
+  /// An event handler that returns EventStatus::ReachedTermination ends the
+  /// call at the time of its event, after the other events of that instant
+  /// (result.reason kReachedTermination, the block in stopped_by); the
+  /// context then holds that instant's state with valid outputs, and a later
+  /// AdvanceTo continues from there. A handler that returns
+  /// EventStatus::Failed makes AdvanceTo throw a blockwork::Error naming the
+  /// block, the event and the message; the statistics are up to date.
   SimulationResult AdvanceTo(double t_final);
 
  private:

@@ -22,9 +22,10 @@ using block_test::Vec;
 using ::testing::HasSubstr;
 
 TEST(BlockRegistry, ListsThePrimitiveTypes) {
-  const std::vector<std::string> expected = {"adder",      "constant",        "demux",           "first_order_lag",
-                                             "gain",       "gaussian_noise",  "integrator",      "mux",
-                                             "product",    "saturation",      "signal_logger",   "zero_order_hold"};
+  const std::vector<std::string> expected = {"adder",      "constant",      "demux",      "first_order_lag",
+                                             "gain",       "gaussian_noise", "integrator", "mux",
+                                             "product",    "range_stop",    "saturation", "signal_logger",
+                                             "zero_order_hold"};
   EXPECT_EQ(BlockRegistry::WithPrimitiveBlocks().type_names(), expected);
   for (const std::string& type : expected) EXPECT_TRUE(DefaultBlockRegistry().Has(type)) << type;
   EXPECT_THAT(DefaultBlockRegistry().Describe("gain"), HasSubstr("k (numbers, optional): scalar gain"));
