@@ -177,9 +177,25 @@ std::unique_ptr<Diagram> ThroughFunction(FunctionBlock::Function g) {
   return b.Build();
 }
 
+TEST(BadInput, FunctionWritingWrongSizeNamesBlockAndTime) {
+  // Right size until t = 0.5, then one entry too many: in Release too, an
+  // error, not a read past the end or a silently cut vector.
+  auto d = ThroughFunction([](double, ConstVectorMap u, Vector& y) {
+    if (u(0) < 0.5) y(0) = 1.0;
+    else y = Vector::Constant(2, 1.0);
+  });
+  SimulatorConfig c;
+  c.max_step = 0.01;
+  Simulator sim(*d, c);
+  const std::string msg = ErrorOf([&] { sim.AdvanceTo(1.0); });
+  EXPECT_THAT(msg, HasSubstr("FunctionBlock 'f': the function wrote an output of size 2; expected 1 (at t = "));
+  EXPECT_GE(TimeIn(msg), 0.5) << msg;
+  EXPECT_LE(TimeIn(msg), 0.5 + 0.011) << msg;
+}
+
 TEST(BadInput, NanInsideABlockNamesBlockPortAndTime) {
   // sqrt(1 - t) is NaN for t > 1.
-  auto d = ThroughFunction([](double, ConstVectorMap u, VectorRef y) { y(0) = std::sqrt(1.0 - u(0)); });
+  auto d = ThroughFunction([](double, ConstVectorMap u, Vector& y) { y(0) = std::sqrt(1.0 - u(0)); });
   for (IntegratorKind kind : {IntegratorKind::kCvodeBdf, IntegratorKind::kArkodeErk}) {
     SimulatorConfig c;
     c.integrator = kind;
@@ -195,7 +211,7 @@ TEST(BadInput, NanInsideABlockNamesBlockPortAndTime) {
 
 TEST(BadInput, InfInsideABlockNamesBlockPortAndTime) {
   // exp(1000 (t - 0.5)) overflows for t > 0.5 + ln(DBL_MAX)/1000 = 1.2098.
-  auto d = ThroughFunction([](double, ConstVectorMap u, VectorRef y) { y(0) = std::exp(1000.0 * (u(0) - 0.5)); });
+  auto d = ThroughFunction([](double, ConstVectorMap u, Vector& y) { y(0) = std::exp(1000.0 * (u(0) - 0.5)); });
   SimulatorConfig c;
   c.max_step = 0.01;
   c.rtol = 1e-3;
@@ -239,7 +255,7 @@ TEST(BadInput, NanInAnOutputThatOnlyReachesALoggerIsStillReported) {
   DiagramBuilder b("open");
   auto* src = b.AddSystem<TimeFunctionSource>(1, [](double t, VectorRef y) { y(0) = t; }, "clock");
   auto* f = b.AddSystem<FunctionBlock>(
-      1, 1, [](double, ConstVectorMap u, VectorRef y) { y(0) = std::sqrt(1.0 - u(0)); }, true, "f");
+      1, 1, [](double, ConstVectorMap u, Vector& y) { y(0) = std::sqrt(1.0 - u(0)); }, true, "f");
   auto* log = b.AddSystem<SignalLogger>(1, "log");
   auto* x = b.AddSystem<Integrator>(Vector::Constant(1, 1.0), "x");
   auto* zero = b.AddSystem<TimeFunctionSource>(1, [](double, VectorRef y) { y(0) = -1.0; }, "rate");
