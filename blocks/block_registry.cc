@@ -131,6 +131,48 @@ const BlockType& BlockRegistry::Get(const std::string& type) const {
   return it->second;
 }
 
+namespace {
+
+// "k = 1, signs = \"+-\"" in the order the type declares its parameters.
+std::string ExampleText(const BlockType& spec) {
+  std::string text;
+  for (const BlockParameterSpec& p : spec.parameters) {
+    std::string value;
+    if (auto it = spec.example_numbers.find(p.key); it != spec.example_numbers.end()) {
+      const std::vector<double>& v = it->second;
+      value = v.size() == 1 ? FormatDouble(v[0])
+                            : block_checks::FormatVector(Eigen::Map<const Vector>(v.data(), Eigen::Index(v.size())));
+    } else if (auto st = spec.example_strings.find(p.key); st != spec.example_strings.end()) {
+      value = "\"" + st->second + "\"";
+    } else {
+      continue;
+    }
+    text += (text.empty() ? "" : ", ") + p.key + " = " + value;
+  }
+  return text.empty() ? "the defaults" : text;
+}
+
+std::string PortLines(const System& block) {
+  std::string out;
+  for (int i = 0; i < block.num_input_ports(); ++i) {
+    const InputPort& u = block.get_input_port(InputPortIndex(i));
+    out += "    input " + u.name() + " (size " + std::to_string(u.size()) + ")\n";
+  }
+  for (int i = 0; i < block.num_output_ports(); ++i) {
+    const OutputPort& y = block.get_output_port(OutputPortIndex(i));
+    std::string reads;
+    for (InputPortIndex u : y.feedthrough()) {
+      reads += (reads.empty() ? "" : ", ") + block.get_input_port(u).name();
+    }
+    out += "    output " + y.name() + " (size " + std::to_string(y.size()) + ") reads " +
+           (reads.empty() ? "no input" : reads) + "\n";
+  }
+  if (block.num_input_ports() == 0 && block.num_output_ports() == 0) out += "    none\n";
+  return out;
+}
+
+}  // namespace
+
 std::string BlockRegistry::Describe(const std::string& type) const {
   const BlockType& spec = Get(type);
   std::string out = type + ": " + spec.description + "\n";
@@ -138,7 +180,16 @@ std::string BlockRegistry::Describe(const std::string& type) const {
     out += "  " + p.key + " (" + (p.kind == Kind::kString ? "string" : "numbers") + ", " +
            (p.required ? "required" : "optional") + "): " + p.description + "\n";
   }
-  return out;
+  // Port counts and sizes depend on the parameters: build the example.
+  const std::string example = ExampleText(spec);
+  std::unique_ptr<System> block;
+  try {
+    block = Make(type, "example", spec.example_numbers, spec.example_strings);
+  } catch (const std::exception& e) {
+    return out + "  ports: not listed (building with " + example + " failed: " + e.what() + ")\n";
+  }
+  if (block == nullptr) return out + "  ports: not listed (the factory returned no block)\n";
+  return out + "  ports, as built with " + example + ":\n" + PortLines(*block);
 }
 
 std::unique_ptr<System> BlockRegistry::Make(const std::string& type, const std::string& name,
@@ -290,56 +341,69 @@ BlockRegistry BlockRegistry::WithPrimitiveBlocks() {
                           {Req("value", "the output vector")},
                           [](const BlockArguments& a) -> std::unique_ptr<System> {
                             return std::make_unique<Constant>(a.vector("value"), a.name());
-                          }});
+                          },
+                          {{"value", {1}}}});
   r.Register("gain", {"y = K u (matrix) or y = k u (scalar)",
                       {Opt("k", "scalar gain"), Opt("size", "vector size for 'k' (default 1)"),
                        Opt("matrix", "matrix gain K, row by row"),
                        Opt("rows", "number of rows of 'matrix' (default 1)")},
-                      MakeGain});
+                      MakeGain,
+                      {{"k", {1}}}});
   r.Register("adder", {"y = sum of signed inputs u0, u1, ...",
                        {Req("size", "size of each input and of the output"),
                         OptString("signs", "one '+' or '-' per input, e.g. \"+-\""),
                         Opt("num_inputs", "number of inputs, all '+' (instead of 'signs')")},
-                       MakeAdder});
+                       MakeAdder,
+                       {{"size", {1}}},
+                       {{"signs", "+-"}}});
   r.Register("integrator", {"dx/dt = u, y = x",
                             {Opt("size", "state size"), Opt("initial_value", "x(t0) (default zeros)")},
-                            MakeIntegrator});
+                            MakeIntegrator,
+                            {{"size", {1}}}});
   r.Register("mux", {"y = [u0; u1; ...]",
                      {Req("input_sizes", "size of each input")},
                      [](const BlockArguments& a) -> std::unique_ptr<System> {
                        return std::make_unique<Mux>(a.integers("input_sizes"), a.name());
-                     }});
+                     },
+                     {{"input_sizes", {1, 2}}}});
   r.Register("demux", {"splits u into y0, y1, ...",
                        {Req("output_sizes", "size of each output"),
                         Opt("input_size", "size of u (default: sum of output_sizes)")},
-                       MakeDemux});
+                       MakeDemux,
+                       {{"output_sizes", {1, 2}}}});
   r.Register("saturation", {"y = min(max(u, lower), upper)",
                             {Req("lower", "lower limits"), Req("upper", "upper limits"),
                              Opt("size", "size, when the limits are single numbers")},
-                            MakeSaturation});
+                            MakeSaturation,
+                            {{"lower", {-1}}, {"upper", {1}}}});
   r.Register("zero_order_hold", {"samples u at offset + k*period and holds it",
                                  {Req("period", "sample period > 0"), Opt("offset", "first sample time (default 0)"),
                                   Opt("size", "size"), Opt("initial_value", "output before the first sample")},
-                                 MakeZoh});
+                                 MakeZoh,
+                                 {{"period", {0.1}}, {"size", {1}}}});
   r.Register("gaussian_noise", {"i.i.d. Gaussian samples at a period, zero-order held",
                                 {Req("std", "standard deviations"), Req("period", "sample period > 0"),
                                  Opt("seed", "integer seed (default 0)"), Opt("offset", "first sample time"),
                                  Opt("size", "size, when 'std' is a single number")},
-                                MakeNoise});
+                                MakeNoise,
+                                {{"std", {1}}, {"period", {0.1}}}});
   r.Register("first_order_lag", {"dx/dt = (u - x)/tau, y = x",
                                  {Req("tau", "time constants > 0"), Opt("size", "size, when 'tau' is a single number"),
                                   Opt("initial_value", "x(t0) (default zeros)"),
                                   Opt("start_at_rest", "1: start at x(t0) = u(t0)")},
-                                 MakeLag});
+                                 MakeLag,
+                                 {{"tau", {1}}}});
   r.Register("product", {"y = u0 .* u1",
                          {Req("size", "size of each input and of the output")},
                          [](const BlockArguments& a) -> std::unique_ptr<System> {
                            return std::make_unique<Product>(a.integer("size"), a.name());
-                         }});
+                         },
+                         {{"size", {1}}}});
   r.Register("signal_logger", {"records (t, u) every step, or at offset + k*period",
                                {Req("size", "input size"), Opt("period", "log period (default: every step)"),
                                 Opt("offset", "first log time (default 0)")},
-                               MakeLogger});
+                               MakeLogger,
+                               {{"size", {1}}}});
   return r;
 }
 

@@ -13,16 +13,14 @@
 //
 // Primitive types: constant, gain, adder, integrator, mux, demux,
 // saturation, zero_order_hold, gaussian_noise, first_order_lag, product,
-// signal_logger (see BlockRegistry::Describe or each type's description for
-// its parameters). Other libraries add theirs with RegisterBlock (or
+// signal_logger (BlockRegistry::Describe lists a type's parameters and
+// ports). Other libraries add theirs with RegisterBlock (or
 // BlockRegistry::Register); the robot blocks with RegisterRobotBlockTypes
 // (blocks/robot/robot_block_types.h).
 //
 // The default registry is a function-local static: a registry of factories
 // is static configuration, not simulation state. Register at start-up,
 // before any concurrent use (registration is not synchronized).
-// Spec: issue 2, "Primitive blocks" (constructible by name for text-file
-// diagrams and Python bindings).
 #pragma once
 
 #include <blockwork/framework/system.h>
@@ -87,6 +85,12 @@ struct BlockType {
   std::string description;
   std::vector<BlockParameterSpec> parameters;
   BlockFactory factory;
+  /// The parameters Describe builds the block with to list its ports (port
+  /// sizes and counts depend on the parameters, so they are shown for this
+  /// example). Empty: the type's defaults, which suffice when every
+  /// parameter is optional; a type that needs some gives an example.
+  ParameterMap example_numbers{};
+  StringParameterMap example_strings{};
 };
 
 class BlockRegistry {
@@ -103,7 +107,20 @@ class BlockRegistry {
   std::vector<std::string> type_names() const;
   /// Unknown types throw, listing the valid ones.
   const BlockType& Get(const std::string& type) const;
-  /// "gain: y = K u ...\n  k (numbers, optional): ...".
+  /// The description, the parameters, and the ports of the block built from
+  /// the type's example parameters (BlockType::example_numbers), each output
+  /// with the inputs it reads directly:
+  ///
+  ///   gain: y = K u (matrix) or y = k u (scalar)
+  ///     k (numbers, optional): scalar gain
+  ///     ...
+  ///     ports, as built with k = 1:
+  ///       input u (size 1)
+  ///       output y (size 1) reads u
+  ///
+  /// ("reads no input" for an output without feedthrough). When the example
+  /// cannot be built, the ports line says so and gives the error instead.
+  /// Unknown types throw, listing the valid ones.
   std::string Describe(const std::string& type) const;
 
   std::unique_ptr<System> Make(const std::string& type, const std::string& name,

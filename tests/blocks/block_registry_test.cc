@@ -30,6 +30,35 @@ TEST(BlockRegistry, ListsThePrimitiveTypes) {
   EXPECT_THAT(DefaultBlockRegistry().Describe("gain"), HasSubstr("k (numbers, optional): scalar gain"));
 }
 
+TEST(BlockRegistry, DescribeListsThePortsOfTheExampleBlock) {
+  const BlockRegistry& r = DefaultBlockRegistry();
+  EXPECT_THAT(r.Describe("gain"), HasSubstr("  ports, as built with k = 1:\n"
+                                            "    input u (size 1)\n"
+                                            "    output y (size 1) reads u\n"));
+  EXPECT_THAT(r.Describe("adder"), HasSubstr("  ports, as built with size = 1, signs = \"+-\":\n"
+                                             "    input u0 (size 1)\n"
+                                             "    input u1 (size 1)\n"
+                                             "    output y (size 1) reads u0, u1\n"));
+  EXPECT_EQ(r.Describe("integrator"),
+            "integrator: dx/dt = u, y = x\n"
+            "  size (numbers, optional): state size\n"
+            "  initial_value (numbers, optional): x(t0) (default zeros)\n"
+            "  ports, as built with size = 1:\n"
+            "    input u (size 1)\n"
+            "    output y (size 1) reads no input\n");
+  EXPECT_THAT(r.Describe("demux"), HasSubstr("  ports, as built with output_sizes = [1, 2]:\n"
+                                             "    input u (size 3)\n"
+                                             "    output y0 (size 1) reads u\n"
+                                             "    output y1 (size 2) reads u\n"));
+  EXPECT_THAT(r.Describe("constant"), HasSubstr("  ports, as built with value = 1:\n"
+                                                "    output y (size 1) reads no input\n"));
+  // Every primitive type's example builds.
+  for (const std::string& type : r.type_names()) {
+    if (!BlockRegistry::WithPrimitiveBlocks().Has(type)) continue;
+    EXPECT_THAT(r.Describe(type), HasSubstr("  ports, as built with ")) << r.Describe(type);
+  }
+}
+
 TEST(BlockRegistry, BuildsEachPrimitiveWithItsPorts) {
   struct Case {
     std::string type;
@@ -152,6 +181,20 @@ TEST(BlockRegistry, OtherLibrariesRegisterTheirBlocks) {
   EXPECT_THAT(ErrorOf([&] { registry.Make("gain", "g", {}); }), HasSubstr("valid types: 'doubler'"));
   EXPECT_THAT(ErrorOf([&] { registry.Register("empty", BlockType{}); }),
               HasSubstr("BlockRegistry::Register('empty'): no factory"));
+  // Describe: without an example a type that needs parameters lists no
+  // ports and says why; with one, the example's ports.
+  EXPECT_THAT(registry.Describe("doubler"),
+              HasSubstr("  ports: not listed (building with the defaults failed: MakeBlock('doubler', "
+                        "'example'): missing parameter 'size' (size))\n"));
+  BlockType with_example = DoublerType();
+  with_example.example_numbers = {{"size", {2}}};
+  registry.Register("doubler2", std::move(with_example));
+  EXPECT_EQ(registry.Describe("doubler2"),
+            "doubler2: y = 2 u\n"
+            "  size (numbers, required): size\n"
+            "  ports, as built with size = 2:\n"
+            "    input u (size 2)\n"
+            "    output y (size 2) reads u\n");
   // The default registry, as the robot library would use it.
   if (!DefaultBlockRegistry().Has("test_doubler")) RegisterBlock("test_doubler", DoublerType());
   EXPECT_EQ(MakeBlock("test_doubler", "d2", {{"size", {3}}})->get_output_port().size(), 3);

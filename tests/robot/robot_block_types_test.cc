@@ -727,6 +727,33 @@ TEST_F(RobotBlockTypes, SignModesAndInfiniteCap) {
   EXPECT_EQ(MakeAs<SlidingObserver>("sliding_observer", "o", {{"c_u", {inf}}})->params().c_u, inf);
 }
 
+// Describe lists the ports of the default-built block: the arm's x does not
+// read F_s although xdd does.
+TEST_F(RobotBlockTypes, DescribeListsThePorts) {
+  EXPECT_THAT(DefaultBlockRegistry().Describe("flexible_joint_arm"),
+              HasSubstr("  ports, as built with the defaults:\n"
+                        "    input u (size 2)\n"
+                        "    input F_s (size 2)\n"
+                        "    output q (size 2) reads no input\n"
+                        "    output qd (size 2) reads no input\n"
+                        "    output qdd (size 2) reads F_s\n"
+                        "    output theta (size 2) reads no input\n"
+                        "    output thetad (size 2) reads no input\n"
+                        "    output tau_j (size 2) reads no input\n"
+                        "    output x (size 2) reads no input\n"
+                        "    output xd (size 2) reads no input\n"
+                        "    output xdd (size 2) reads F_s\n"));
+  EXPECT_THAT(DefaultBlockRegistry().Describe("contact_force_sensor"),
+              HasSubstr("  ports, as built with the defaults:\n"
+                        "    input x (size 2)\n"
+                        "    output F_n (size 2) reads x\n"
+                        "    output contact (size 1) reads x\n"));
+  ForEachType([](const auto& c) {
+    EXPECT_THAT(DefaultBlockRegistry().Describe(c.type), HasSubstr("  ports, as built with the defaults:\n"))
+        << c.type;
+  });
+}
+
 // (f) Registering twice is fine; types already present are left alone.
 TEST(RobotBlockTypesRegistration, IsIdempotent) {
   const std::vector<std::string> robot_types = {
