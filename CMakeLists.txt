@@ -44,11 +44,11 @@ foreach(dir framework blocks diagrams)
 endforeach()
 
 # ---- libraries -------------------------------------------------------------
-file(GLOB BLOCKWORK_FRAMEWORK_SOURCES CONFIGURE_DEPENDS framework/*.cc)
+file(GLOB BLOCKWORK_FRAMEWORK_SOURCES CONFIGURE_DEPENDS framework/*.cc framework/internal/*.cc framework/sundials/*.cc)
 add_library(blockwork_framework ${BLOCKWORK_FRAMEWORK_SOURCES})
 add_library(blockwork::framework ALIAS blockwork_framework)
 # Bit-identical to SUNDIALS' own vector operations: no a * x + y fused into an FMA.
-set_source_files_properties(framework/compiled_vector_ops.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(framework/sundials/compiled_vector_ops.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 set_target_properties(blockwork_framework PROPERTIES EXPORT_NAME framework OUTPUT_NAME blockwork_framework)
 target_include_directories(blockwork_framework PUBLIC
   $<BUILD_INTERFACE:${BLOCKWORK_BUILD_INCLUDE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -1,4 +1,4 @@
-// The compiled serial N_Vector operations (framework/compiled_vector_ops.h): every
+// The compiled serial N_Vector operations (framework/sundials/compiled_vector_ops.h): every
 // generic N_V* function CVODE and ARKODE call gives exactly (memcmp) what a
 // stock N_VNew_Serial vector gives with its default settings (fused and array
 // ops disabled, so the generic wrappers run their fallback sequences), on the
@@ -7,7 +7,7 @@
 // array ops. Also: clones carry the ops, non-serial vectors are rejected, the
 // ops do not allocate, and CVODE BDF / ARKODE DIRK runs on a stiff ODE take
 // the same steps to the same bits with and without them.
-#include <blockwork/framework/compiled_vector_ops.h>
+#include <blockwork/framework/sundials/compiled_vector_ops.h>
 #include <blockwork/framework/types.h>
 #include "support/allocation_counter.h"
 

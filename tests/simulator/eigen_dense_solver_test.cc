@@ -1,10 +1,10 @@
-// The Eigen-backed SUNDIALS dense linear solver (framework/eigen_dense_solver.h):
+// The Eigen-backed SUNDIALS dense linear solver (framework/sundials/eigen_dense_solver.h):
 // through the SUNLinearSolver API directly (against known solutions, Eigen
 // and SUNDIALS' own SUNLinSol_Dense), inside CVODE BDF and ARKODE ESDIRK on a
 // stiff linear ODE with a closed-form solution (the same answer as with
 // SUNLinSol_Dense, to the integration error), without heap allocation in
 // setup and solve.
-#include <blockwork/framework/eigen_dense_solver.h>
+#include <blockwork/framework/sundials/eigen_dense_solver.h>
 #include <blockwork/framework/types.h>
 #include "support/allocation_counter.h"
 

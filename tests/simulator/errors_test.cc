@@ -220,5 +220,36 @@ TEST(SimulatorErrors, ContextOfAnotherSystemIsRejected) {
   EXPECT_THAT(ErrorOf([&] { Simulator sim(a, b.CreateDefaultContext()); }), HasSubstr("'b'"));
 }
 
+// ẋ = -x with a sampler whose 5th update (t = 0.4) writes NaN: four
+// restarts, then the discrete-state check throws. The statistics after the
+// throw are the run's, not those of the last successful call.
+TEST(SimulatorErrors, StatisticsSurviveAThrowAfterRestarts) {
+  class NanOnFifth : public LeafSystem {
+   public:
+    NanOnFifth() : LeafSystem("sampler") {
+      DeclareContinuousState(Vector::Ones(1));
+      DeclareDiscreteState(Vector::Zero(1));
+      DeclarePeriodicDiscreteUpdate(0.1, 0.0, [](const Context& c, VectorRef next) {
+        next(0) = c.discrete_state()(0) >= 4 ? std::numeric_limits<double>::quiet_NaN() : c.discrete_state()(0) + 1;
+      });
+    }
+
+   private:
+    void DoCalcTimeDerivatives(const Context& c, VectorRef xdot) const override { xdot = -c.continuous_state(); }
+  } block;
+  Simulator reference(block);
+  reference.AdvanceTo(0.35);  // the same run, stopped before the failure
+  const SimulatorStats before = reference.stats();
+  ASSERT_EQ(before.reinitializations, 3);
+
+  Simulator sim(block);
+  EXPECT_THAT(ErrorOf([&] { sim.AdvanceTo(1.0); }), HasSubstr("non-finite discrete state at t = 0.4"));
+  const SimulatorStats& s = sim.stats();
+  EXPECT_EQ(s.discrete_updates, 5);
+  EXPECT_EQ(s.reinitializations, 3);  // restarts happen lazily, before the next step
+  EXPECT_GT(s.steps, before.steps);   // the steps of (0.35, 0.4] are counted too
+  EXPECT_GT(s.rhs_evals, before.rhs_evals);
+}
+
 }  // namespace
 }  // namespace blockwork::simtest

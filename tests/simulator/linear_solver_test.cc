@@ -64,7 +64,7 @@ SimulatorConfig With(LinearSolverKind ls, IntegratorKind kind = IntegratorKind::
   return c;
 }
 
-// kDense is the Eigen LU (framework/eigen_dense_solver.h; its own tests in
+// kDense is the Eigen LU (framework/sundials/eigen_dense_solver.h; its own tests in
 // eigen_dense_solver_test.cc): a stiff, fully coupled linear ODE against its
 // closed form, x(t) = V exp(D t) V^-1 x0, eigenvalues -1 .. -1e6.
 TEST(SimulatorLinearSolver, DenseMatchesClosedFormOnAStiffLinearOde) {

@@ -9,7 +9,7 @@
 // No __restrict: the stock loops are well defined for overlapping data and so
 // must these be.
 
-#include <blockwork/framework/compiled_vector_ops.h>
+#include <blockwork/framework/sundials/compiled_vector_ops.h>
 
 #include <blockwork/framework/types.h>
 

@@ -1,5 +1,5 @@
 // Eigen-backed SUNDIALS dense direct linear solver (see the header).
-#include <blockwork/framework/eigen_dense_solver.h>
+#include <blockwork/framework/sundials/eigen_dense_solver.h>
 
 #include <Eigen/Core>
 #include <Eigen/LU>

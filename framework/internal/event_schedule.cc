@@ -1,0 +1,113 @@
+#include <blockwork/framework/internal/event_schedule.h>
+
+#include <blockwork/framework/internal/access.h>
+#include <blockwork/framework/internal/config_checks.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace blockwork::internal {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double SampleTime(double period, double offset, long k) { return offset + static_cast<double>(k) * period; }
+
+// The first sample index k with offset + k * period >= t0.
+long FirstSample(double t0, double period, double offset) {
+  if (t0 <= offset) return 0L;
+  long k = static_cast<long>(std::ceil((t0 - offset) / period));
+  while (k > 0 && SampleTime(period, offset, k - 1) >= t0) --k;
+  while (SampleTime(period, offset, k) < t0) ++k;
+  return k;
+}
+}  // namespace
+
+EventSchedule::EventSchedule(const System& system) {
+  const auto& leaves = system.leaves();
+  for (int k = 0; k < static_cast<int>(leaves.size()); ++k) {
+    const LeafSystem& leaf = *leaves[k];
+    const auto& ups = leaf.periodic_discrete_updates();
+    for (int i = 0; i < static_cast<int>(ups.size()); ++i) {
+      const LeafSystem::EventTiming& u = ups[i];
+      if (!(std::isfinite(u.period) && u.period > 0 && std::isfinite(u.offset) && u.offset >= 0))
+        throw Error("Simulator: block '" + leaf.path_name() + "' has a periodic discrete update with period " +
+                    Num(u.period) + " and offset " + Num(u.offset) + "; expected period > 0 and offset >= 0");
+      updates_.push_back({k, &LeafSystemAccess::discrete_update(leaf, i), u, 0, u.offset});
+    }
+    const auto& pubs = leaf.publish_events();
+    for (int i = 0; i < static_cast<int>(pubs.size()); ++i) {
+      const LeafSystem::EventTiming& p = pubs[i];
+      const bool per_step = p.period == 0;
+      if (!per_step && !(std::isfinite(p.period) && p.period > 0 && std::isfinite(p.offset) && p.offset >= 0))
+        throw Error("Simulator: block '" + leaf.path_name() + "' has a periodic publish with period " +
+                    Num(p.period) + " and offset " + Num(p.offset) +
+                    "; expected period > 0 (or 0: every step) and offset >= 0");
+      publishes_.push_back({k, &LeafSystemAccess::publish(leaf, i), p, per_step, 0, per_step ? kInf : p.offset});
+      if (!per_step) has_periodic_publishes_ = true;
+    }
+    const auto& wits = leaf.witness_functions();
+    for (int i = 0; i < static_cast<int>(wits.size()); ++i) {
+      const int direction = wits[i].direction == CrossingDirection::kRising    ? 1
+                            : wits[i].direction == CrossingDirection::kFalling ? -1
+                                                                               : 0;
+      witnesses_.push_back({k, &wits[i], &LeafSystemAccess::witness_guard(leaf, i),
+                            &LeafSystemAccess::witness_handler(leaf, i), direction});
+    }
+    for (double tb : leaf.time_breakpoints()) {
+      if (!std::isfinite(tb))
+        throw Error("Simulator: block '" + leaf.path_name() + "' declares a non-finite time breakpoint " + Num(tb));
+      breakpoints_.push_back(tb);
+    }
+  }
+  std::sort(breakpoints_.begin(), breakpoints_.end());
+  breakpoints_.erase(std::unique(breakpoints_.begin(), breakpoints_.end()), breakpoints_.end());
+}
+
+void EventSchedule::Reset(double t0) {
+  for (Update& u : updates_) {
+    u.k = FirstSample(t0, u.timing.period, u.timing.offset);
+    u.next = SampleTime(u.timing.period, u.timing.offset, u.k);
+  }
+  for (Publish& p : publishes_) {
+    if (p.per_step) continue;
+    p.k = FirstSample(t0, p.timing.period, p.timing.offset);
+    p.next = SampleTime(p.timing.period, p.timing.offset, p.k);
+  }
+  next_breakpoint_ = static_cast<std::size_t>(
+      std::upper_bound(breakpoints_.begin(), breakpoints_.end(), t0) - breakpoints_.begin());
+}
+
+double EventSchedule::NextEventTime(bool with_dense_output) const {
+  double t = kInf;
+  for (const Update& u : updates_) t = std::min(t, u.next);
+  if (next_breakpoint_ < breakpoints_.size()) t = std::min(t, breakpoints_[next_breakpoint_]);
+  if (!with_dense_output)  // without dense output, periodic publishes are event times too
+    for (const Publish& p : publishes_) t = std::min(t, p.next);
+  return t;
+}
+
+bool EventSchedule::PassBreakpoints(double t) {
+  if (!(next_breakpoint_ < breakpoints_.size() && breakpoints_[next_breakpoint_] <= t)) return false;
+  while (next_breakpoint_ < breakpoints_.size() && breakpoints_[next_breakpoint_] <= t) ++next_breakpoint_;
+  return true;
+}
+
+void EventSchedule::Advance(Update& u) {
+  ++u.k;
+  u.next = SampleTime(u.timing.period, u.timing.offset, u.k);
+}
+
+void EventSchedule::Advance(Publish& p) {
+  ++p.k;
+  p.next = SampleTime(p.timing.period, p.timing.offset, p.k);
+}
+
+std::vector<int> EventSchedule::root_directions() const {
+  std::vector<int> d;
+  for (const Witness& w : witnesses_) d.push_back(w.direction);
+  return d;
+}
+
+}  // namespace blockwork::internal

@@ -1,0 +1,73 @@
+// A system's events, flattened once when a Simulator is made: the periodic
+// discrete updates, publishes and witnesses of every leaf in leaf order,
+// then declaration order, with their next sample times; and the sorted time
+// breakpoints. Sample times are offset + k * period, multiplied, never
+// accumulated. Internal.
+#pragma once
+
+#include <blockwork/framework/leaf_system.h>
+#include <blockwork/framework/system.h>
+
+#include <cstddef>
+#include <vector>
+
+namespace blockwork::internal {
+
+class EventSchedule {
+ public:
+  struct Update {
+    int leaf;
+    const DiscreteUpdateFn* update;
+    LeafSystem::EventTiming timing;
+    long k;       // index of the next sample
+    double next;  // offset + k * period
+  };
+  struct Publish {
+    int leaf;
+    const ContextHandler* publish;
+    LeafSystem::EventTiming timing;
+    bool per_step;  // period 0: after every step (next is then +inf)
+    long k;
+    double next;
+  };
+  struct Witness {
+    int leaf;
+    const LeafSystem::WitnessDeclaration* declaration;
+    const WitnessGuard* guard;
+    const ContextHandler* handler;
+    int direction;  // 1 rising, -1 falling, 0 both (SUNDIALS' root direction)
+  };
+
+  /// Throws a blockwork::Error naming the block for an invalid period,
+  /// offset or breakpoint.
+  explicit EventSchedule(const System& system);
+
+  /// Every sample counter at its first sample at or after t0; the next
+  /// breakpoint the first one after t0.
+  void Reset(double t0);
+  /// The earliest next periodic update or breakpoint (and, without an
+  /// integrator's dense output, the earliest periodic publish); +inf if none.
+  double NextEventTime(bool with_dense_output) const;
+  /// Moves past every breakpoint <= t; returns whether there was one.
+  bool PassBreakpoints(double t);
+  /// Counts the sample just taken: the next one is offset + (k + 1) * period.
+  static void Advance(Update& u);
+  static void Advance(Publish& p);
+
+  std::vector<Update>& updates() { return updates_; }
+  std::vector<Publish>& publishes() { return publishes_; }
+  const std::vector<Witness>& witnesses() const { return witnesses_; }
+  /// The witnesses' directions, in order (for the integrator's root finding).
+  std::vector<int> root_directions() const;
+  bool has_periodic_publishes() const { return has_periodic_publishes_; }
+
+ private:
+  std::vector<Update> updates_;
+  std::vector<Publish> publishes_;
+  std::vector<Witness> witnesses_;
+  std::vector<double> breakpoints_;  // sorted, unique
+  std::size_t next_breakpoint_{0};
+  bool has_periodic_publishes_{false};
+};
+
+}  // namespace blockwork::internal
