@@ -7,6 +7,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
 namespace blockwork {
 namespace {
 
@@ -42,10 +48,12 @@ TEST(DiagramBuilder, DuplicateAndUnknownNamesListValidOnes) {
   EXPECT_THAT(ErrorOf([&] { b.AddSystem<TestGain>("plant", 1, 1.0); }),
               HasSubstr("already has a system named 'plant'"));
   b.AddSystem<TestGain>("ctrl", 1, 1.0);
-  EXPECT_THAT(ErrorOf([&] { b.Connect("plnt.y", "ctrl.u0"); }),
-              HasSubstr("has no system named 'plnt'; valid systems: 'plant', 'ctrl'"));
-  EXPECT_THAT(ErrorOf([&] { b.Connect("plant.q", "ctrl.u0"); }),
-              HasSubstr("system 'plant' has no output port 'q'; valid output ports: 'y'"));
+  EXPECT_EQ(ErrorOf([&] { b.Connect("plnt.y", "ctrl.u0"); }),
+            "Connect: diagram 'd' has no system named 'plnt'; valid systems: 'plant', 'ctrl'");
+  EXPECT_EQ(ErrorOf([&] { b.Connect("plant.q", "ctrl.u0"); }),
+            "Connect: system 'plant' of diagram 'd' has no output port 'q'; valid output ports: 'y'");
+  EXPECT_EQ(ErrorOf([&] { b.Connect("plant.y", "ctrl.v"); }),
+            "Connect: system 'ctrl' of diagram 'd' has no input port 'v'; valid input ports: 'u0'");
   EXPECT_THAT(ErrorOf([&] { b.Connect("plant", "ctrl.u0"); }), HasSubstr("is not of the form \"system.port\""));
 }
 
@@ -156,6 +164,264 @@ TEST(DiagramBuilder, OneOutputFeedsManyInputsAndOneExportFeedsMany) {
   ctx->FixInputPortValue(InputPortIndex(0), Vector::Constant(2, 1.5));
   EXPECT_DOUBLE_EQ(d->get_output_port("y2").Eval(*ctx)(1), 4.5);
   EXPECT_DOUBLE_EQ(d->get_output_port("y3").Eval(*ctx)(0), 12.0);
+}
+
+// ---- listings and edits for ablations of a diagram built elsewhere --------------
+
+std::vector<std::string> Names(const std::vector<Diagram::Connection>& cs) {
+  std::vector<std::string> out;
+  for (const auto& c : cs) out.push_back(c.from->qualified_name() + " -> " + c.to->qualified_name());
+  return out;
+}
+std::vector<std::string> Names(const std::vector<const InputPort*>& ports) {
+  std::vector<std::string> out;
+  for (const InputPort* p : ports) out.push_back(p->qualified_name());
+  return out;
+}
+
+TEST(DiagramBuilder, ListsTheConnectionsOfASystemInBothDirections) {
+  DiagramBuilder b("d");
+  auto* a = b.AddSystem<TestLag>("a", 1, -1.0);
+  b.AddSystem<TestGain>("k", 1, 2.0);
+  b.AddSystem<TestGain>("k2", 1, 5.0);
+  b.Connect("a.y", "k.u0");
+  b.Connect("k.y0", "a.u");
+  b.Connect("a.y", "k2.u0");
+  EXPECT_EQ(b.name(), "d");
+  EXPECT_EQ(b.GetSystemNames(), (std::vector<std::string>{"a", "k", "k2"}));
+  EXPECT_EQ(Names(b.connections()), (std::vector<std::string>{"a.y -> k.u0", "k.y0 -> a.u", "a.y -> k2.u0"}));
+  EXPECT_EQ(Names(b.GetConnections("k")), (std::vector<std::string>{"a.y -> k.u0", "k.y0 -> a.u"}));
+  EXPECT_EQ(Names(b.GetConnections(*a)), (std::vector<std::string>{"a.y -> k.u0", "k.y0 -> a.u", "a.y -> k2.u0"}));
+  EXPECT_EQ(b.GetConnectedSource("a.u"), &b.GetOutputPortByName("k.y0"));
+  EXPECT_EQ(b.GetConnectedSource(b.GetInputPortByName("k2.u0")), &a->get_output_port("y"));
+  EXPECT_EQ(Names(b.GetConnectedTargets(a->get_output_port("y"))), (std::vector<std::string>{"k.u0", "k2.u0"}));
+  EXPECT_TRUE(b.GetConnectedTargets(b.GetOutputPortByName("k2.y0")).empty());
+  // After an edit the listings follow.
+  b.Disconnect("a.y", "k.u0");
+  EXPECT_EQ(Names(b.GetConnections("k")), (std::vector<std::string>{"k.y0 -> a.u"}));
+  EXPECT_EQ(b.GetConnectedSource("k.u0"), nullptr);
+  b.RemoveSystem("k2");
+  EXPECT_EQ(Names(b.GetConnections(*a)), (std::vector<std::string>{"k.y0 -> a.u"}));
+  // Errors name the operation, the builder's diagram and the system.
+  EXPECT_EQ(ErrorOf([&] { b.GetConnections("k2"); }),
+            "GetConnections: diagram 'd' has no system named 'k2'; valid systems: 'a', 'k'");
+  TestGain stranger("stranger", 1, 1.0);
+  EXPECT_EQ(ErrorOf([&] { b.GetConnections(stranger); }),
+            "GetConnections: system 'stranger' was not added to the builder of diagram 'd'");
+  EXPECT_EQ(ErrorOf([&] { b.GetConnectedSource("k.v"); }),
+            "GetConnectedSource: system 'k' of diagram 'd' has no input port 'v'; valid input ports: 'u0'");
+  EXPECT_EQ(ErrorOf([&] { b.GetOutputPortByName("k"); }),
+            "GetOutputPortByName: 'k' is not of the form \"system.port\"");
+  EXPECT_EQ(ErrorOf([&] { b.GetSystemByName("x"); }),
+            "GetSystemByName: diagram 'd' has no system named 'x'; valid systems: 'a', 'k'");
+}
+
+TEST(DiagramBuilder, ListsExportedInputsWithTargetsAndExportedOutputsWithSources) {
+  DiagramBuilder b("d");
+  auto* g1 = b.AddSystem<TestGain>("g1", 2, 2.0);
+  auto* g2 = b.AddSystem<TestGain>("g2", 2, 3.0);
+  auto* g3 = b.AddSystem<TestGain>("g3", 2, 4.0);
+  b.ExportInput(g1->get_input_port(), "u");
+  b.ExportInput(g2->get_input_port(), "u");
+  b.ExportInput(g3->get_input_port(), "v");
+  b.ExportOutput(g2->get_output_port(), "y2");
+  b.ExportOutput(g3->get_output_port(), "y3");
+  const auto& in = b.exported_inputs();
+  ASSERT_EQ(in.size(), 2u);
+  EXPECT_EQ(in[0].name, "u");
+  EXPECT_EQ(Names(in[0].targets), (std::vector<std::string>{"g1.u0", "g2.u0"}));
+  EXPECT_EQ(in[1].name, "v");
+  EXPECT_EQ(Names(in[1].targets), (std::vector<std::string>{"g3.u0"}));
+  const auto& out = b.exported_outputs();
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].name, "y2");
+  EXPECT_EQ(out[0].source, &g2->get_output_port());
+  EXPECT_EQ(out[1].source, &g3->get_output_port());
+  EXPECT_EQ(b.GetExportedInputName(g2->get_input_port()), std::optional<std::string>("u"));
+  EXPECT_EQ(b.GetExportedInputName(g3->get_input_port()), std::optional<std::string>("v"));
+  EXPECT_EQ(b.GetConnectedSource(g1->get_input_port()), nullptr);  // exported, not connected
+  // A connection into an exported input is refused, naming what to undo.
+  EXPECT_EQ(ErrorOf([&] { b.Connect("g3.y0", "g1.u0"); }),
+            "Connect: input port 'u0' of system 'g1' is already exported as diagram input 'u' of diagram 'd' "
+            "(DisconnectExportedInput it first)");
+}
+
+TEST(DiagramBuilder, UnexportInputLeavesItsTargetsUnconnectedAndRenumbersTheRest) {
+  DiagramBuilder b("d");
+  auto* g1 = b.AddSystem<TestGain>("g1", 1, 2.0);
+  auto* g2 = b.AddSystem<TestGain>("g2", 1, 3.0);
+  auto* g3 = b.AddSystem<TestGain>("g3", 1, 4.0);
+  b.ExportInput(g1->get_input_port(), "u");
+  b.ExportInput(g2->get_input_port(), "u");
+  b.ExportInput(g3->get_input_port(), "v");
+  b.ExportOutput(g1->get_output_port(), "y1");
+  b.ExportOutput(g2->get_output_port(), "y2");
+  b.ExportOutput(g3->get_output_port(), "y3");
+  EXPECT_EQ(ErrorOf([&] { b.UnexportInput("w"); }),
+            "UnexportInput: diagram 'd' exports no input named 'w'; exported inputs: 'u', 'v'");
+  b.UnexportInput("u");
+  ASSERT_EQ(b.exported_inputs().size(), 1u);
+  EXPECT_EQ(b.exported_inputs()[0].name, "v");
+  EXPECT_EQ(b.GetExportedInputName(g1->get_input_port()), std::nullopt);
+  EXPECT_EQ(b.GetExportedInputName(g3->get_input_port()), std::optional<std::string>("v"));  // index rebuilt
+  // The next export under v's name joins v, at its new index 0.
+  b.AddSystem<TestGain>("g4", 1, 1.0);
+  EXPECT_EQ(int(b.ExportInput(b.GetInputPortByName("g4.u0"), "v")), 0);
+  // g1 and g2 are free: connect them, or Build lists them.
+  b.Connect("g3.y0", "g1.u0");
+  b.Connect("g3.y0", "g2.u0");
+  auto d = b.Build();
+  ASSERT_EQ(d->num_input_ports(), 1);
+  EXPECT_EQ(d->get_input_port(InputPortIndex(0)).name(), "v");
+  auto ctx = d->CreateDefaultContext();
+  ctx->FixInputPortValue("v", Vector::Constant(1, 0.5));
+  EXPECT_DOUBLE_EQ(d->get_output_port("y1").Eval(*ctx)(0), 2.0 * 4.0 * 0.5);
+  EXPECT_DOUBLE_EQ(d->get_output_port("y2").Eval(*ctx)(0), 3.0 * 4.0 * 0.5);
+}
+
+TEST(DiagramBuilder, DisconnectExportedInputRemovesOneTarget) {
+  DiagramBuilder b("d");
+  auto* g1 = b.AddSystem<TestGain>("g1", 1, 2.0);
+  auto* g2 = b.AddSystem<TestGain>("g2", 1, 3.0);
+  auto* g3 = b.AddSystem<TestGain>("g3", 1, 4.0);
+  b.ExportInput(g1->get_input_port(), "u");
+  b.ExportInput(g2->get_input_port(), "u");
+  b.ExportInput(g3->get_input_port(), "w");
+  b.ExportOutput(g1->get_output_port(), "y1");
+  b.ExportOutput(g2->get_output_port(), "y2");
+  EXPECT_EQ(ErrorOf([&] { b.DisconnectExportedInput("u", "g3.u0"); }),
+            "DisconnectExportedInput: diagram input 'u' of diagram 'd' does not feed input port 'u0' of system "
+            "'g3'; it feeds 'g1.u0', 'g2.u0'");
+  EXPECT_EQ(ErrorOf([&] { b.DisconnectExportedInput("x", "g3.u0"); }),
+            "DisconnectExportedInput: diagram 'd' exports no input named 'x'; exported inputs: 'u', 'w'");
+  EXPECT_EQ(ErrorOf([&] { b.DisconnectExportedInput("u", "g3.v"); }),
+            "DisconnectExportedInput: system 'g3' of diagram 'd' has no input port 'v'; valid input ports: 'u0'");
+  b.DisconnectExportedInput("u", g1->get_input_port());
+  ASSERT_EQ(b.exported_inputs().size(), 2u);
+  EXPECT_EQ(Names(b.exported_inputs()[0].targets), (std::vector<std::string>{"g2.u0"}));
+  EXPECT_EQ(b.GetExportedInputName(g1->get_input_port()), std::nullopt);
+  // g1 now reads g3 instead (g3 is fed by w).
+  b.Connect("g3.y0", "g1.u0");
+  // Removing the last target of w removes w (u, before it, keeps index 0).
+  b.DisconnectExportedInput("w", "g3.u0");
+  ASSERT_EQ(b.exported_inputs().size(), 1u);
+  EXPECT_EQ(b.exported_inputs()[0].name, "u");
+  b.Connect("g2.y0", "g3.u0");
+  auto d = b.Build();
+  ASSERT_EQ(d->num_input_ports(), 1);
+  auto ctx = d->CreateDefaultContext();
+  ctx->FixInputPortValue("u", Vector::Constant(1, 1.0));
+  EXPECT_DOUBLE_EQ(d->get_output_port("y2").Eval(*ctx)(0), 3.0);
+  EXPECT_DOUBLE_EQ(d->get_output_port("y1").Eval(*ctx)(0), 2.0 * 4.0 * 3.0);  // u -> g2 -> g3 -> g1
+}
+
+TEST(DiagramBuilder, UnexportAndRepointExportedOutputs) {
+  DiagramBuilder b("d");
+  auto* g1 = b.AddSystem<TestGain>("g1", 1, 2.0);
+  auto* g2 = b.AddSystem<TestGain>("g2", 1, 3.0);
+  b.AddSystem<TestGain>("wide", 2, 1.0);
+  b.ExportInput(g1->get_input_port(), "u");
+  b.ExportInput(g2->get_input_port(), "u");
+  b.ExportInput(b.GetInputPortByName("wide.u0"), "w");
+  b.ExportOutput(g1->get_output_port(), "a");
+  b.ExportOutput(g1->get_output_port(), "y");
+  b.ExportOutput(b.GetOutputPortByName("wide.y0"), "z");
+  EXPECT_EQ(ErrorOf([&] { b.ExportOutput(g2->get_output_port(), "y"); }),
+            "ExportOutput: diagram 'd' already exports an output named 'y' (output port 'y0' of system 'g1'); "
+            "RepointExportedOutput changes its source");
+  EXPECT_EQ(ErrorOf([&] { b.RepointExportedOutput("q", "g2.y0"); }),
+            "RepointExportedOutput: diagram 'd' exports no output named 'q'; exported outputs: 'a', 'y', 'z'");
+  EXPECT_EQ(ErrorOf([&] { b.RepointExportedOutput("y", "wide.y0"); }),
+            "RepointExportedOutput: diagram output 'y' of diagram 'd' has size 1 (output port 'y0' of system "
+            "'g1'), but output port 'y0' of system 'wide' has size 2; UnexportOutput and ExportOutput change its "
+            "size");
+  TestGain stranger("stranger", 1, 1.0);
+  EXPECT_EQ(ErrorOf([&] { b.RepointExportedOutput("y", stranger.get_output_port()); }),
+            "RepointExportedOutput: system 'stranger' was not added to the builder of diagram 'd'");
+  b.RepointExportedOutput("y", "g2.y0");
+  ASSERT_EQ(b.exported_outputs().size(), 3u);
+  EXPECT_EQ(b.exported_outputs()[1].name, "y");  // same name, same index
+  EXPECT_EQ(b.exported_outputs()[1].source, &g2->get_output_port());
+  EXPECT_EQ(ErrorOf([&] { b.UnexportOutput("q"); }),
+            "UnexportOutput: diagram 'd' exports no output named 'q'; exported outputs: 'a', 'y', 'z'");
+  b.UnexportOutput("a");
+  EXPECT_EQ(b.exported_outputs()[0].name, "y");
+  b.ExportOutput(g1->get_output_port(), "a");  // the name is free again
+  auto d = b.Build();
+  ASSERT_EQ(d->num_output_ports(), 3);
+  EXPECT_EQ(d->get_output_port(OutputPortIndex(0)).name(), "y");
+  EXPECT_EQ(d->get_output_port(OutputPortIndex(2)).name(), "a");
+  auto ctx = d->CreateDefaultContext();
+  ctx->FixInputPortValue("u", Vector::Constant(1, 1.0));
+  ctx->FixInputPortValue("w", Vector::Zero(2));
+  EXPECT_DOUBLE_EQ(d->get_output_port("y").Eval(*ctx)(0), 3.0);  // g2's now
+  EXPECT_DOUBLE_EQ(d->get_output_port("a").Eval(*ctx)(0), 2.0);
+}
+
+TEST(DiagramBuilder, DisconnectErrorsNameDisconnectAndWhatFeedsTheInput) {
+  DiagramBuilder b("d");
+  b.AddSystem<TestLag>("a", 1, -1.0);
+  auto* g = b.AddSystem<TestGain>("g", 1, 2.0);
+  b.AddSystem<TestGain>("h", 1, 2.0);
+  b.ExportInput(g->get_input_port(), "u");
+  b.ExportOutput(g->get_output_port(), "y");
+  b.Connect("g.y0", "a.u");
+  // The exported input's name where a port is expected: the message is Disconnect's and says what 'u' is.
+  EXPECT_EQ(ErrorOf([&] { b.Disconnect("u", "g.u0"); }),
+            "Disconnect: 'u' is not of the form \"system.port\"; 'u' is an input that diagram 'd' exports "
+            "(DisconnectExportedInput or UnexportInput edit it)");
+  EXPECT_EQ(ErrorOf([&] { b.Disconnect("y", "a.u"); }),
+            "Disconnect: 'y' is not of the form \"system.port\"; 'y' is an output that diagram 'd' exports "
+            "(RepointExportedOutput or UnexportOutput edit it)");
+  EXPECT_EQ(ErrorOf([&] { b.Disconnect("a.y", "g.u0"); }),
+            "Disconnect: output port 'y' of system 'a' is not connected to input port 'u0' of system 'g'; it is "
+            "fed by diagram input 'u' of diagram 'd' (DisconnectExportedInput removes that)");
+  EXPECT_EQ(ErrorOf([&] { b.Disconnect("h.y0", "a.u"); }),
+            "Disconnect: output port 'y0' of system 'h' is not connected to input port 'u' of system 'a'; it "
+            "reads output port 'y0' of system 'g'");
+  EXPECT_EQ(ErrorOf([&] { b.Disconnect("a.q", "a.u"); }),
+            "Disconnect: system 'a' of diagram 'd' has no output port 'q'; valid output ports: 'y'");
+  EXPECT_EQ(ErrorOf([&] { b.Disconnect("b.y", "a.u"); }),
+            "Disconnect: diagram 'd' has no system named 'b'; valid systems: 'a', 'g', 'h'");
+  TestGain stranger("stranger", 1, 1.0);
+  EXPECT_EQ(ErrorOf([&] { b.Disconnect(stranger.get_output_port(), b.GetInputPortByName("a.u")); }),
+            "Disconnect: system 'stranger' was not added to the builder of diagram 'd'");
+  EXPECT_EQ(ErrorOf([&] { b.RemoveSystem("zz"); }),
+            "RemoveSystem: diagram 'd' has no system named 'zz'; valid systems: 'a', 'g', 'h'");
+}
+
+TEST(DiagramBuilder, EveryMethodThrowsAfterBuild) {
+  DiagramBuilder b("d");
+  auto* g = b.AddSystem<TestGain>("g", 1, 1.0);
+  b.ExportInput(g->get_input_port(), "u");
+  b.ExportOutput(g->get_output_port(), "y");
+  auto d = b.Build();
+  const std::vector<std::pair<std::string, std::function<void()>>> calls = {
+      {"HasSystem", [&] { b.HasSystem("g"); }},
+      {"GetSystemByName", [&] { b.GetSystemByName("g"); }},
+      {"GetSystemNames", [&] { b.GetSystemNames(); }},
+      {"GetOutputPortByName", [&] { b.GetOutputPortByName("g.y0"); }},
+      {"GetInputPortByName", [&] { b.GetInputPortByName("g.u0"); }},
+      {"connections", [&] { b.connections(); }},
+      {"GetConnections", [&] { b.GetConnections("g"); }},
+      {"GetConnectedSource", [&] { b.GetConnectedSource("g.u0"); }},
+      {"GetConnectedTargets", [&] { b.GetConnectedTargets(g->get_output_port()); }},
+      {"exported_inputs", [&] { b.exported_inputs(); }},
+      {"exported_outputs", [&] { b.exported_outputs(); }},
+      {"GetExportedInputName", [&] { b.GetExportedInputName(g->get_input_port()); }},
+      {"Connect", [&] { b.Connect("g.y0", "g.u0"); }},
+      {"Disconnect", [&] { b.Disconnect("g.y0", "g.u0"); }},
+      {"RemoveSystem", [&] { b.RemoveSystem("g"); }},
+      {"ExportInput", [&] { b.ExportInput(g->get_input_port(), "v"); }},
+      {"ExportOutput", [&] { b.ExportOutput(g->get_output_port(), "z"); }},
+      {"UnexportInput", [&] { b.UnexportInput("u"); }},
+      {"DisconnectExportedInput", [&] { b.DisconnectExportedInput("u", "g.u0"); }},
+      {"UnexportOutput", [&] { b.UnexportOutput("y"); }},
+      {"RepointExportedOutput", [&] { b.RepointExportedOutput("y", "g.y0"); }},
+      {"AddSystem", [&] { b.AddSystem<TestGain>("g2", 1, 1.0); }},
+      {"Build", [&] { b.Build(); }}};
+  for (const auto& [what, call] : calls)
+    EXPECT_EQ(ErrorOf(call), what + ": the builder of diagram 'd' was already used by Build(); a builder is single-use");
 }
 
 }  // namespace
