@@ -62,6 +62,7 @@ diagrams::ClosedLoop NominalLoop() {
 SimulatorConfig UniformConfig(const diagrams::ClosedLoop& loop) {
   SimulatorConfig c = loop.options.simulator;
   c.atol_per_state.resize(0);
+  c.atol_by_system.clear();
   c.max_nonlinear_iterations = 0;
   c.nonlinear_convergence_coefficient = 0.0;
   return c;
@@ -215,8 +216,13 @@ int ArmOffset(const diagrams::ClosedLoop& loop) {
 void BM_RunFlat(benchmark::State& state) {
   const diagrams::ClosedLoop loop = NominalLoop();
   const FlatClosedLoopSystem flat(loop, InitialState(loop));
+  // The loop gives the observer's tolerance by path; the flat system (same
+  // state order) takes the resolved vector.
+  SimulatorConfig c = loop.options.simulator;
+  c.atol_per_state = Simulator(*loop.diagram, c).absolute_tolerances();
+  c.atol_by_system.clear();
   RunResult r;
-  for (auto _ : state) r = Simulate(flat, loop.options.simulator, loop.options.arm.geometry, ArmOffset(loop));
+  for (auto _ : state) r = Simulate(flat, c, loop.options.arm.geometry, ArmOffset(loop));
   Report(state, r);
 }
 

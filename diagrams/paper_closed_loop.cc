@@ -7,6 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <limits>
+#include <string>
 #include <utility>
 
 namespace blockwork::diagrams {
@@ -97,15 +100,22 @@ void ClosedLoopOptions::CheckConsistency() const {
 
 namespace {
 
+// The system called `name` in `b` if it is an S, else nullptr. Called once
+// per edit, not per evaluation, so dynamic_cast is fine here.
+template <class S>
+S* Find(const DiagramBuilder& b, const char* name) {
+  return b.HasSystem(name) ? dynamic_cast<S*>(&b.GetSystemByName(name)) : nullptr;
+}
+
 void AddPlantSide(ClosedLoopAssembly& a) {
   DiagramBuilder& b = a.plant;
   const ClosedLoopOptions& o = a.options;
-  a.arm = b.AddSystem<robot::FlexibleJointArm>(o.arm, "arm");
-  a.contact = b.AddSystem<robot::ContactForceSensor>(o.contact, "contact");
-  a.friction = b.AddSystem<robot::StribeckFriction>(o.friction, "friction");
-  a.force_sum = b.AddSystem<Adder>("++", 2, "force_sum");
-  a.torque_sensor = b.AddSystem<Adder>("++", 2, "torque_sensor");
-  a.torque_noise = b.AddSystem<Constant>(Vector::Zero(2), "torque_noise");
+  auto* arm = b.AddSystem<robot::FlexibleJointArm>(o.arm, "arm");
+  auto* contact = b.AddSystem<robot::ContactForceSensor>(o.contact, "contact");
+  auto* friction = b.AddSystem<robot::StribeckFriction>(o.friction, "friction");
+  auto* force_sum = b.AddSystem<Adder>("++", 2, "force_sum");
+  auto* torque_sensor = b.AddSystem<Adder>("++", 2, "torque_sensor");
+  b.AddSystem<Constant>(Vector::Zero(2), "torque_noise");
 
   b.Connect("arm.x", "contact.x");
   b.Connect("arm.xd", "friction.xd");
@@ -116,26 +126,26 @@ void AddPlantSide(ClosedLoopAssembly& a) {
   b.Connect("arm.tau_j", "torque_sensor.u0");
   b.Connect("torque_noise.y", "torque_sensor.u1");
 
-  b.ExportInput(a.arm->get_input_port("u"), "u");
+  b.ExportInput(arm->get_input_port("u"), "u");
   for (const char* name : {"q", "qd", "qdd", "theta", "thetad", "tau_j", "x", "xd", "xdd"})
-    b.ExportOutput(a.arm->get_output_port(name), name);
-  b.ExportOutput(a.contact->get_output_port("F_n"), "F_n");
-  b.ExportOutput(a.contact->get_output_port("contact"), "contact");
-  b.ExportOutput(a.friction->get_output_port("F_t"), "F_t");
-  b.ExportOutput(a.friction->get_output_port("mu"), "mu");
-  b.ExportOutput(a.force_sum->get_output_port("y"), "F_s");
-  b.ExportOutput(a.torque_sensor->get_output_port("y"), "tau_j_meas");
+    b.ExportOutput(arm->get_output_port(name), name);
+  b.ExportOutput(contact->get_output_port("F_n"), "F_n");
+  b.ExportOutput(contact->get_output_port("contact"), "contact");
+  b.ExportOutput(friction->get_output_port("F_t"), "F_t");
+  b.ExportOutput(friction->get_output_port("mu"), "mu");
+  b.ExportOutput(force_sum->get_output_port("y"), "F_s");
+  b.ExportOutput(torque_sensor->get_output_port("y"), "tau_j_meas");
 }
 
 void AddControllerSide(ClosedLoopAssembly& a) {
   DiagramBuilder& b = a.controller;
   const ClosedLoopOptions& o = a.options;
-  a.reference = b.AddSystem<robot::HybridReference>(o.reference, "reference");
-  a.rigid = b.AddSystem<robot::RigidSubsystemController>(o.rigid, "rigid_controller");
-  a.tau_md_filter = b.AddSystem<robot::DerivativeFilter>(o.tau_md_filter, "tau_md_filter");
-  a.joint_torque = b.AddSystem<robot::JointTorqueController>(o.joint_torque, "joint_torque_controller");
-  a.observer = b.AddSystem<robot::SlidingObserver>(o.observer, "observer");
-  a.mrac = b.AddSystem<robot::FrictionMRAC>(o.mrac, "friction_mrac");
+  auto* reference = b.AddSystem<robot::HybridReference>(o.reference, "reference");
+  auto* rigid = b.AddSystem<robot::RigidSubsystemController>(o.rigid, "rigid_controller");
+  b.AddSystem<robot::DerivativeFilter>(o.tau_md_filter, "tau_md_filter");
+  auto* joint_torque = b.AddSystem<robot::JointTorqueController>(o.joint_torque, "joint_torque_controller");
+  auto* observer = b.AddSystem<robot::SlidingObserver>(o.observer, "observer");
+  auto* mrac = b.AddSystem<robot::FrictionMRAC>(o.mrac, "friction_mrac");
 
   for (const char* port : {"x_d", "xd_d", "xdd_d"})
     b.Connect(std::string("reference.") + port, std::string("rigid_controller.") + port);
@@ -149,27 +159,27 @@ void AddControllerSide(ClosedLoopAssembly& a) {
   b.Connect("joint_torque_controller.u", "observer.u");
 
   // Measurements, named as the plant's outputs.
-  b.ExportInput(a.rigid->get_input_port("q"), "q");
-  b.ExportInput(a.rigid->get_input_port("qd"), "qd");
-  b.ExportInput(a.rigid->get_input_port("F_n"), "F_n");
-  b.ExportInput(a.joint_torque->get_input_port("qdd"), "qdd");
-  b.ExportInput(a.observer->get_input_port("qdd"), "qdd");
-  b.ExportInput(a.joint_torque->get_input_port("tau_j"), "tau_j_meas");
-  b.ExportInput(a.observer->get_input_port("tau_j"), "tau_j_meas");
-  b.ExportInput(a.mrac->get_input_port("xd"), "xd");
-  b.ExportInput(a.mrac->get_input_port("xdd"), "xdd");
-  b.ExportInput(a.mrac->get_input_port("F_s"), "F_s");
+  b.ExportInput(rigid->get_input_port("q"), "q");
+  b.ExportInput(rigid->get_input_port("qd"), "qd");
+  b.ExportInput(rigid->get_input_port("F_n"), "F_n");
+  b.ExportInput(joint_torque->get_input_port("qdd"), "qdd");
+  b.ExportInput(observer->get_input_port("qdd"), "qdd");
+  b.ExportInput(joint_torque->get_input_port("tau_j"), "tau_j_meas");
+  b.ExportInput(observer->get_input_port("tau_j"), "tau_j_meas");
+  b.ExportInput(mrac->get_input_port("xd"), "xd");
+  b.ExportInput(mrac->get_input_port("xdd"), "xdd");
+  b.ExportInput(mrac->get_input_port("F_s"), "F_s");
 
-  b.ExportOutput(a.joint_torque->get_output_port("u"), "u");
-  b.ExportOutput(a.rigid->get_output_port("tau_md"), "tau_md");
-  b.ExportOutput(a.rigid->get_output_port("s_r_prime"), "s_r_prime");
-  b.ExportOutput(a.reference->get_output_port("x_d"), "x_d");
-  b.ExportOutput(a.reference->get_output_port("F_d"), "F_d");
-  b.ExportOutput(a.observer->get_output_port("x1_hat"), "x1_hat");
-  b.ExportOutput(a.observer->get_output_port("x2_hat"), "x2_hat");
-  b.ExportOutput(a.mrac->get_output_port("mu_hat"), "mu_hat");
-  b.ExportOutput(a.mrac->get_output_port("Ft_hat"), "Ft_hat");
-  b.ExportOutput(a.rigid->get_output_port("p_hat"), "p_hat");  // for the trace
+  b.ExportOutput(joint_torque->get_output_port("u"), "u");
+  b.ExportOutput(rigid->get_output_port("tau_md"), "tau_md");
+  b.ExportOutput(rigid->get_output_port("s_r_prime"), "s_r_prime");
+  b.ExportOutput(reference->get_output_port("x_d"), "x_d");
+  b.ExportOutput(reference->get_output_port("F_d"), "F_d");
+  b.ExportOutput(observer->get_output_port("x1_hat"), "x1_hat");
+  b.ExportOutput(observer->get_output_port("x2_hat"), "x2_hat");
+  b.ExportOutput(mrac->get_output_port("mu_hat"), "mu_hat");
+  b.ExportOutput(mrac->get_output_port("Ft_hat"), "Ft_hat");
+  b.ExportOutput(rigid->get_output_port("p_hat"), "p_hat");  // for the trace
 }
 
 }  // namespace
@@ -179,39 +189,67 @@ ClosedLoopAssembly::ClosedLoopAssembly(ClosedLoopOptions opts) : options(std::mo
   AddControllerSide(*this);
 }
 
+robot::FlexibleJointArm* ClosedLoopAssembly::arm() const { return Find<robot::FlexibleJointArm>(plant, "arm"); }
+robot::ContactForceSensor* ClosedLoopAssembly::contact() const {
+  return Find<robot::ContactForceSensor>(plant, "contact");
+}
+robot::StribeckFriction* ClosedLoopAssembly::friction() const {
+  return Find<robot::StribeckFriction>(plant, "friction");
+}
+Adder* ClosedLoopAssembly::force_sum() const { return Find<Adder>(plant, "force_sum"); }
+Adder* ClosedLoopAssembly::torque_sensor() const { return Find<Adder>(plant, "torque_sensor"); }
+System* ClosedLoopAssembly::torque_noise() const { return Find<System>(plant, "torque_noise"); }
+robot::HybridReference* ClosedLoopAssembly::reference() const {
+  return Find<robot::HybridReference>(controller, "reference");
+}
+robot::RigidSubsystemController* ClosedLoopAssembly::rigid() const {
+  return Find<robot::RigidSubsystemController>(controller, "rigid_controller");
+}
+robot::DerivativeFilter* ClosedLoopAssembly::tau_md_filter() const {
+  return Find<robot::DerivativeFilter>(controller, "tau_md_filter");
+}
+robot::JointTorqueController* ClosedLoopAssembly::joint_torque() const {
+  return Find<robot::JointTorqueController>(controller, "joint_torque_controller");
+}
+robot::SlidingObserver* ClosedLoopAssembly::observer() const {
+  return Find<robot::SlidingObserver>(controller, "observer");
+}
+robot::FrictionMRAC* ClosedLoopAssembly::mrac() const { return Find<robot::FrictionMRAC>(controller, "friction_mrac"); }
+robot::DerivativeFilter* ClosedLoopAssembly::tau_j_filter() const {
+  return Find<robot::DerivativeFilter>(controller, "tau_j_filter");
+}
+
 // ---- rewiring steps ---------------------------------------------------------------
 
 void DisconnectFrictionEstimate(ClosedLoopAssembly& a) {
-  if (a.mrac == nullptr || a.rigid == nullptr)
+  if (a.mrac() == nullptr || a.rigid() == nullptr)
     throw Error("DisconnectFrictionEstimate: the assembly has no friction_mrac or rigid_controller");
-  a.controller.Disconnect(a.mrac->get_output_port("Ft_hat"), a.rigid->get_input_port("Ft_hat"));
+  a.controller.Disconnect("friction_mrac.Ft_hat", "rigid_controller.Ft_hat");
 }
 
 void ReplaceObserverByDerivativeFilter(ClosedLoopAssembly& a) {
-  if (a.observer == nullptr || a.joint_torque == nullptr)
+  if (a.observer() == nullptr || a.joint_torque() == nullptr)
     throw Error("ReplaceObserverByDerivativeFilter: the assembly has no observer or joint_torque_controller");
   DiagramBuilder& b = a.controller;
-  b.RemoveSystem(*a.observer);  // also drops its connections and exports
-  a.observer = nullptr;
-  a.tau_j_filter = b.AddSystem<robot::DerivativeFilter>(a.options.tau_j_filter, "tau_j_filter");
-  b.ExportInput(a.tau_j_filter->get_input_port("u"), "tau_j_meas");
-  b.Connect(a.tau_j_filter->get_output_port("yd"), a.joint_torque->get_input_port("tau_j_dot"));
+  b.RemoveSystem("observer");  // also drops its connections and exports
+  auto* filter = b.AddSystem<robot::DerivativeFilter>(a.options.tau_j_filter, "tau_j_filter");
+  b.ExportInput(filter->get_input_port("u"), "tau_j_meas");
+  b.Connect(filter->get_output_port("yd"), a.joint_torque()->get_input_port("tau_j_dot"));
   // The trace's "estimate" columns hold what the torque loop actually uses.
-  b.ExportOutput(a.tau_j_filter->get_output_port("y"), "x1_hat");
-  b.ExportOutput(a.tau_j_filter->get_output_port("yd"), "x2_hat");
+  b.ExportOutput(filter->get_output_port("y"), "x1_hat");
+  b.ExportOutput(filter->get_output_port("yd"), "x2_hat");
 }
 
 void AddTorqueSensorNoise(ClosedLoopAssembly& a) {
-  if (a.torque_noise == nullptr || a.torque_sensor == nullptr)
+  if (a.torque_noise() == nullptr || a.torque_sensor() == nullptr)
     throw Error("AddTorqueSensorNoise: the assembly has no zero torque_noise to replace");
   DiagramBuilder& b = a.plant;
-  b.RemoveSystem(*a.torque_noise);
+  b.RemoveSystem("torque_noise");
   const ClosedLoopOptions& o = a.options;
   // i.i.d. Gaussian samples at 1 kHz, held in between (the source is its own ZOH).
   auto* noise = b.AddSystem<GaussianNoiseSource>(o.torque_noise_std, 2, o.torque_noise_period,
                                                  o.torque_noise_seed, "torque_noise");
-  a.torque_noise = noise;
-  b.Connect(noise->get_output_port("y"), a.torque_sensor->get_input_port("u1"));
+  b.Connect(noise->get_output_port("y"), a.torque_sensor()->get_input_port("u1"));
 }
 
 // ---- registry -------------------------------------------------------------------
@@ -222,8 +260,8 @@ VariantRegistry VariantRegistry::BuiltIn() {
   r.Register({to_string(Ablation::kNoFrictionComp), "F̂_t := 0 (MRAC out of the loop, still estimating)", {},
               [](ClosedLoopAssembly& a) {
                 DisconnectFrictionEstimate(a);
-                auto* zero = a.controller.AddSystem<Constant>(Vector::Zero(2), "Ft_hat_zero");
-                a.controller.Connect(zero->get_output_port("y"), a.rigid->get_input_port("Ft_hat"));
+                a.controller.AddSystem<Constant>(Vector::Zero(2), "Ft_hat_zero");
+                a.controller.Connect("Ft_hat_zero.y", "rigid_controller.Ft_hat");
               },
               false});
   r.Register({to_string(Ablation::kMeasuredFriction), "F̂_t := measured tangential force [F_s,x, 0]", {},
@@ -233,7 +271,7 @@ VariantRegistry VariantRegistry::BuiltIn() {
                 tangential(0, 0) = 1.0;
                 auto* g = a.controller.AddSystem<Gain>(tangential, "tangential_part");
                 a.controller.ExportInput(g->get_input_port("u"), "F_s");
-                a.controller.Connect(g->get_output_port("y"), a.rigid->get_input_port("Ft_hat"));
+                a.controller.Connect(g->get_output_port("y"), a.rigid()->get_input_port("Ft_hat"));
               },
               false});
   r.Register({to_string(Ablation::kNoObserver),
@@ -246,13 +284,10 @@ VariantRegistry VariantRegistry::BuiltIn() {
   r.Register({to_string(Ablation::kRigidControlOnly), "u := τ_md (no joint torque loop, no observer)", {},
               [](ClosedLoopAssembly& a) {
                 DiagramBuilder& b = a.controller;
-                b.RemoveSystem(*a.joint_torque);
-                b.RemoveSystem(*a.observer);
-                b.RemoveSystem(*a.tau_md_filter);
-                a.joint_torque = nullptr;
-                a.observer = nullptr;
-                a.tau_md_filter = nullptr;
-                b.ExportOutput(a.rigid->get_output_port("tau_md"), "u");
+                b.RemoveSystem("joint_torque_controller");
+                b.RemoveSystem("observer");
+                b.RemoveSystem("tau_md_filter");
+                b.ExportOutput(b.GetOutputPortByName("rigid_controller.tau_md"), "u");
               },
               true});
   r.Register({to_string(Ablation::kNoAdaptation), "Γ_r = 0 (p̂ frozen at 0.8 p)",
@@ -303,6 +338,32 @@ std::vector<std::string> VariantRegistry::names() const {
 
 // ---- build ----------------------------------------------------------------------
 
+namespace {
+
+// The system at `path` below `root` ("controller/observer") if there is one
+// and it is an S, else nullptr. Once per handle after Build, so
+// dynamic_cast is fine here.
+template <class S>
+const S* FindByPath(const Diagram& root, const std::string& path) {
+  const System* s = &root;
+  for (std::size_t begin = 0; begin <= path.size();) {
+    if (!s->is_diagram()) return nullptr;
+    const auto& d = static_cast<const Diagram&>(*s);
+    const std::size_t slash = std::min(path.find('/', begin), path.size());
+    const std::string name = path.substr(begin, slash - begin);
+    s = nullptr;
+    for (int i = 0; i < d.num_subsystems() && s == nullptr; ++i)
+      if (d.subsystem(i).name() == name) s = &d.subsystem(i);
+    if (s == nullptr) return nullptr;
+    begin = slash + 1;
+  }
+  return dynamic_cast<const S*>(s);
+}
+
+constexpr const char* kObserverPath = "controller/observer";
+
+}  // namespace
+
 ClosedLoop BuildClosedLoop(const ClosedLoopOptions& options, const VariantRegistry& registry) {
   const ClosedLoopVariant& variant = registry.Get(options.variant);
   ClosedLoopOptions effective = options;
@@ -320,18 +381,10 @@ ClosedLoop BuildClosedLoop(const ClosedLoopOptions& options, const VariantRegist
 
   ClosedLoop loop;
   loop.options = a.options;
-  loop.arm = a.arm;
-  loop.friction = a.friction;
-  loop.rigid = a.rigid;
-  loop.joint_torque = a.joint_torque;
-  loop.observer = a.observer;
-  loop.mrac = a.mrac;
 
   DiagramBuilder top("paper_closed_loop");
   const Diagram* p = top.AddSystem(std::move(plant));
   const Diagram* c = top.AddSystem(std::move(controller));
-  loop.plant = p;
-  loop.controller = c;
   // Every measurement the controller still takes comes from the plant output of the same name.
   for (int i = 0; i < c->num_input_ports(); ++i) {
     const InputPort& in = c->get_input_port(InputPortIndex(i));
@@ -342,7 +395,7 @@ ClosedLoop BuildClosedLoop(const ClosedLoopOptions& options, const VariantRegist
   }
   top.Connect(c->get_output_port("u"), p->get_input_port("u"));
 
-  if (a.options.log) {
+  if (loop.options.log) {
     // Trace: every signal the figures and metrics use that this variant has.
     const std::vector<std::pair<const Diagram*, const char*>> wanted = {
         {p, "q"},      {p, "qd"},     {p, "theta"},  {p, "thetad"}, {p, "tau_j"},  {p, "tau_j_meas"},
@@ -363,21 +416,28 @@ ClosedLoop BuildClosedLoop(const ClosedLoopOptions& options, const VariantRegist
     auto* mux = top.AddSystem<Mux>(sizes, "trace_mux");
     for (size_t k = 0; k < sources.size(); ++k)
       top.Connect(*sources[k], mux->get_input_port(InputPortIndex(static_cast<int>(k))));
-    auto* logger = top.AddSystem<SignalLogger>(offset, a.options.log_period, 0.0, "trace_logger");
+    auto* logger = top.AddSystem<SignalLogger>(offset, loop.options.log_period, 0.0, "trace_logger");
     top.Connect(mux->get_output_port("y"), logger->get_input_port("u"));
-    loop.logger = logger;
   }
   loop.diagram = top.Build();
 
-  // Per-state absolute tolerances: the observer's own, the rest simulator.atol.
+  // The handles, from what was built: a variant may have removed or replaced any block.
+  const Diagram& d = *loop.diagram;
+  loop.plant = FindByPath<Diagram>(d, "robot_environment");
+  loop.controller = FindByPath<Diagram>(d, "controller");
+  loop.arm = FindByPath<robot::FlexibleJointArm>(d, "robot_environment/arm");
+  loop.friction = FindByPath<robot::StribeckFriction>(d, "robot_environment/friction");
+  loop.rigid = FindByPath<robot::RigidSubsystemController>(d, "controller/rigid_controller");
+  loop.joint_torque = FindByPath<robot::JointTorqueController>(d, "controller/joint_torque_controller");
+  loop.observer = FindByPath<robot::SlidingObserver>(d, kObserverPath);
+  loop.mrac = FindByPath<robot::FrictionMRAC>(d, "controller/friction_mrac");
+  loop.logger = loop.options.log ? FindByPath<SignalLogger>(d, "trace_logger") : nullptr;
+
+  // The observer's own absolute tolerance, by path (first, so the caller's
+  // own atol_by_system entries override it).
   SimulatorConfig& sim = loop.options.simulator;
-  if (loop.observer != nullptr && loop.options.observer_atol > 0.0 && sim.atol_per_state.size() == 0) {
-    const Diagram& d = *loop.diagram;
-    sim.atol_per_state = Vector::Constant(d.num_continuous_states(), sim.atol);
-    sim.atol_per_state.segment(d.continuous_state_offset(*loop.observer),
-                               loop.observer->num_continuous_states())
-        .setConstant(loop.options.observer_atol);
-  }
+  if (loop.observer != nullptr && loop.options.observer_atol > 0.0 && sim.atol_per_state.size() == 0)
+    sim.atol_by_system.insert(sim.atol_by_system.begin(), {kObserverPath, loop.options.observer_atol});
   return loop;
 }
 

@@ -1,5 +1,6 @@
-// The paper's closed loop (spec closed-loop.md §1–§9) as a Diagram, and its
-// ablation variants (spec §11) as rewirings of the same blocks.
+// The paper's closed loop (docs/model.md §1–§9) as a Diagram, and its
+// ablation variants (docs/results.md, "Ablations") as rewirings of the same
+// blocks.
 //
 //   paper_closed_loop
 //   ├── robot_environment   (plant side: sensors and surface included)
@@ -28,11 +29,19 @@
 // u reads qdd, tau_md, tau_md_ddot; qdd reads F_s only (not u); F_s reads
 // x, xd (state); tau_md reads Ft_hat, which reads xd and F_s.
 //
-// Variants (ClosedLoopVariant): `configure` edits the options before the
-// blocks are made (a parameter change), `rewire` edits the two sub-diagram
-// builders after the nominal wiring and before Build (DiagramBuilder's
-// Connect / Disconnect / AddSystem / RemoveSystem / Export*). A seventh
-// ablation is one VariantRegistry::Register call (docs/results.md shows one).
+// Variants (ClosedLoopVariant), two hooks, each may be empty:
+//   configure(ClosedLoopOptions&)   edits the options before the blocks are
+//                                   made (a parameter change);
+//   rewire(ClosedLoopAssembly&)     edits the two sub-diagram builders after
+//                                   the nominal wiring, before their Build.
+// The edits are DiagramBuilder's: AddSystem, Connect, RemoveSystem,
+// Disconnect, Export*, Unexport*, DisconnectExportedInput,
+// RepointExportedOutput, and its listings (GetConnections, exported_inputs,
+// ...) show what the library wired. Blocks are found by name
+// (ClosedLoopAssembly's accessors), never through a pointer a removal could
+// leave dangling; ClosedLoop's handles are looked up in the built diagram.
+// A seventh ablation is one VariantRegistry::Register call, in user code
+// (docs/results.md, "Adding a seventh ablation").
 #pragma once
 
 #include <blockwork/blocks/adder.h>
@@ -97,8 +106,10 @@ struct ClosedLoopOptions {
   // ---- simulation -------------------------------------------------------------
   SimulatorConfig simulator{};        // CVODE BDF; tolerances set in Defaults()
   /// Absolute tolerance of the sliding observer's four states (x̂₁ [N m],
-  /// x̂₂ [N m/s]); 0 means simulator.atol. BuildClosedLoop writes it into
-  /// simulator.atol_per_state unless that is already set. See
+  /// x̂₂ [N m/s]); 0 means simulator.atol. When the built loop has the
+  /// observer, BuildClosedLoop puts {"controller/observer", observer_atol}
+  /// first in simulator.atol_by_system (so the caller's own entries, applied
+  /// after it, win), unless simulator.atol_per_state is set. See
   /// docs/performance.md §3: these states limit BDF's step.
   double observer_atol{0.0};
   /// The observer's states' absolute tolerance in effect: observer_atol, or
@@ -122,30 +133,32 @@ struct ClosedLoopOptions {
   void CheckConsistency() const;
 };
 
-/// The builders and blocks of a closed loop between nominal wiring and
-/// Build; what a variant's `rewire` edits. Block pointers stay valid after
-/// Build (the diagram owns the blocks); a variant that removes a block sets
-/// its pointer to nullptr.
+/// The two sub-diagram builders of a closed loop between the nominal wiring
+/// and Build: what a variant's `rewire` edits. Blocks are reached by name
+/// through the builders, so a block that a variant removed cannot be
+/// reached: each accessor returns nullptr when its builder has no system of
+/// that name, or one of another type (a variant replaced it). The pointers
+/// are valid until the block is removed; the accessors until Build.
 struct ClosedLoopAssembly {
   explicit ClosedLoopAssembly(ClosedLoopOptions opts);
   ClosedLoopOptions options;  // after the variant's configure
   DiagramBuilder plant{"robot_environment"};
   DiagramBuilder controller{"controller"};
-  // plant side
-  robot::FlexibleJointArm* arm{nullptr};
-  robot::ContactForceSensor* contact{nullptr};
-  robot::StribeckFriction* friction{nullptr};
-  Adder* force_sum{nullptr};
-  Adder* torque_sensor{nullptr};
-  const System* torque_noise{nullptr};  // Constant 0 nominally
-  // controller side
-  robot::HybridReference* reference{nullptr};
-  robot::RigidSubsystemController* rigid{nullptr};
-  robot::DerivativeFilter* tau_md_filter{nullptr};
-  robot::JointTorqueController* joint_torque{nullptr};
-  robot::SlidingObserver* observer{nullptr};
-  robot::FrictionMRAC* mrac{nullptr};
-  robot::DerivativeFilter* tau_j_filter{nullptr};  // no_observer variants only
+  // plant side (in `plant`, by these names)
+  robot::FlexibleJointArm* arm() const;          // "arm"
+  robot::ContactForceSensor* contact() const;    // "contact"
+  robot::StribeckFriction* friction() const;     // "friction"
+  Adder* force_sum() const;                      // "force_sum"
+  Adder* torque_sensor() const;                  // "torque_sensor"
+  System* torque_noise() const;                  // "torque_noise": Constant 0 nominally
+  // controller side (in `controller`)
+  robot::HybridReference* reference() const;              // "reference"
+  robot::RigidSubsystemController* rigid() const;         // "rigid_controller"
+  robot::DerivativeFilter* tau_md_filter() const;         // "tau_md_filter"
+  robot::JointTorqueController* joint_torque() const;     // "joint_torque_controller"
+  robot::SlidingObserver* observer() const;               // "observer"
+  robot::FrictionMRAC* mrac() const;                      // "friction_mrac"
+  robot::DerivativeFilter* tau_j_filter() const;          // "tau_j_filter" (no_observer variants)
 };
 
 /// One ablation: a name, what it shows, and the edits that make it.
@@ -193,17 +206,19 @@ struct TraceSignal {
 
 struct ClosedLoop {
   std::unique_ptr<Diagram> diagram;
-  ClosedLoopOptions options;  // effective options (after the variant's configure)
-  const Diagram* plant{nullptr};
-  const Diagram* controller{nullptr};
-  // Blocks (nullptr when the variant removed them).
+  ClosedLoopOptions options;  // effective options (after the variant's configure and rewire)
+  // Blocks, looked up by path in `diagram` once it is built ("controller",
+  // "controller/observer", ...): nullptr when the variant removed the block
+  // or put a system of another type under its name. Valid while `diagram` is.
+  const Diagram* plant{nullptr};       // "robot_environment"
+  const Diagram* controller{nullptr};  // "controller"
   const robot::FlexibleJointArm* arm{nullptr};
   const robot::StribeckFriction* friction{nullptr};
   const robot::RigidSubsystemController* rigid{nullptr};
   const robot::JointTorqueController* joint_torque{nullptr};
   const robot::SlidingObserver* observer{nullptr};
   const robot::FrictionMRAC* mrac{nullptr};
-  const SignalLogger* logger{nullptr};
+  const SignalLogger* logger{nullptr};  // "trace_logger" (options.log)
   /// What the logger's columns hold, in order.
   std::vector<TraceSignal> trace_signals;
 };

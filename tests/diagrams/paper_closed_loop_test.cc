@@ -4,6 +4,7 @@
 #include <blockwork/diagrams/paper_closed_loop.h>
 
 #include <blockwork/blocks/constant.h>
+#include <blockwork/framework/simulator.h>
 
 #include <gtest/gtest.h>
 
@@ -16,6 +17,36 @@ std::set<std::string> LeafNames(const Diagram& d) {
   std::set<std::string> names;
   for (const LeafSystem* leaf : d.leaves()) names.insert(leaf->path_name());
   return names;
+}
+
+// Every handle of a ClosedLoop with the path it stands for in the built diagram.
+std::vector<std::pair<const System*, std::string>> Handles(const ClosedLoop& l) {
+  return {{l.plant, "robot_environment"},
+          {l.controller, "controller"},
+          {l.arm, "robot_environment/arm"},
+          {l.friction, "robot_environment/friction"},
+          {l.rigid, "controller/rigid_controller"},
+          {l.joint_torque, "controller/joint_torque_controller"},
+          {l.observer, "controller/observer"},
+          {l.mrac, "controller/friction_mrac"},
+          {l.logger, "trace_logger"}};
+}
+
+// Each handle is null or the live block at its path. A handle to a freed
+// block fails here (path_name() reads it: AddressSanitizer reports the
+// use after free; without it the address test fails).
+void ExpectHandlesNullOrLive(const ClosedLoop& l, const std::set<std::string>& expected_null) {
+  for (const auto& [handle, path] : Handles(l)) {
+    if (handle != nullptr) {
+      EXPECT_EQ(handle->path_name(), "paper_closed_loop/" + path);
+    }
+    if (expected_null.count(path)) {
+      EXPECT_EQ(handle, nullptr) << path;
+    } else {
+      ASSERT_NE(handle, nullptr) << path;
+      EXPECT_EQ(handle, &l.diagram->GetSystemByPath(path)) << path;
+    }
+  }
 }
 
 TEST(PaperClosedLoop, NominalBuildsWithNestedPlantAndController) {
@@ -65,6 +96,12 @@ TEST(PaperClosedLoop, EveryAblationBuilds) {
     // the torque loop's filter and observer: 17. Outputs at the initial state
     // are finite.
     EXPECT_EQ(loop.diagram->num_continuous_states(), ab == Ablation::kRigidControlOnly ? 17 : 25) << o.variant;
+    const bool no_observer = ab == Ablation::kNoObserver || ab == Ablation::kNoObserverSlowFilter ||
+                             ab == Ablation::kRigidControlOnly || ab == Ablation::kTorqueSensorNoiseNoObserver;
+    std::set<std::string> removed;
+    if (no_observer) removed.insert("controller/observer");
+    if (ab == Ablation::kRigidControlOnly) removed.insert("controller/joint_torque_controller");
+    ExpectHandlesNullOrLive(loop, removed);
     auto context = loop.diagram->CreateDefaultContext();
     for (const LeafSystem* leaf : loop.diagram->leaves())
       for (int j = 0; j < leaf->num_output_ports(); ++j) {
@@ -156,9 +193,71 @@ TEST(PaperClosedLoop, ASeventhAblationIsAFewLines) {
 
   // A wrong edit is reported by Build, not built: removing the rigid
   // controller leaves the torque loop's tau_md input unconnected.
-  registry.Register({"broken", "", {}, [](ClosedLoopAssembly& a) { a.controller.RemoveSystem(*a.rigid); }});
+  registry.Register({"broken", "", {}, [](ClosedLoopAssembly& a) { a.controller.RemoveSystem(*a.rigid()); }});
   o.variant = "broken";
   EXPECT_THROW(BuildClosedLoop(o, registry), Error);
+}
+
+TEST(PaperClosedLoop, AVariantThatRemovesBlocksLeavesNoDanglingHandle) {
+  VariantRegistry registry = VariantRegistry::BuiltIn();
+  int rewired = 0;
+  registry.Register({"bare_rigid_loop", "u := τ_md, F̂_t := 0: no MRAC, observer or joint torque loop", {},
+                     [&rewired](ClosedLoopAssembly& a) {
+                       DiagramBuilder& b = a.controller;
+                       ASSERT_NE(a.mrac(), nullptr);
+                       b.RemoveSystem("friction_mrac");
+                       b.RemoveSystem(*a.observer());
+                       b.RemoveSystem("joint_torque_controller");
+                       // The assembly cannot hand out what is gone.
+                       EXPECT_EQ(a.mrac(), nullptr);
+                       EXPECT_EQ(a.observer(), nullptr);
+                       EXPECT_EQ(a.joint_torque(), nullptr);
+                       b.AddSystem<Constant>(Vector::Zero(2), "Ft_hat_zero");
+                       b.Connect("Ft_hat_zero.y", "rigid_controller.Ft_hat");
+                       b.ExportOutput(b.GetOutputPortByName("rigid_controller.tau_md"), "u");
+                       ++rewired;
+                     }});
+  ClosedLoopOptions o = ClosedLoopOptions::Defaults();
+  o.variant = "bare_rigid_loop";
+  const ClosedLoop loop = BuildClosedLoop(o, registry);
+  EXPECT_EQ(rewired, 1);
+  ExpectHandlesNullOrLive(loop, {"controller/joint_torque_controller", "controller/observer",
+                                 "controller/friction_mrac"});
+  // arm 8, rigid controller 5, τ_md filter 4 (still there, read by nobody).
+  EXPECT_EQ(loop.diagram->num_continuous_states(), 17);
+  // No observer, so no tolerance entry for it (the Simulator would reject the path).
+  EXPECT_TRUE(loop.options.simulator.atol_by_system.empty());
+  Simulator sim(*loop.diagram, loop.options.simulator);
+  const SimulationResult r = sim.AdvanceTo(0.05);
+  EXPECT_FALSE(r.stopped_early) << r.stop_reason;
+  EXPECT_EQ(sim.get_context().time(), 0.05);
+  EXPECT_TRUE(sim.get_context().continuous_state().allFinite());
+  EXPECT_GT(loop.logger->GetLog(sim.get_context()).num_samples(), 40);
+}
+
+TEST(PaperClosedLoop, ABlockReplacedByAnotherTypeUnderItsNameHasANullHandle) {
+  VariantRegistry registry;
+  registry.Register({"filter_named_observer", "no_observer, with the filter called observer", {},
+                     [](ClosedLoopAssembly& a) {
+                       DiagramBuilder& b = a.controller;
+                       b.RemoveSystem("observer");
+                       auto* f = b.AddSystem<robot::DerivativeFilter>(a.options.tau_j_filter, "observer");
+                       EXPECT_EQ(a.observer(), nullptr);  // a DerivativeFilter, not a SlidingObserver
+                       EXPECT_EQ(b.GetConnectedSource("joint_torque_controller.tau_j_dot"), nullptr);
+                       b.ExportInput(f->get_input_port("u"), "tau_j_meas");
+                       b.Connect(f->get_output_port("yd"), a.joint_torque()->get_input_port("tau_j_dot"));
+                       b.ExportOutput(f->get_output_port("y"), "x1_hat");
+                       b.ExportOutput(f->get_output_port("yd"), "x2_hat");
+                     }});
+  ClosedLoopOptions o = ClosedLoopOptions::Defaults();
+  o.variant = "filter_named_observer";
+  const ClosedLoop loop = BuildClosedLoop(o, registry);
+  ExpectHandlesNullOrLive(loop, {"controller/observer"});
+  EXPECT_NE(dynamic_cast<const robot::DerivativeFilter*>(&loop.diagram->GetSystemByPath("controller/observer")),
+            nullptr);
+  // observer_atol is the sliding observer's: the filter keeps simulator.atol.
+  EXPECT_TRUE(loop.options.simulator.atol_by_system.empty());
+  EXPECT_EQ(Simulator(*loop.diagram, loop.options.simulator).absolute_tolerances().maxCoeff(), 1e-9);
 }
 
 TEST(PaperClosedLoop, UnknownVariantAndInconsistentOptionsThrow) {
@@ -178,23 +277,47 @@ TEST(PaperClosedLoop, UnknownVariantAndInconsistentOptionsThrow) {
   EXPECT_THROW(BuildClosedLoop(k), Error);
 }
 
-TEST(PaperClosedLoop, ObserverAtolBecomesThePerStateToleranceOfTheObserverOnly) {
+TEST(PaperClosedLoop, ObserverAtolBecomesTheToleranceOfTheObserverByPath) {
   const ClosedLoop loop = BuildClosedLoop(ClosedLoopOptions::Defaults());
   const Diagram& d = *loop.diagram;
   const SimulatorConfig& sim = loop.options.simulator;
-  ASSERT_EQ(sim.atol_per_state.size(), d.num_continuous_states());
+  EXPECT_EQ(sim.atol_per_state.size(), 0);
+  ASSERT_EQ(sim.atol_by_system.size(), 1u);
+  EXPECT_EQ(sim.atol_by_system[0].first, "controller/observer");
+  EXPECT_EQ(sim.atol_by_system[0].second, 1e-6);
+  // Resolved by the simulator: the observer's four states 1e-6, the rest atol.
+  const Simulator simulator(d, sim);
+  const Vector& atol = simulator.absolute_tolerances();
+  ASSERT_EQ(atol.size(), d.num_continuous_states());
   const int begin = d.continuous_state_offset(*loop.observer);
   for (int i = 0; i < d.num_continuous_states(); ++i) {
     const bool observer = i >= begin && i < begin + 4;
-    EXPECT_EQ(sim.atol_per_state(i), observer ? 1e-6 : sim.atol) << "state " << i;
+    EXPECT_EQ(atol(i), observer ? 1e-6 : 1e-9) << "state " << i;
   }
-  // 0 means one tolerance for every state; a tolerance vector the user set is kept.
+  // 0 means one tolerance for every state; a tolerance vector the user set is kept alone.
   ClosedLoopOptions uniform = ClosedLoopOptions::Defaults();
   uniform.observer_atol = 0.0;
-  EXPECT_EQ(BuildClosedLoop(uniform).options.simulator.atol_per_state.size(), 0);
+  EXPECT_TRUE(BuildClosedLoop(uniform).options.simulator.atol_by_system.empty());
   ClosedLoopOptions own = ClosedLoopOptions::Defaults();
   own.simulator.atol_per_state = Vector::Constant(d.num_continuous_states(), 3e-9);
-  EXPECT_EQ(BuildClosedLoop(own).options.simulator.atol_per_state, own.simulator.atol_per_state);
+  const ClosedLoop own_loop = BuildClosedLoop(own);
+  EXPECT_EQ(own_loop.options.simulator.atol_per_state, own.simulator.atol_per_state);
+  EXPECT_TRUE(own_loop.options.simulator.atol_by_system.empty());
+  // The caller's own entries come after the observer's, so they win.
+  ClosedLoopOptions by_path = ClosedLoopOptions::Defaults();
+  by_path.simulator.atol_by_system = {{"controller", 2e-8}};
+  const ClosedLoop by_path_loop = BuildClosedLoop(by_path);
+  const auto& entries = by_path_loop.options.simulator.atol_by_system;
+  ASSERT_EQ(entries.size(), 2u);
+  EXPECT_EQ(entries[0], (std::pair<std::string, double>("controller/observer", 1e-6)));
+  EXPECT_EQ(entries[1], (std::pair<std::string, double>("controller", 2e-8)));
+  EXPECT_EQ(Simulator(*by_path_loop.diagram, by_path_loop.options.simulator).absolute_tolerances()(begin), 2e-8);
+  // Without the observer there is no entry (a path to nothing would throw in the Simulator).
+  ClosedLoopOptions no_obs = ClosedLoopOptions::Defaults();
+  no_obs.variant = "no_observer";
+  const ClosedLoop no_obs_loop = BuildClosedLoop(no_obs);
+  EXPECT_TRUE(no_obs_loop.options.simulator.atol_by_system.empty());
+  EXPECT_NO_THROW(Simulator(*no_obs_loop.diagram, no_obs_loop.options.simulator));
   ClosedLoopOptions bad = ClosedLoopOptions::Defaults();
   bad.observer_atol = -1.0;
   try {

@@ -304,11 +304,16 @@ class PaperLoopByName : public ::testing::Test {
   static const Diagram& flat() { return *s_->flat; }
   static const SimulatorConfig& nested_config() { return s_->nested.options.simulator; }
   static const Context& nested_end() { return s_->nested_run->get_context(); }
+  // The nested run's absolute tolerance per state (BuildClosedLoop gives the
+  // observer's by path, in atol_by_system).
+  static const Vector& nested_atol() { return s_->nested_run->absolute_tolerances(); }
 
-  // The nested config with atol_per_state moved, leaf by leaf, to d's order.
+  // The nested config with its tolerances as atol_per_state, moved leaf by
+  // leaf to d's order.
   static SimulatorConfig ConfigFor(const Diagram& d) {
     SimulatorConfig c = nested_config();
-    const Vector& a = nested_config().atol_per_state;
+    c.atol_by_system.clear();
+    const Vector& a = nested_atol();
     c.atol_per_state.setConstant(a.size(), std::nan(""));  // a segment left out shows up
     const auto leaves = LeavesByName(d);
     for (const LeafSystem* n : nested().leaves()) {
@@ -504,22 +509,27 @@ TEST_F(PaperLoopByName, FlatSimulationInTheNestedLeafOrderIsBitIdentical) {
   for (const LeafSystem* n : nested().leaves()) in_order.blocks.push_back(by_block.at(n->name()));
   const std::unique_ptr<Diagram> d = BuildByName(in_order);
   const SimulatorConfig config = ConfigFor(*d);
-  EXPECT_TRUE(BitIdentical(config.atol_per_state, nested_config().atol_per_state));  // same state order
+  EXPECT_TRUE(BitIdentical(config.atol_per_state, nested_atol()));  // same state order
   Simulator fs(*d, config);
   ASSERT_FALSE(fs.AdvanceTo(kTFinal).stopped_early);
   EXPECT_TRUE(BitIdentical(nested_end().continuous_state(), fs.get_context().continuous_state()));
   EXPECT_EQ(fs.stats().steps, s_->nested_run->stats().steps);
 }
 
-// The loop's per-state tolerances (the observer's 1e-6) are positional in
-// BuildClosedLoop; by block name (SimulatorConfig::atol_by_system), as a text
-// file would give them, they are the same numbers in either state order.
+// BuildClosedLoop gives the observer's tolerance (1e-6) by block path
+// (SimulatorConfig::atol_by_system), as a text file would: the same numbers
+// as the positional vector, and the same in either state order.
 TEST_F(PaperLoopByName, ToleranceByBlockNameIsTheNestedOneInEitherOrder) {
   const double observer_atol = NominalOptions().effective_observer_atol();
+  ASSERT_EQ(nested_config().atol_by_system.size(), 1u);
+  EXPECT_EQ(nested_config().atol_by_system[0].first, "controller/observer");
   SimulatorConfig c = nested_config();
+  c.atol_by_system.clear();
+  c.atol_per_state = Vector::Constant(25, c.atol);
+  const LeafSystem& observer = *LeavesByName(nested()).at("observer");
+  c.atol_per_state.segment(nested().continuous_state_offset(observer), 4).setConstant(observer_atol);
+  EXPECT_TRUE(BitIdentical(Simulator(nested(), c).absolute_tolerances(), nested_atol()));
   c.atol_per_state.resize(0);
-  c.atol_by_system = {{"controller/observer", observer_atol}};
-  EXPECT_TRUE(BitIdentical(Simulator(nested(), c).absolute_tolerances(), nested_config().atol_per_state));
   c.atol_by_system = {{"observer", observer_atol}};  // the flat diagram has no "controller"
   EXPECT_TRUE(BitIdentical(Simulator(flat(), c).absolute_tolerances(), ConfigFor(flat()).atol_per_state));
 }
@@ -531,7 +541,7 @@ TEST_F(PaperLoopByName, ToleranceByBlockNameIsTheNestedOneInEitherOrder) {
 // last bits and then takes its own course (here 4487 steps vs 5240).
 TEST_F(PaperLoopByName, FlatSimulationInAnotherOrderAgreesWithinTheIntegrationError) {
   const SimulatorConfig fconf = ConfigFor(flat());
-  ASSERT_EQ(nested_config().atol_per_state.size(), 25);
+  ASSERT_EQ(nested_atol().size(), 25);
   ASSERT_TRUE(fconf.atol_per_state.allFinite());
   const auto flat_leaves = LeavesByName(flat());
   const LeafSystem& f_obs = *flat_leaves.at("observer");
@@ -544,6 +554,7 @@ TEST_F(PaperLoopByName, FlatSimulationInAnotherOrderAgreesWithinTheIntegrationEr
   // What the integration error is: a nested run 10^4 times tighter.
   SimulatorConfig tight = nested_config();
   tight.rtol = 1e-11;
+  tight.atol_by_system.clear();
   tight.atol_per_state = Vector::Constant(25, 1e-13);
   Simulator ts(nested(), tight);
   ASSERT_FALSE(ts.AdvanceTo(kTFinal).stopped_early);
@@ -557,7 +568,7 @@ TEST_F(PaperLoopByName, FlatSimulationInAnotherOrderAgreesWithinTheIntegrationEr
     const ConstVectorMap xt = ts.get_context().GetSubsystemContext(*n).continuous_state();
     const int off = nested().continuous_state_offset(*n);
     for (Eigen::Index i = 0; i < xn.size(); ++i) {
-      const double unit = nested_config().rtol * std::abs(xn[i]) + nested_config().atol_per_state[off + i];
+      const double unit = nested_config().rtol * std::abs(xn[i]) + nested_atol()[off + i];
       const double d = std::abs(xf[i] - xn[i]) / unit;
       if (d > flat_vs_nested) flat_vs_nested = d, worst = n->name() + "[" + std::to_string(i) + "]";
       nested_error = std::max(nested_error, std::abs(xn[i] - xt[i]) / unit);
