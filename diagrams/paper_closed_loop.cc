@@ -219,6 +219,9 @@ robot::DerivativeFilter* ClosedLoopAssembly::tau_j_filter() const {
   return Find<robot::DerivativeFilter>(controller, "tau_j_filter");
 }
 
+const Diagram* TopLevelAssembly::plant() const { return Find<Diagram>(top, "robot_environment"); }
+const Diagram* TopLevelAssembly::controller() const { return Find<Diagram>(top, "controller"); }
+
 // ---- rewiring steps ---------------------------------------------------------------
 
 void DisconnectFrictionEstimate(ClosedLoopAssembly& a) {
@@ -382,7 +385,8 @@ ClosedLoop BuildClosedLoop(const ClosedLoopOptions& options, const VariantRegist
   ClosedLoop loop;
   loop.options = a.options;
 
-  DiagramBuilder top("paper_closed_loop");
+  TopLevelAssembly t(loop.options);
+  DiagramBuilder& top = t.top;
   const Diagram* p = top.AddSystem(std::move(plant));
   const Diagram* c = top.AddSystem(std::move(controller));
   // Every measurement the controller still takes comes from the plant output of the same name.
@@ -394,9 +398,12 @@ ClosedLoop BuildClosedLoop(const ClosedLoopOptions& options, const VariantRegist
     top.Connect(p->get_output_port(in.name()), in);
   }
   top.Connect(c->get_output_port("u"), p->get_input_port("u"));
+  if (variant.rewire_top) variant.rewire_top(t);
 
   if (loop.options.log) {
     // Trace: every signal the figures and metrics use that this variant has.
+    p = t.plant();
+    c = t.controller();
     const std::vector<std::pair<const Diagram*, const char*>> wanted = {
         {p, "q"},      {p, "qd"},     {p, "theta"},  {p, "thetad"}, {p, "tau_j"},  {p, "tau_j_meas"},
         {p, "x"},      {p, "xd"},     {p, "F_n"},    {p, "F_t"},    {p, "mu"},     {p, "contact"},
@@ -406,7 +413,7 @@ ClosedLoop BuildClosedLoop(const ClosedLoopOptions& options, const VariantRegist
     std::vector<const OutputPort*> sources;
     int offset = 0;
     for (const auto& [sys, name] : wanted) {
-      if (!sys->HasOutputPort(name)) continue;
+      if (sys == nullptr || !sys->HasOutputPort(name)) continue;
       const OutputPort& port = sys->get_output_port(name);
       loop.trace_signals.push_back({name, offset, port.size()});
       offset += port.size();

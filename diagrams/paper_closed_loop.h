@@ -29,11 +29,14 @@
 // u reads qdd, tau_md, tau_md_ddot; qdd reads F_s only (not u); F_s reads
 // x, xd (state); tau_md reads Ft_hat, which reads xd and F_s.
 //
-// Variants (ClosedLoopVariant), two hooks, each may be empty:
+// Variants (ClosedLoopVariant), three hooks, each may be empty:
 //   configure(ClosedLoopOptions&)   edits the options before the blocks are
 //                                   made (a parameter change);
 //   rewire(ClosedLoopAssembly&)     edits the two sub-diagram builders after
-//                                   the nominal wiring, before their Build.
+//                                   the nominal wiring, before their Build;
+//   rewire_top(TopLevelAssembly&)   edits the top-level builder once the
+//                                   sub-diagrams are in it and wired, before
+//                                   the trace is added and it is built.
 // The edits are DiagramBuilder's: AddSystem, Connect, RemoveSystem,
 // Disconnect, Export*, Unexport*, DisconnectExportedInput,
 // RepointExportedOutput, and its listings (GetConnections, exported_inputs,
@@ -137,8 +140,9 @@ struct ClosedLoopOptions {
 /// and Build: what a variant's `rewire` edits. Blocks are reached by name
 /// through the builders, so a block that a variant removed cannot be
 /// reached: each accessor returns nullptr when its builder has no system of
-/// that name, or one of another type (a variant replaced it). The pointers
-/// are valid until the block is removed; the accessors until Build.
+/// that name, or one of another type (a variant replaced it). A pointer one
+/// returns is valid until that block is removed: ask again after an edit
+/// rather than keep it. The accessors work until Build.
 struct ClosedLoopAssembly {
   explicit ClosedLoopAssembly(ClosedLoopOptions opts);
   ClosedLoopOptions options;  // after the variant's configure
@@ -161,13 +165,30 @@ struct ClosedLoopAssembly {
   robot::DerivativeFilter* tau_j_filter() const;          // "tau_j_filter" (no_observer variants)
 };
 
-/// One ablation: a name, what it shows, and the edits that make it.
+/// The top-level builder of a closed loop: the two sub-diagrams built,
+/// added and wired (each controller input from the plant output of the same
+/// name, the controller's "u" to the plant's "u"), the trace not yet added.
+/// What a variant's `rewire_top` edits. The trace (names "trace_mux" and
+/// "trace_logger", added after it) logs the sub-diagrams' outputs by name.
+struct TopLevelAssembly {
+  explicit TopLevelAssembly(const ClosedLoopOptions& opts) : options(opts) {}
+  const ClosedLoopOptions& options;  // the effective options
+  DiagramBuilder top{"paper_closed_loop"};
+  /// The sub-diagrams by name, nullptr when absent or not a Diagram.
+  const Diagram* plant() const;       // "robot_environment"
+  const Diagram* controller() const;  // "controller"
+};
+
+/// One ablation: a name, what it shows, and the edits that make it. The
+/// hooks run in the order configure, rewire, rewire_top (rewire_top is the
+/// last member so that {name, description, configure, rewire} still makes one).
 struct ClosedLoopVariant {
   std::string name;
   std::string description;
   std::function<void(ClosedLoopOptions&)> configure;   // may be empty
   std::function<void(ClosedLoopAssembly&)> rewire;     // may be empty
   bool expected_to_diverge{false};
+  std::function<void(TopLevelAssembly&)> rewire_top{};  // may be empty
 };
 
 /// Variants by name. BuiltIn() holds the spec's ablations; Register adds more.
