@@ -387,23 +387,25 @@ ClosedLoop BuildClosedLoop(const ClosedLoopOptions& options, const VariantRegist
 
   TopLevelAssembly t(loop.options);
   DiagramBuilder& top = t.top;
-  const Diagram* p = top.AddSystem(std::move(plant));
-  const Diagram* c = top.AddSystem(std::move(controller));
-  // Every measurement the controller still takes comes from the plant output of the same name.
-  for (int i = 0; i < c->num_input_ports(); ++i) {
-    const InputPort& in = c->get_input_port(InputPortIndex(i));
-    if (!p->HasOutputPort(in.name()))
-      throw Error("BuildClosedLoop: the controller takes '" + in.name() +
-                  "', which robot_environment does not output");
-    top.Connect(p->get_output_port(in.name()), in);
+  {
+    const Diagram* p = top.AddSystem(std::move(plant));
+    const Diagram* c = top.AddSystem(std::move(controller));
+    // Every measurement the controller still takes comes from the plant output of the same name.
+    for (int i = 0; i < c->num_input_ports(); ++i) {
+      const InputPort& in = c->get_input_port(InputPortIndex(i));
+      if (!p->HasOutputPort(in.name()))
+        throw Error("BuildClosedLoop: the controller takes '" + in.name() +
+                    "', which robot_environment does not output");
+      top.Connect(p->get_output_port(in.name()), in);
+    }
+    top.Connect(c->get_output_port("u"), p->get_input_port("u"));
   }
-  top.Connect(c->get_output_port("u"), p->get_input_port("u"));
-  if (variant.rewire_top) variant.rewire_top(t);
+  if (variant.rewire_top) variant.rewire_top(t);  // may remove or replace either sub-diagram
 
   if (loop.options.log) {
     // Trace: every signal the figures and metrics use that this variant has.
-    p = t.plant();
-    c = t.controller();
+    const Diagram* p = t.plant();
+    const Diagram* c = t.controller();
     const std::vector<std::pair<const Diagram*, const char*>> wanted = {
         {p, "q"},      {p, "qd"},     {p, "theta"},  {p, "thetad"}, {p, "tau_j"},  {p, "tau_j_meas"},
         {p, "x"},      {p, "xd"},     {p, "F_n"},    {p, "F_t"},    {p, "mu"},     {p, "contact"},
