@@ -16,6 +16,9 @@ option(BLOCKWORK_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSaniti
 # without KLU" error, so scripts/test.sh requires it: a broken detection
 # fails the configure step instead of passing those tests vacuously.
 option(BLOCKWORK_REQUIRE_KLU "Fail the configure step if SUNDIALS has no KLU linear solver" OFF)
+# scripts/test.sh requires Doxygen too: without it the API-reference test
+# would not be registered at all.
+option(BLOCKWORK_REQUIRE_DOXYGEN "Fail the configure step if doxygen is not found (tests)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED)

@@ -6,7 +6,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libsundials-dev libboost-graph-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
-  graphviz gnuplot-nox
+  graphviz gnuplot-nox doxygen
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -10,7 +10,7 @@ jobs=2
 fast=0
 [ "${1:-}" = "--fast" ] && fast=1
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBLOCKWORK_REQUIRE_KLU=ON
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBLOCKWORK_REQUIRE_KLU=ON -DBLOCKWORK_REQUIRE_DOXYGEN=ON
 cmake --build build -j"$jobs"
 (cd build && ctest --output-on-failure -j"$jobs")
 
