@@ -1,7 +1,6 @@
-// The paper's closed loop (docs/performance.md, parts 2 and 3; issue 5
-// parts 2, 3): the diagram of diagrams/paper_closed_loop.h (nominal, no
-// trace logger) against the same 25 equations as one flat function
-// (benchmarks/closed_loop_flat.h).
+// The paper's closed loop (docs/performance.md, parts 2 and 3): the diagram
+// of diagrams/paper_closed_loop.h (nominal, no trace logger) against the
+// same 25 equations as one flat function (tests/support/closed_loop_flat.h).
 //
 //   RHS/<v>:     one evaluation of the 25 derivatives; v = flat, diagram.
 //   RHSPaired/diagram: the same two, interleaved in windows of 64 calls

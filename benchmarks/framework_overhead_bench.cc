@@ -1,4 +1,4 @@
-// Framework overhead (docs/performance.md, part 1; issue 5 part 1).
+// Framework overhead (docs/performance.md, part 1).
 //
 // A chain of N leaves in one diagram, against a hand-written loop doing the
 // same copies / arithmetic in the same run:

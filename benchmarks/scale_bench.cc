@@ -1,4 +1,4 @@
-// Scale (docs/performance.md, part 4; issue 5 part 4).
+// Scale (docs/performance.md, part 4).
 //
 //   Build/<v>/N: time to make a diagram of N Gain blocks (k = 1) in a chain
 //     and its default context, and the heap it holds (bytes_per_block).

@@ -1,4 +1,4 @@
-// Van der Pol (docs/performance.md, part 5; issue 5 part 5).
+// Van der Pol (docs/performance.md, part 5).
 //
 //   VanDerPol/flat/mu:    the ODE as one LeafSystem (baseline)
 //   VanDerPol/diagram/mu: the same ODE from 8 primitive blocks

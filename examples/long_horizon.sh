@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Long-horizon run of the paper's loop (issue 6): the motion and the force
+# Long-horizon run of the paper's loop: the motion and the force
 # profile repeated back to back for 200 s (20 periods of T_f). Checks that
 # the run completes and that the adaptive estimates stay bounded, comparing
 # the first and the last period. Not part of CI (about 10 s of wall time).

@@ -451,7 +451,7 @@ VariantOutcome RunVariant(const Args& a, const VariantRegistry& registry, const 
 
 void WriteComparison(const Args& a, const std::vector<VariantOutcome>& v) {
   std::ostringstream md, csv;
-  md << "# Ablations (spec §11)\n\n"
+  md << "# Ablations (docs/model.md §11)\n\n"
      << "Every variant is the same diagram rewired (diagrams/paper_closed_loop.cc). " << a.t_final
      << " s each; errors over t ∈ [1, 10] s unless stated; x in mm, force in mN, τ̇ in N m/s.\n\n"
      << "| variant | status | x_err max | x_err RMS | force_err max | force_err RMS | tau_dot_err max | "

@@ -23,6 +23,8 @@ namespace internal {
 class ContextAccess;
 }  // namespace internal
 
+/// Everything about a system that changes: time, state, parameters, fixed
+/// inputs and the values computed from them (see the file comment).
 class Context {
  public:
   Context(const Context&) = delete;

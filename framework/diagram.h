@@ -21,22 +21,23 @@ namespace internal {
 class DiagramAccess;
 }  // namespace internal
 
+/// An immutable composition of systems, made by DiagramBuilder::Build.
 class Diagram final : public System {
  public:
   /// A connection between two direct children.
   struct Connection {
-    const OutputPort* from;
-    const InputPort* to;
+    const OutputPort* from;  ///< the output port of one child
+    const InputPort* to;     ///< the input port of another child that reads it
   };
   /// An exported input: one diagram input feeding one or more child inputs.
   struct ExportedInput {
-    std::string name;
-    std::vector<const InputPort*> targets;
+    std::string name;                       ///< the diagram's input port name
+    std::vector<const InputPort*> targets;  ///< the children's input ports it feeds
   };
   /// An exported output: a diagram output showing one child output.
   struct ExportedOutput {
-    std::string name;
-    const OutputPort* source;
+    std::string name;          ///< the diagram's output port name
+    const OutputPort* source;  ///< the child's output port it shows
   };
 
   ~Diagram() override;

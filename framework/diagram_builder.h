@@ -37,8 +37,10 @@
 
 namespace blockwork {
 
+/// Assembles systems into a Diagram; single use (see the file comment).
 class DiagramBuilder {
  public:
+  /// A builder of the diagram `name`.
   explicit DiagramBuilder(std::string name = "diagram");
   ~DiagramBuilder();
   DiagramBuilder(const DiagramBuilder&) = delete;
@@ -79,10 +81,12 @@ class DiagramBuilder {
   /// Removes the connection from -> to; throws if there is none (and says
   /// so when `to` is fed by a diagram input instead).
   void Disconnect(const OutputPort& from, const InputPort& to);
+  /// The same by name: Disconnect("plant.q", "ctrl.q").
   void Disconnect(const std::string& from, const std::string& to);
   /// Removes a system and every connection and export that touches it; a
   /// diagram input left without targets is removed too.
   void RemoveSystem(const System& system);
+  /// The same by name.
   void RemoveSystem(const std::string& name);
   /// Removes the diagram input `name`; the inner inputs it fed become
   /// unconnected. The diagram inputs after it move up one index.
@@ -99,28 +103,33 @@ class DiagramBuilder {
   /// source, keeping its name and index. `output` must have the same size
   /// (to change the size, UnexportOutput and ExportOutput).
   void RepointExportedOutput(const std::string& name, const OutputPort& output);
+  /// The same with the new source by "system.port" name.
   void RepointExportedOutput(const std::string& name, const std::string& output);
 
   // ---- what the builder holds so far ----------------------------------------
   // References and pointers returned here are valid until the next change
   // to the builder (a removed system's ports are gone with it).
+  /// Whether a system of this name was added.
   bool HasSystem(const std::string& name) const;
   /// A system added to this builder, by name (unknown names list the valid ones).
   System& GetSystemByName(const std::string& name) const;
   /// The names of the systems, in the order they were added.
   std::vector<std::string> GetSystemNames() const;
-  /// A port by "system.port" name.
+  /// An output port by "system.port" name; unknown names list the valid ones.
   const OutputPort& GetOutputPortByName(const std::string& qualified) const;
+  /// An input port by "system.port" name; unknown names list the valid ones.
   const InputPort& GetInputPortByName(const std::string& qualified) const;
   /// Every connection between the builder's systems, in the order made.
   const std::vector<Diagram::Connection>& connections() const;
   /// The connections that feed `system` or read from it, in the order made
   /// (`&c.to->system() == &system` for the ones into it).
   std::vector<Diagram::Connection> GetConnections(const System& system) const;
+  /// The same by system name.
   std::vector<Diagram::Connection> GetConnections(const std::string& system) const;
   /// The output port connected to `to`, or nullptr (not connected, or fed by
   /// a diagram input: see GetExportedInputName).
   const OutputPort* GetConnectedSource(const InputPort& to) const;
+  /// The same with `to` by "system.port" name.
   const OutputPort* GetConnectedSource(const std::string& to) const;
   /// The inputs connected to `from`, in the order made (not the diagram
   /// outputs showing it: see exported_outputs()).

@@ -17,6 +17,7 @@
 
 namespace blockwork {
 
+/// What an event handler reports (see the file comment).
 class EventStatus {
  public:
   /// In increasing severity: the simulator acts on the most severe status

@@ -32,6 +32,7 @@
 
 namespace blockwork {
 
+/// What GetGraphvizString draws.
 struct GraphvizOptions {
   /// How many diagram levels are drawn expanded; -1 means all. The root is at
   /// depth 0, its children at depth 1, ...; a diagram at depth == max_depth is

@@ -81,23 +81,24 @@ std::function<EventStatus(Args...)> StatusHandler(F&& f, const std::string& what
 }
 }  // namespace internal
 
+/// The base class of every block (see the file comment).
 class LeafSystem : public System {
  public:
   /// When a periodic event happens: t = offset + k * period, k = 0, 1, ...
   /// (a publish with period 0 runs after every integrator step).
   struct EventTiming {
-    double period;
-    double offset;
+    double period;  ///< > 0; 0 for a publish after every step
+    double offset;  ///< time of the first event, >= 0
   };
   /// What a witness function declares (its guard and handler aside).
   struct WitnessDeclaration {
-    std::string name;
-    CrossingDirection direction;
+    std::string name;             ///< unique name within the block, for messages
+    CrossingDirection direction;  ///< which crossings of zero trigger the handler
     /// Whether the guard declared what it reads; if not, the simulator
     /// evaluates every input, cache entry and output of the block first.
     bool reads_declared{false};
-    std::vector<InputPortIndex> inputs;  // declared reads (resolved)
-    std::vector<CacheIndex> caches;
+    std::vector<InputPortIndex> inputs;  ///< the inputs the guard declared it reads (with its caches')
+    std::vector<CacheIndex> caches;      ///< the cache entries it declared it reads (with theirs)
   };
 
   ~LeafSystem() override;

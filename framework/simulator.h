@@ -59,6 +59,8 @@ struct SimulationResult {
   std::string stopped_by;     ///< path of the block that reached termination, else empty
 };
 
+/// Integrates a system and runs its events on a context it owns (see the
+/// file comment and docs/simulator.md).
 class Simulator {
  public:
   /// Creates a default context for `system`. The simulator keeps a

@@ -66,10 +66,11 @@ struct SimulatorConfig {
   int max_bdf_order{5};
   /// Linear solver of the Newton iteration (kCvodeBdf and kArkodeEsdirk).
   LinearSolverKind linear_solver{LinearSolverKind::kAuto};
-  /// For kBanded: the upper and lower bandwidths, or -1 to derive them from
-  /// the sparsity found by perturbation at the initial state (kAuto always
-  /// derives them).
-  int band_upper{-1}, band_lower{-1};
+  /// For kBanded: the upper bandwidth, or -1 to derive it from the sparsity
+  /// found by perturbation at the initial state (kAuto always derives it).
+  int band_upper{-1};
+  /// For kBanded: the lower bandwidth, or -1 (as band_upper).
+  int band_lower{-1};
   /// Newton (BDF, ESDIRK) or fixed-point (Adams) iterations per nonlinear
   /// solve before it counts as a convergence failure; 0: the method's
   /// default (CVODE: 3; ESDIRK: 10). Ignored by ERK.

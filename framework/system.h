@@ -109,6 +109,7 @@ class OutputPort {
   std::ptrdiff_t cache_view_offset_{0};  // bytes into the cache entry's value
 };
 
+/// The common interface of leaf blocks and diagrams (see the file comment).
 class System {
  public:
   virtual ~System();

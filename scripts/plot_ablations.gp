@@ -1,4 +1,4 @@
-# Overlay figures of the ablations (spec §11): tool x tracking error and
+# Overlay figures of the ablations (docs/model.md §11): tool x tracking error and
 # normal-force error of every variant, log scale, PNG and SVG.
 #   gnuplot -e "dir='results/paper'; variants='nominal no_observer ...'; outdir='results/paper/figures'" scripts/plot_ablations.gp
 # Reads dir/<variant>/trace.csv.

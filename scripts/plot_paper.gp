@@ -1,4 +1,4 @@
-# Figures of one closed-loop run (spec closed-loop.md §10; paper figs. 1-9
+# Figures of one closed-loop run (docs/model.md §10; paper figs. 1-9
 # plus the tool x tracking error and the friction estimate), PNG and SVG.
 # Reads the trace that examples/paper_reproduction writes:
 #   gnuplot -e "trace='results/paper/trace.csv'; outdir='results/paper/figures'; variant='nominal'" scripts/plot_paper.gp

@@ -1,12 +1,10 @@
 // Compiled replacements for the operations of SUNDIALS' serial N_Vector, used
 // by the Simulator on the integrator's state vector (CVODE BDF/Adams, ARKODE).
 //
-// Why: Debian's libsundials_nvecserial is built without optimization (-O0:
-// every local lives on the stack), and the serial vector operations are ~43 %
-// of all instructions of a CVODE BDF run of the paper's 25-state loop
-// (callgrind: N_VLinearSum 25 %, N_VWrmsNorm 7 %, N_VScaleAddMulti 5 %,
-// N_VScale 4.4 %, N_VConst / N_VAbs / N_VInv ~1 % each). The same loops compiled
-// here with the project's flags cost a fraction of that.
+// Why: Debian's libsundials_nvecserial is built without optimization, and
+// its serial vector operations were a large share of a BDF run's
+// instructions (docs/performance.md, "What made the difference"); the same
+// loops compiled here with the project's flags cost a fraction of that.
 //
 // Bit-identical by construction: every operation repeats the stock serial
 // module's arithmetic exactly (the same special cases in linearsum and scale,

@@ -2,10 +2,9 @@
 // with Eigen (partial-pivoting LU), used by the Simulator for
 // LinearSolverKind::kDense under CVODE BDF and ARKODE ESDIRK.
 //
-// Why: SUNDIALS' own dense solver (SUNLinSol_Dense: SUNDlsMat_denseGETRF /
-// denseGETRS, plain loops) is slow at the sizes the simulator sees (callgrind
-// on the paper's 25-state loop: half of all instructions of the whole run).
-// Eigen's LU is blocked and vectorized and gives the same factorization up to
+// Why: SUNDIALS' own dense solver (SUNLinSol_Dense: plain loops) is slow at
+// the sizes the simulator sees (docs/performance.md, "What made the
+// difference"). Eigen's LU is blocked and vectorized and gives the same factorization up to
 // roundoff (same partial-pivoting rule: the largest entry of the column).
 //
 // It is a drop-in for SUNLinSol_Dense: type SUNLINEARSOLVER_DIRECT (so
@@ -38,10 +37,9 @@ SUNLinearSolver NewEigenDenseLinearSolver(N_Vector y, SUNMatrix A, SUNContext su
 /// Replaces the copy, scale-add-identity and clone operations of the
 /// SUNDenseMatrix `A` (and of its clones, e.g. CVODE's saved Jacobian) with
 /// Eigen ones. CVODE forms I − γJ from the saved J at every linear-solver
-/// setup through these two operations; Debian's SUNDIALS implements them as
-/// element loops that cost ~30 instructions per entry (callgrind: 10–14 % of
-/// the paper's whole run). Returns false (and changes nothing) if A is not a
-/// SUNDenseMatrix.
+/// setup through these two operations, which Debian's SUNDIALS implements
+/// as slow element loops (docs/performance.md). Returns false (and changes
+/// nothing) if A is not a SUNDenseMatrix.
 bool UseEigenDenseMatrixOps(SUNMatrix A);
 
 /// Setups (factorizations) and solves performed by a solver made by
