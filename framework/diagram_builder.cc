@@ -30,11 +30,52 @@ void DiagramBuilder::ThrowIfBuilt(const char* what) const {
                 "' was already used by Build(); a builder is single-use");
 }
 
+// Ownership is checked by address before anything is dereferenced: a
+// system removed from this builder, and its ports, are freed memory (their
+// names are kept from the removal).
+void DiagramBuilder::ThrowNotOwned(const void* p, const char* kind, const char* what) const {
+  const auto removed = removed_.find(p);
+  if (removed != removed_.end())
+    throw Error(std::string(what) + ": " + removed->second + " was removed from the builder of diagram '" + name_ +
+                "'");
+  const bool is_system = std::string(kind) == "system";
+  throw Error(std::string(what) + ": the " + kind + (is_system ? " is not in" : " belongs to no system of") +
+              " the builder of diagram '" + name_ + "' (" + (is_system ? "it was" : "its system was") +
+              " added to another builder, or never added)");
+}
+
 void DiagramBuilder::ThrowIfNotOwned(const System& system, const char* what) const {
-  const auto it = by_name_.find(system.name());
-  if (it != by_name_.end() && it->second == &system) return;
-  throw Error(std::string(what) + ": system '" + system.name() + "' was not added to the builder of diagram '" +
-              name_ + "'");
+  if (live_.count(&system) == 0) ThrowNotOwned(&system, "system", what);
+}
+
+void DiagramBuilder::ThrowIfNotOwned(const InputPort& port, const char* what) const {
+  if (live_.count(&port) == 0) ThrowNotOwned(&port, "input port", what);
+}
+
+void DiagramBuilder::ThrowIfNotOwned(const OutputPort& port, const char* what) const {
+  if (live_.count(&port) == 0) ThrowNotOwned(&port, "output port", what);
+}
+
+void DiagramBuilder::SetLive(const System& system, bool live) {
+  auto mark = [&](const void* p, std::string description) {
+    if (live) {
+      live_.insert(p);
+      removed_.erase(p);  // the address may be reused by a new system
+    } else {
+      live_.erase(p);
+      removed_[p] = std::move(description);
+    }
+  };
+  const std::string of = "of system '" + system.name() + "'";
+  mark(&system, "system '" + system.name() + "'");
+  for (int i = 0; i < system.num_input_ports(); ++i) {
+    const InputPort& port = system.get_input_port(InputPortIndex(i));
+    mark(&port, "input port '" + port.name() + "' " + of);
+  }
+  for (int j = 0; j < system.num_output_ports(); ++j) {
+    const OutputPort& port = system.get_output_port(OutputPortIndex(j));
+    mark(&port, "output port '" + port.name() + "' " + of);
+  }
 }
 
 std::vector<std::string> DiagramBuilder::GetSystemNames() const {
@@ -54,6 +95,7 @@ void DiagramBuilder::AddSystemImpl(std::unique_ptr<System> system) {
     throw Error("AddSystem: diagram '" + name_ + "' already has a system named '" + system->name() +
                 "'; names must be unique (existing: " + QuoteList(GetSystemNames()) + ")");
   by_name_.emplace(system->name(), system.get());
+  SetLive(*system, true);
   systems_.push_back(std::move(system));
 }
 
@@ -131,8 +173,8 @@ const InputPort& DiagramBuilder::GetInputPortByName(const std::string& qualified
 
 void DiagramBuilder::Connect(const OutputPort& from, const InputPort& to) {
   ThrowIfBuilt("Connect");
-  ThrowIfNotOwned(from.system(), "Connect");
-  ThrowIfNotOwned(to.system(), "Connect");
+  ThrowIfNotOwned(from, "Connect");
+  ThrowIfNotOwned(to, "Connect");
   if (from.size() != to.size())
     throw Error("Connect: " + Describe(from) + " (size " + std::to_string(from.size()) + ") does not match " +
                 Describe(to) + " (size " + std::to_string(to.size()) + ")");
@@ -153,7 +195,7 @@ void DiagramBuilder::Connect(const std::string& from, const std::string& to) {
 
 InputPortIndex DiagramBuilder::ExportInput(const InputPort& input, std::string name) {
   ThrowIfBuilt("ExportInput");
-  ThrowIfNotOwned(input.system(), "ExportInput");
+  ThrowIfNotOwned(input, "ExportInput");
   if (name.empty()) name = input.name();
   if (const auto it = source_of_.find(&input); it != source_of_.end())
     throw Error("ExportInput: " + Describe(input) + " is already connected to " + Describe(*it->second) +
@@ -179,7 +221,7 @@ InputPortIndex DiagramBuilder::ExportInput(const InputPort& input, std::string n
 
 OutputPortIndex DiagramBuilder::ExportOutput(const OutputPort& output, std::string name) {
   ThrowIfBuilt("ExportOutput");
-  ThrowIfNotOwned(output.system(), "ExportOutput");
+  ThrowIfNotOwned(output, "ExportOutput");
   if (name.empty()) name = output.name();
   for (const auto& e : exported_outputs_)
     if (e.name == name)
@@ -193,8 +235,8 @@ OutputPortIndex DiagramBuilder::ExportOutput(const OutputPort& output, std::stri
 
 void DiagramBuilder::Disconnect(const OutputPort& from, const InputPort& to) {
   ThrowIfBuilt("Disconnect");
-  ThrowIfNotOwned(from.system(), "Disconnect");
-  ThrowIfNotOwned(to.system(), "Disconnect");
+  ThrowIfNotOwned(from, "Disconnect");
+  ThrowIfNotOwned(to, "Disconnect");
   auto it = std::find_if(connections_.begin(), connections_.end(),
                          [&](const Diagram::Connection& c) { return c.from == &from && c.to == &to; });
   if (it == connections_.end()) {
@@ -233,6 +275,7 @@ void DiagramBuilder::RemoveSystem(const System& system) {
                                          [&](const Diagram::ExportedOutput& e) { return &e.source->system() == &system; }),
                           exported_outputs_.end());
   by_name_.erase(system.name());  // before the system is destroyed
+  SetLive(system, false);
   systems_.erase(std::find_if(systems_.begin(), systems_.end(), [&](const auto& s) { return s.get() == &system; }));
   RebuildPortIndexes();
 }
@@ -278,7 +321,7 @@ void DiagramBuilder::UnexportInput(const std::string& name) {
 void DiagramBuilder::DisconnectExportedInput(const std::string& name, const InputPort& target) {
   const char* what = "DisconnectExportedInput";
   const int k = FindExportedInput(name, what);
-  ThrowIfNotOwned(target.system(), what);
+  ThrowIfNotOwned(target, what);
   auto& targets = exported_inputs_[k].targets;
   const auto it = std::find(targets.begin(), targets.end(), &target);
   if (it == targets.end()) {
@@ -303,7 +346,7 @@ void DiagramBuilder::UnexportOutput(const std::string& name) {
 void DiagramBuilder::RepointExportedOutput(const std::string& name, const OutputPort& output) {
   const char* what = "RepointExportedOutput";
   const int k = FindExportedOutput(name, what);
-  ThrowIfNotOwned(output.system(), what);
+  ThrowIfNotOwned(output, what);
   Diagram::ExportedOutput& e = exported_outputs_[k];
   if (e.source->size() != output.size())
     throw Error(std::string(what) + ": diagram output '" + name + "' of diagram '" + name_ + "' has size " +
@@ -338,6 +381,7 @@ std::vector<Diagram::Connection> DiagramBuilder::GetConnections(const std::strin
 
 const OutputPort* DiagramBuilder::GetConnectedSource(const InputPort& to) const {
   ThrowIfBuilt("GetConnectedSource");
+  ThrowIfNotOwned(to, "GetConnectedSource");
   const auto it = source_of_.find(&to);
   return it == source_of_.end() ? nullptr : it->second;
 }
@@ -348,6 +392,7 @@ const OutputPort* DiagramBuilder::GetConnectedSource(const std::string& to) cons
 
 std::vector<const InputPort*> DiagramBuilder::GetConnectedTargets(const OutputPort& from) const {
   ThrowIfBuilt("GetConnectedTargets");
+  ThrowIfNotOwned(from, "GetConnectedTargets");
   std::vector<const InputPort*> out;
   for (const auto& c : connections_)
     if (c.from == &from) out.push_back(c.to);
@@ -366,6 +411,7 @@ const std::vector<Diagram::ExportedOutput>& DiagramBuilder::exported_outputs() c
 
 std::optional<std::string> DiagramBuilder::GetExportedInputName(const InputPort& input) const {
   ThrowIfBuilt("GetExportedInputName");
+  ThrowIfNotOwned(input, "GetExportedInputName");
   const auto it = exported_input_of_.find(&input);
   if (it == exported_input_of_.end()) return std::nullopt;
   return exported_inputs_[it->second].name;

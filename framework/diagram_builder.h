@@ -33,6 +33,7 @@
 #include <optional>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace blockwork {
@@ -148,6 +149,10 @@ class DiagramBuilder {
   void AddSystemImpl(std::unique_ptr<System> system);
   void ThrowIfBuilt(const char* what) const;
   void ThrowIfNotOwned(const System& system, const char* what) const;
+  void ThrowIfNotOwned(const InputPort& port, const char* what) const;
+  void ThrowIfNotOwned(const OutputPort& port, const char* what) const;
+  [[noreturn]] void ThrowNotOwned(const void* p, const char* kind, const char* what) const;
+  void SetLive(const System& system, bool live);  // the system and its ports, by address
   // Lookups whose errors start with `what`, the public operation.
   System& SystemByName(const std::string& name, const char* what) const;
   const OutputPort& OutputPortByName(const std::string& qualified, const char* what) const;
@@ -168,6 +173,8 @@ class DiagramBuilder {
   // of 100,000 blocks would be quadratic with linear searches). The edits
   // that remove systems or exports rebuild them; the listings scan.
   std::unordered_map<std::string, System*> by_name_;
+  std::unordered_set<const void*> live_;  // the systems added and not removed, and their ports
+  std::unordered_map<const void*, std::string> removed_;  // what was removed, by address: for messages
   std::unordered_map<const InputPort*, const OutputPort*> source_of_;
   std::unordered_map<const InputPort*, int> exported_input_of_;  // index in exported_inputs_
 };

@@ -125,6 +125,33 @@ TEST(DiagramBuilder, LoopThroughNestedDiagramIsFound) {
   EXPECT_THAT(ErrorOf([&] { b.Build(); }), HasSubstr("inner/g.u0 -> inner/g.y0 -> h.u0 -> h.y0 -> inner/g.u0"));
 }
 
+// The ports and the system of a removed block are freed memory: every call
+// that takes them says so, naming them from the removal, and reads nothing
+// (ASan would report a heap-use-after-free otherwise).
+TEST(DiagramBuilder, PortsOfARemovedSystemAreRefusedBeforeTheyAreRead) {
+  DiagramBuilder b("d");
+  b.AddSystem<TestLag>("a", 1, -1.0);
+  auto* k = b.AddSystem<TestGain>("k", 1, 2.0);
+  const OutputPort& y = k->get_output_port();
+  const InputPort& u = k->get_input_port();
+  b.RemoveSystem("k");
+  const std::string gone = "output port 'y0' of system 'k' was removed from the builder of diagram 'd'";
+  EXPECT_EQ(ErrorOf([&] { b.Connect(y, b.GetInputPortByName("a.u")); }), "Connect: " + gone);
+  EXPECT_EQ(ErrorOf([&] { b.Connect(b.GetOutputPortByName("a.y"), u); }),
+            "Connect: input port 'u0' of system 'k' was removed from the builder of diagram 'd'");
+  EXPECT_EQ(ErrorOf([&] { b.ExportOutput(y, "y"); }), "ExportOutput: " + gone);
+  EXPECT_EQ(ErrorOf([&] { b.ExportInput(u, "u"); }),
+            "ExportInput: input port 'u0' of system 'k' was removed from the builder of diagram 'd'");
+  EXPECT_EQ(ErrorOf([&] { b.Disconnect(y, b.GetInputPortByName("a.u")); }), "Disconnect: " + gone);
+  EXPECT_EQ(ErrorOf([&] { b.GetConnectedTargets(y); }), "GetConnectedTargets: " + gone);
+  EXPECT_EQ(ErrorOf([&] { b.RemoveSystem(*k); }),
+            "RemoveSystem: system 'k' was removed from the builder of diagram 'd'");
+  // A new block may reuse the freed address: it is then the new block's.
+  auto* k2 = b.AddSystem<TestGain>("k2", 1, 3.0);
+  b.Connect(k2->get_output_port(), b.GetInputPortByName("a.u"));
+  EXPECT_EQ(b.connections().size(), 1u);
+}
+
 TEST(DiagramBuilder, DisconnectAndRemoveSystemForAblations) {
   DiagramBuilder b("d");
   b.AddSystem<TestLag>("a", 1, -1.0);
@@ -207,7 +234,7 @@ TEST(DiagramBuilder, ListsTheConnectionsOfASystemInBothDirections) {
             "GetConnections: diagram 'd' has no system named 'k2'; valid systems: 'a', 'k'");
   TestGain stranger("stranger", 1, 1.0);
   EXPECT_EQ(ErrorOf([&] { b.GetConnections(stranger); }),
-            "GetConnections: system 'stranger' was not added to the builder of diagram 'd'");
+            "GetConnections: the system is not in the builder of diagram 'd' (it was added to another builder, or never added)");
   EXPECT_EQ(ErrorOf([&] { b.GetConnectedSource("k.v"); }),
             "GetConnectedSource: system 'k' of diagram 'd' has no input port 'v'; valid input ports: 'u0'");
   EXPECT_EQ(ErrorOf([&] { b.GetOutputPortByName("k"); }),
@@ -337,7 +364,8 @@ TEST(DiagramBuilder, UnexportAndRepointExportedOutputs) {
             "size");
   TestGain stranger("stranger", 1, 1.0);
   EXPECT_EQ(ErrorOf([&] { b.RepointExportedOutput("y", stranger.get_output_port()); }),
-            "RepointExportedOutput: system 'stranger' was not added to the builder of diagram 'd'");
+            "RepointExportedOutput: the output port belongs to no system of the builder of diagram 'd' (its system was added "
+            "to another builder, or never added)");
   b.RepointExportedOutput("y", "g2.y0");
   ASSERT_EQ(b.exported_outputs().size(), 3u);
   EXPECT_EQ(b.exported_outputs()[1].name, "y");  // same name, same index
@@ -385,7 +413,8 @@ TEST(DiagramBuilder, DisconnectErrorsNameDisconnectAndWhatFeedsTheInput) {
             "Disconnect: diagram 'd' has no system named 'b'; valid systems: 'a', 'g', 'h'");
   TestGain stranger("stranger", 1, 1.0);
   EXPECT_EQ(ErrorOf([&] { b.Disconnect(stranger.get_output_port(), b.GetInputPortByName("a.u")); }),
-            "Disconnect: system 'stranger' was not added to the builder of diagram 'd'");
+            "Disconnect: the output port belongs to no system of the builder of diagram 'd' (its system was added to another "
+            "builder, or never added)");
   EXPECT_EQ(ErrorOf([&] { b.RemoveSystem("zz"); }),
             "RemoveSystem: diagram 'd' has no system named 'zz'; valid systems: 'a', 'g', 'h'");
 }
