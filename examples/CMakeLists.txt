@@ -37,3 +37,13 @@ if(BLOCKWORK_BUILD_TESTS)
     message(STATUS "gnuplot not found: test paper_figures_without_observer not registered (scripts/setup.sh installs it)")
   endif()
 endif()
+
+
+# The examples of docs/examples.md. Each checks its numbers (against a closed
+# form, or by GoogleTest assertions) and fails through its exit code.
+add_executable(bouncing_ball bouncing_ball.cc)
+target_link_libraries(bouncing_ball PRIVATE blockwork::framework)
+target_compile_options(bouncing_ball PRIVATE ${BLOCKWORK_WARNINGS})
+if(BLOCKWORK_BUILD_TESTS)
+  add_test(NAME example_bouncing_ball COMMAND bouncing_ball)
+endif()
