@@ -38,7 +38,6 @@ if(BLOCKWORK_BUILD_TESTS)
   endif()
 endif()
 
-
 # The examples of docs/examples.md. Each checks its numbers (against a closed
 # form, or by GoogleTest assertions) and fails through its exit code.
 add_executable(bouncing_ball bouncing_ball.cc)
@@ -50,4 +49,12 @@ target_compile_options(sampled_data PRIVATE ${BLOCKWORK_WARNINGS})
 if(BLOCKWORK_BUILD_TESTS)
   add_test(NAME example_bouncing_ball COMMAND bouncing_ball)
   add_test(NAME example_sampled_data COMMAND sampled_data)
+  # How a user unit-tests a block: a GoogleTest program, one ctest test per
+  # TEST. (tests/ finds GoogleTest too, but is added after this folder.)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(block_unit_test block_unit_test.cc)
+  target_link_libraries(block_unit_test PRIVATE blockwork::framework GTest::gmock GTest::gtest_main)
+  target_compile_options(block_unit_test PRIVATE ${BLOCKWORK_WARNINGS})
+  gtest_discover_tests(block_unit_test TEST_PREFIX example_block_unit_test. DISCOVERY_TIMEOUT 120)
 endif()
