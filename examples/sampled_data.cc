@@ -36,11 +36,11 @@ const Vector x0 = (Vector(2) << 1, 0).finished();
 const double T = 0.05;  // sample period [s]
 const int N = 200;      // samples compared: t_k = k T, k = 0..N (10 s)
 
-//           +----------------------------------------------+
-//           v                                              |
-//   u --> [B] --> (+) --> [integrator] --x--+--> [A] ------+
-//                                           +--> [zoh] --> [-K] --> u
-//                                           +--> [logger]  (x at every t_k)
+//   x --+--> [A] -----------------------+
+//       |                               v
+//       +--> [zoh] --> [-K] --> [B] --> (sum) --> [integrator] --> x
+//       |
+//       +--> [logger]   (records x at every t_k)
 std::unique_ptr<Diagram> BuildLoop(const SignalLogger** logger) {
   DiagramBuilder builder("sampled_loop");
   auto* x = builder.AddSystem<Integrator>(x0, "x");
