@@ -168,6 +168,16 @@ std::any& Context::abstract_slot(AbstractStateIndex index) const {
   return storage_->abstract[k];
 }
 
+void Context::ThrowBadAbstractType(AbstractStateIndex index) const {
+  throw Error("abstract state: abstract state " + std::to_string(int(index)) + " of system '" +
+              system_->path_name() + "' holds a different type than the one it was read as");
+}
+
+void Context::ThrowBadInput(InputPortIndex index) const {
+  throw Error("input: system '" + system_->path_name() + "' has no input port with index " +
+              std::to_string(int(index)) + " (it has " + std::to_string(inputs_.size()) + ")");
+}
+
 void Context::ThrowUnconnectedInput(InputPortIndex index) const {
   throw Error("input port '" + system_->get_input_port(index).name() + "' of system '" + system_->path_name() +
               "' is not connected and has no fixed value (use FixInputPortValue)");

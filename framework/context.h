@@ -56,15 +56,20 @@ class Context {
 
   /// The value at input port `index` of this context's system as it stands
   /// (inside a block's calculation the schedule has computed it; to compute
-  /// it from outside use InputPort::Eval). Throws if the port is neither
-  /// connected nor fixed.
+  /// it from outside use InputPort::Eval). Throws if the system has no such
+  /// port, or the port is neither connected nor fixed.
   ConstVectorMap input(InputPortIndex index) const {
+    if (static_cast<unsigned>(int(index)) >= inputs_.size()) ThrowBadInput(index);
     const double* p = inputs_[index];
     if (p == nullptr) ThrowUnconnectedInput(index);
     return ConstVectorMap(p, input_sizes_[index]);
   }
-  /// Whether input port `index` is connected or has a fixed value.
-  bool has_input_value(InputPortIndex index) const { return inputs_.at(index) != nullptr; }
+  /// Whether input port `index` is connected or has a fixed value; throws if
+  /// the system has no such port.
+  bool has_input_value(InputPortIndex index) const {
+    if (static_cast<unsigned>(int(index)) >= inputs_.size()) ThrowBadInput(index);
+    return inputs_[index] != nullptr;
+  }
 
   /// Numeric parameter `index` of this context's leaf (inline: blocks read
   /// their parameters in every evaluation). A bad index throws.
@@ -75,15 +80,20 @@ class Context {
   /// Writable view of numeric_parameter(index).
   VectorMap get_mutable_numeric_parameter(ParameterIndex index);
 
-  /// Abstract state `index` of this context's leaf; T must be its type.
+  /// Abstract state `index` of this context's leaf; T must be its type. A
+  /// bad index or another type throws, naming the system.
   template <class T>
   const T& get_abstract_state(AbstractStateIndex index) const {
-    return std::any_cast<const T&>(abstract_slot(index));
+    const T* value = std::any_cast<T>(&abstract_slot(index));
+    if (value == nullptr) ThrowBadAbstractType(index);
+    return *value;
   }
-  /// Writable abstract state `index`; T must be its type.
+  /// Writable abstract state `index`; T must be its type (as get_abstract_state).
   template <class T>
   T& get_mutable_abstract_state(AbstractStateIndex index) {
-    return std::any_cast<T&>(abstract_slot(index));
+    T* value = std::any_cast<T>(&abstract_slot(index));
+    if (value == nullptr) ThrowBadAbstractType(index);
+    return *value;
   }
 
   /// Cache entry `index` of this context's leaf, as computed by the last
@@ -125,6 +135,8 @@ class Context {
 
   std::any& abstract_slot(AbstractStateIndex index) const;
   [[noreturn]] void ThrowUnconnectedInput(InputPortIndex index) const;
+  [[noreturn]] void ThrowBadInput(InputPortIndex index) const;
+  [[noreturn]] void ThrowBadAbstractType(AbstractStateIndex index) const;
   [[noreturn]] void ThrowBadParameter(ParameterIndex index) const;
   [[noreturn]] void ThrowBadCache(CacheIndex index) const;
 

@@ -52,6 +52,48 @@ TEST(Context, FixedInputsParametersAndErrors) {
   EXPECT_THAT(ErrorOf([&] { s.GetParameterIndex("gain"); }), HasSubstr("valid parameters: 'k'"));
 }
 
+// Every index a user can pass is checked: a named error, never a read past
+// the end (output_buffer, once public, is internal now).
+TEST(Context, EveryIndexAUserCanPassIsChecked) {
+  Scaled s;
+  auto ctx = s.CreateDefaultContext();
+  for (int bad : {-1, 1, 9}) {
+    const std::string i = std::to_string(bad);
+    EXPECT_EQ(ErrorOf([&] { ctx->input(InputPortIndex(bad)); }),
+              "input: system 'scaled' has no input port with index " + i + " (it has 1)");
+    EXPECT_EQ(ErrorOf([&] { ctx->has_input_value(InputPortIndex(bad)); }),
+              "input: system 'scaled' has no input port with index " + i + " (it has 1)");
+    EXPECT_THAT(ErrorOf([&] { ctx->FixInputPortValue(InputPortIndex(bad), Vector::Zero(2)); }),
+                HasSubstr("has no input port with index " + i));
+    EXPECT_THAT(ErrorOf([&] { ctx->numeric_parameter(ParameterIndex(bad)); }),
+                HasSubstr("system 'scaled' has no parameter with index " + i));
+    EXPECT_THAT(ErrorOf([&] { ctx->get_mutable_numeric_parameter(ParameterIndex(bad)); }),
+                HasSubstr("has no parameter with index " + i));
+    EXPECT_THAT(ErrorOf([&] { ctx->get_abstract_state<int>(AbstractStateIndex(bad)); }),
+                HasSubstr("has no abstract state with index " + i));
+    EXPECT_THAT(ErrorOf([&] { ctx->cache<int>(CacheIndex(bad)); }), HasSubstr("has no cache entry with index " + i));
+    Vector out(2);
+    EXPECT_THAT(ErrorOf([&] { s.CalcOutput(*ctx, OutputPortIndex(bad), out); }),
+                HasSubstr("has no output port with index " + i));
+    EXPECT_THAT(ErrorOf([&] { s.numeric_parameter_name(ParameterIndex(bad)); }),
+                HasSubstr("has no parameter with index " + i));
+  }
+}
+
+TEST(Context, AbstractStateReadAsAnotherTypeIsANamedError) {
+  class Holder : public LeafSystem {
+   public:
+    Holder() : LeafSystem("holder") { index_ = DeclareAbstractState(std::string("log")); }
+    AbstractStateIndex index_;
+  } h;
+  auto ctx = h.CreateDefaultContext();
+  EXPECT_EQ(ctx->get_abstract_state<std::string>(h.index_), "log");
+  EXPECT_EQ(ErrorOf([&] { ctx->get_abstract_state<double>(h.index_); }),
+            "abstract state: abstract state 0 of system 'holder' holds a different type than the one it was read as");
+  EXPECT_EQ(ErrorOf([&] { ctx->get_mutable_abstract_state<int>(h.index_); }),
+            "abstract state: abstract state 0 of system 'holder' holds a different type than the one it was read as");
+}
+
 TEST(Context, ContextFromAnotherSystemIsDiagnosed) {
   DiagramBuilder b("d");
   auto* lag = b.AddSystem<TestLag>("lag", 1, -1.0);
