@@ -55,7 +55,9 @@ void Gain::SetGain(Context& context, const Matrix& K) const {
                         "a " + std::to_string(want_rows) + " x " + std::to_string(want_cols) +
                             " matrix" + (scalar_ ? " (the scalar form stores one number)" : ""));
   }
-  block_checks::OwnContext(*this, context).get_mutable_numeric_parameter(gain_) = Eigen::Map<const Vector>(K.data(), K.size());
+  const Vector flat = Eigen::Map<const Vector>(K.data(), K.size());
+  block_checks::CheckFinite("Gain", name(), "gain", flat);  // as the constructors check it
+  block_checks::OwnContext(*this, context).get_mutable_numeric_parameter(gain_) = flat;
 }
 
 }  // namespace blockwork

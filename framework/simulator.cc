@@ -56,12 +56,18 @@ class Simulator::Impl final : public internal::OdeProblem {
   void StartIntegrator();
   void RestartIntegrator();
   double DensePublishes(double t_prev, double t_cur);
-  bool ProcessEventsAt(double t, bool root_found);
+  bool ProcessEventsAt(double t, bool root_found, bool at_final);
+  // A sample is due at t if it is not after t or, at AdvanceTo's final time,
+  // if offset + k * period rounded to within 4 eps |t| above it.
+  bool Due(double sample, double t) const {
+    return sample <= t || (at_final_ && sample - t <= 4 * kEps * std::abs(t));
+  }
   void CheckWitnessEvents(double t);
   bool GuardChangeAtRoot(std::size_t j, double t, double interval, double* change, double* d);
   void RunInitializationEvents();
   void RunPublishesAt(double t);
   void Report(const EventStatus& status, int leaf, const char* event, double t);
+  void RememberReturnState();
   void DetectExternalChanges();
   void CheckOutputsFinite(double t, bool evaluated);
   [[noreturn]] void ThrowStepFailure(int flag, double t_from, double t_stop);
@@ -94,10 +100,13 @@ class Simulator::Impl final : public internal::OdeProblem {
   Vector x_accepted_;  // continuous state before the current step
   Vector xd_scratch_;  // next discrete state
   Vector xd_last_;     // discrete state when the last AdvanceTo returned
+  Vector params_last_;               // numeric parameters, likewise
+  std::vector<Vector> fixed_last_;   // fixed input values, likewise
   Vector zeno_x_, zeno_xdot_;
   double t_init_{0.0}, t_last_{0.0};
   bool initialized_{false};
   bool need_reinit_{false};
+  bool at_final_{false};  // ProcessEventsAt runs at AdvanceTo's final time
   long steps_since_event_{0};
   std::exception_ptr pending_;  // an evaluation's error, to rethrow outside SUNDIALS
   // The first EventStatus::ReachedTermination not yet returned by AdvanceTo.
@@ -287,11 +296,10 @@ void Simulator::Impl::Initialize() {
   termination_pending_ = false;
   schedule_.Reset(t0);
   RunInitializationEvents();
-  ProcessEventsAt(t0, false);
+  ProcessEventsAt(t0, false, false);
   StartIntegrator();
   SystemAccess::CalcAllOutputs(system_, context_);
-  t_last_ = context_.time();
-  xd_last_ = context_.discrete_state();
+  RememberReturnState();
   initialized_ = true;
 }
 
@@ -311,7 +319,7 @@ double Simulator::Impl::DensePublishes(double t_prev, double t_cur) {
     for (Publish& p : publishes_) {
       if (p.per_step || p.next != tp) continue;
       Report((*p.publish)(ContextAccess::leaf_context(context_, p.leaf)), p.leaf, "periodic publish", tp);
-      internal::EventSchedule::Advance(p);
+      schedule_.Advance(p, tp);
     }
     if (termination_pending_) return tp;  // the run ends here, at the publish's state
   }
@@ -326,9 +334,9 @@ void Simulator::Impl::RunPublishesAt(double t) {
   for (Publish& p : publishes_) {
     if (p.per_step) {
       Report((*p.publish)(ContextAccess::leaf_context(context_, p.leaf)), p.leaf, "per-step publish", t);
-    } else if (p.next <= t) {
+    } else if (Due(p.next, t)) {
       Report((*p.publish)(ContextAccess::leaf_context(context_, p.leaf)), p.leaf, "periodic publish", t);
-      internal::EventSchedule::Advance(p);
+      schedule_.Advance(p, t);
     }
   }
 }
@@ -389,7 +397,8 @@ void Simulator::Impl::CheckWitnessEvents(double t) {
 
 // The events at time t, in the documented order. Returns whether the state
 // or the integrator restart changed (some event happened).
-bool Simulator::Impl::ProcessEventsAt(double t, bool root_found) {
+bool Simulator::Impl::ProcessEventsAt(double t, bool root_found, bool at_final) {
+  at_final_ = at_final;
   bool outputs_valid = false;
   auto eval_outputs = [&] {
     if (!outputs_valid) SystemAccess::CalcAllOutputs(system_, context_);
@@ -417,18 +426,18 @@ bool Simulator::Impl::ProcessEventsAt(double t, bool root_found) {
   // 2. Discrete updates due at t: all read the same context, write into a
   //    scratch copy of the discrete state, committed together.
   bool any_due = false;
-  for (const Update& u : updates_) any_due = any_due || u.next <= t;
+  for (const Update& u : updates_) any_due = any_due || Due(u.next, t);
   if (any_due) {
     eval_outputs();
     xd_scratch_ = context_.discrete_state();
     const auto& leaves = system_.leaves();
     for (Update& u : updates_) {
-      if (!(u.next <= t)) continue;
+      if (!Due(u.next, t)) continue;
       VectorRef next(xd_scratch_.segment(xd_offset_[u.leaf], leaves[u.leaf]->num_discrete_states()));
       const EventStatus status = (*u.update)(ContextAccess::leaf_context(context_, u.leaf), next);
       ++counts_.discrete_updates;
       Report(status, u.leaf, "periodic discrete update", t);  // a failure throws before the commit
-      internal::EventSchedule::Advance(u);
+      schedule_.Advance(u, t);
     }
     if (config_.check_finite && !xd_scratch_.allFinite()) {
       for (int k = 0; k < static_cast<int>(leaves.size()); ++k) {
@@ -456,28 +465,47 @@ bool Simulator::Impl::ProcessEventsAt(double t, bool root_found) {
   //    state after the events above. The monitor may read outputs too. A
   //    NaN/Inf output stops the run here, before it is published.
   bool any_publish = false;
-  for (const Publish& p : publishes_) any_publish = any_publish || p.per_step || p.next <= t;
+  for (const Publish& p : publishes_) any_publish = any_publish || p.per_step || Due(p.next, t);
   if (any_publish || monitor_) eval_outputs();
   if (config_.check_finite && outputs_valid) CheckOutputsFinite(t, true);
   if (any_publish) RunPublishesAt(t);
   return event;
 }
 
+// What a user may change between AdvanceTo calls: the state, the
+// parameters, the fixed inputs (and the time, which needs Initialize).
+void Simulator::Impl::RememberReturnState() {
+  t_last_ = context_.time();
+  xd_last_ = context_.discrete_state();
+  const ContextAccess::Storage& s = ContextAccess::storage(context_);
+  params_last_ = s.params;  // sized once: no allocation after the first return
+  if (fixed_last_.size() != s.fixed.size()) fixed_last_ = s.fixed;
+  for (std::size_t i = 0; i < s.fixed.size(); ++i) fixed_last_[i] = s.fixed[i];
+}
+
 void Simulator::Impl::DetectExternalChanges() {
   if (!integrator_ || need_reinit_) return;
+  const ContextAccess::Storage& s = ContextAccess::storage(context_);
+  auto differs = [](const auto& a, const auto& b) { return !(a.array() == b.array()).all(); };
   bool changed = context_.time() != t_last_;
-  if (!changed && nx_ > 0) changed = !(context_.continuous_state().array() == x_step_.array()).all();
-  if (!changed && xd_last_.size() > 0) changed = !(context_.discrete_state().array() == xd_last_.array()).all();
+  if (!changed && nx_ > 0) changed = differs(context_.continuous_state(), x_step_);
+  if (!changed && xd_last_.size() > 0) changed = differs(context_.discrete_state(), xd_last_);
+  if (!changed && s.params.size() > 0) changed = differs(s.params, params_last_);
+  for (std::size_t i = 0; !changed && i < s.fixed.size(); ++i) changed = differs(s.fixed[i], fixed_last_[i]);
   if (changed) need_reinit_ = true;
 }
 
 SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
   if (!initialized_) Initialize();
   double t = context_.time();
+  if (!std::isfinite(t))
+    throw Error("Simulator::AdvanceTo(" + Num(t_final) + "): the context's time is " + Num(t) +
+                ", not finite (after SetTime, call Initialize)");
   if (!std::isfinite(t_final) || t_final < t)
     throw Error("Simulator::AdvanceTo(" + Num(t_final) + "): the final time must be finite and >= the current time " +
                 Num(t));
   DetectExternalChanges();
+  schedule_.CheckFirings(t, t_final, config_.max_events);
   steps_since_event_ = 0;
   SimulationResult result;
   while (t < t_final && !termination_pending_) {  // a termination at Initialize returns at once
@@ -525,7 +553,8 @@ SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
       context_.SetTime(t);
       if (integrator_) need_reinit_ = true;
     }
-    if (ProcessEventsAt(t, root_found)) steps_since_event_ = 0;
+    // At the final time, a sample that k * period rounds just above it is due (docs/simulator.md).
+    if (ProcessEventsAt(t, root_found, t == t_final)) steps_since_event_ = 0;
     if (termination_pending_) break;
     if (monitor_) {
       MonitorStatus status = monitor_(context_);
@@ -545,8 +574,7 @@ SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
     result.stopped_by = std::move(termination_block_);
   }
   SystemAccess::CalcAllOutputs(system_, context_);
-  t_last_ = context_.time();
-  xd_last_ = context_.discrete_state();
+  RememberReturnState();
   result.t_final = t;
   return result;
 }

@@ -62,6 +62,11 @@ struct SimulatorConfig {
   /// Most integrator steps allowed between two events (or from the start of
   /// an AdvanceTo call to the first event); exceeding it throws. > 0.
   long max_steps{100000};
+  /// Most firings of one periodic event (discrete update or publish) that an
+  /// AdvanceTo call may need: a call whose interval would need more throws at
+  /// its start, naming the block and the period (a period far too small for
+  /// the interval, which would take forever). > 0.
+  long max_events{100000000};
   /// Highest BDF order, 1..5 (kCvodeBdf only).
   int max_bdf_order{5};
   /// Linear solver of the Newton iteration (kCvodeBdf and kArkodeEsdirk).

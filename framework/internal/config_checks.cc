@@ -76,6 +76,25 @@ void ValidateSimulatorConfig(const SimulatorConfig& c, int nx) {
   if (!(std::isfinite(c.initial_step) && c.initial_step >= 0))
     bad("initial_step", Num(c.initial_step), "must be finite and >= 0 (0: chosen by the integrator)");
   if (c.max_steps <= 0) bad("max_steps", std::to_string(c.max_steps), "must be > 0");
+  if (c.max_events <= 0) bad("max_events", std::to_string(c.max_events), "must be > 0");
+  switch (c.integrator) {
+    case IntegratorKind::kCvodeBdf:
+    case IntegratorKind::kCvodeAdams:
+    case IntegratorKind::kArkodeErk:
+    case IntegratorKind::kArkodeEsdirk: break;
+    default:
+      bad("integrator", std::to_string(static_cast<int>(c.integrator)),
+          "is not an IntegratorKind (kCvodeBdf, kCvodeAdams, kArkodeErk, kArkodeEsdirk)");
+  }
+  switch (c.linear_solver) {
+    case LinearSolverKind::kDense:
+    case LinearSolverKind::kBanded:
+    case LinearSolverKind::kKlu:
+    case LinearSolverKind::kAuto: break;
+    default:
+      bad("linear_solver", std::to_string(static_cast<int>(c.linear_solver)),
+          "is not a LinearSolverKind (kDense, kBanded, kKlu, kAuto)");
+  }
   if (c.max_bdf_order < 1 || c.max_bdf_order > 5)
     bad("max_bdf_order", std::to_string(c.max_bdf_order), "must be in 1..5");
   if (c.max_nonlinear_iterations < 0)

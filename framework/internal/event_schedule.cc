@@ -14,7 +14,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double SampleTime(double period, double offset, long k) { return offset + static_cast<double>(k) * period; }
 
-// The first sample index k with offset + k * period >= t0.
+// Sample indices stay below this (far below LONG_MAX, so k + 1 never overflows).
+constexpr double kMaxSampleIndex = 4e18;
+
+// The first sample index k with offset + k * period >= t0 (k < kMaxSampleIndex:
+// the caller checked).
 long FirstSample(double t0, double period, double offset) {
   if (t0 <= offset) return 0L;
   long k = static_cast<long>(std::ceil((t0 - offset) / period));
@@ -24,8 +28,8 @@ long FirstSample(double t0, double period, double offset) {
 }
 }  // namespace
 
-EventSchedule::EventSchedule(const System& system) {
-  const auto& leaves = system.leaves();
+EventSchedule::EventSchedule(const System& system) : leaves_(system.leaves()) {
+  const auto& leaves = leaves_;
   for (int k = 0; k < static_cast<int>(leaves.size()); ++k) {
     const LeafSystem& leaf = *leaves[k];
     const auto& ups = leaf.periodic_discrete_updates();
@@ -65,7 +69,28 @@ EventSchedule::EventSchedule(const System& system) {
   breakpoints_.erase(std::unique(breakpoints_.begin(), breakpoints_.end()), breakpoints_.end());
 }
 
+std::string EventSchedule::Describe(const char* kind, int leaf, const LeafSystem::EventTiming& timing) const {
+  return std::string(kind) + " of block '" + leaves_[leaf]->path_name() + "' (period " + Num(timing.period) +
+         ", offset " + Num(timing.offset) + ")";
+}
+
+void EventSchedule::ThrowStuck(const char* kind, int leaf, const LeafSystem::EventTiming& timing, double t) const {
+  const double resolution = std::nextafter(t, kInf) - t;
+  throw Error("Simulator: the " + Describe(kind, leaf, timing) + " cannot advance past t = " + Num(t) +
+              ": its next sample time rounds to t itself; the period is below the time resolution there (" +
+              Num(resolution, 3) + ")");
+}
+
 void EventSchedule::Reset(double t0) {
+  auto check = [&](const char* kind, int leaf, const LeafSystem::EventTiming& timing) {
+    if (t0 > timing.offset && (t0 - timing.offset) / timing.period >= kMaxSampleIndex)
+      throw Error("Simulator: the " + Describe(kind, leaf, timing) + " cannot be counted to t = " + Num(t0) +
+                  ": its sample index there would be " + Num((t0 - timing.offset) / timing.period, 3) +
+                  " (the period is far too small for this time)");
+  };
+  for (const Update& u : updates_) check("periodic discrete update", u.leaf, u.timing);
+  for (const Publish& p : publishes_)
+    if (!p.per_step) check("periodic publish", p.leaf, p.timing);
   for (Update& u : updates_) {
     u.k = FirstSample(t0, u.timing.period, u.timing.offset);
     u.next = SampleTime(u.timing.period, u.timing.offset, u.k);
@@ -94,14 +119,31 @@ bool EventSchedule::PassBreakpoints(double t) {
   return true;
 }
 
-void EventSchedule::Advance(Update& u) {
-  ++u.k;
-  u.next = SampleTime(u.timing.period, u.timing.offset, u.k);
+void EventSchedule::CheckFirings(double t, double t_final, long max_events) const {
+  auto check = [&](const char* kind, int leaf, const LeafSystem::EventTiming& timing, double next) {
+    if (!(next <= t_final)) return;
+    const double firings = std::floor((t_final - std::max(next, t)) / timing.period) + 1;
+    if (firings > static_cast<double>(max_events))
+      throw Error("Simulator: the " + Describe(kind, leaf, timing) + " would fire " + Num(firings, 3) +
+                  " times from t = " + Num(t) + " to " + Num(t_final) + ", more than SimulatorConfig.max_events = " +
+                  std::to_string(max_events) + " (a period this small would take forever; raise max_events if it "
+                  "is meant)");
+  };
+  for (const Update& u : updates_) check("periodic discrete update", u.leaf, u.timing, u.next);
+  for (const Publish& p : publishes_)
+    if (!p.per_step) check("periodic publish", p.leaf, p.timing, p.next);
 }
 
-void EventSchedule::Advance(Publish& p) {
+void EventSchedule::Advance(Update& u, double t) const {
+  ++u.k;
+  u.next = SampleTime(u.timing.period, u.timing.offset, u.k);
+  if (!(u.next > t)) ThrowStuck("periodic discrete update", u.leaf, u.timing, t);
+}
+
+void EventSchedule::Advance(Publish& p, double t) const {
   ++p.k;
   p.next = SampleTime(p.timing.period, p.timing.offset, p.k);
+  if (!(p.next > t)) ThrowStuck("periodic publish", p.leaf, p.timing, t);
 }
 
 std::vector<int> EventSchedule::root_directions() const {

@@ -9,6 +9,7 @@
 #include <blockwork/framework/system.h>
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace blockwork::internal {
@@ -43,16 +44,22 @@ class EventSchedule {
   explicit EventSchedule(const System& system);
 
   /// Every sample counter at its first sample at or after t0; the next
-  /// breakpoint the first one after t0.
+  /// breakpoint the first one after t0. Throws, naming the block, if a
+  /// sample index would not fit a long (a period far too small for t0).
   void Reset(double t0);
+  /// Throws, naming the block and the period, if a periodic event would fire
+  /// more than `max_events` times in [t, t_final] (before anything runs).
+  void CheckFirings(double t, double t_final, long max_events) const;
   /// The earliest next periodic update or breakpoint (and, without an
   /// integrator's dense output, the earliest periodic publish); +inf if none.
   double NextEventTime(bool with_dense_output) const;
   /// Moves past every breakpoint <= t; returns whether there was one.
   bool PassBreakpoints(double t);
-  /// Counts the sample just taken: the next one is offset + (k + 1) * period.
-  static void Advance(Update& u);
-  static void Advance(Publish& p);
+  /// Counts the sample just taken at t: the next one is offset + (k + 1) *
+  /// period. Throws, naming the block, if that rounds to t or before (the
+  /// period is below the time resolution at t: the event would never end).
+  void Advance(Update& u, double t) const;
+  void Advance(Publish& p, double t) const;
 
   std::vector<Update>& updates() { return updates_; }
   std::vector<Publish>& publishes() { return publishes_; }
@@ -62,6 +69,11 @@ class EventSchedule {
   bool has_periodic_publishes() const { return has_periodic_publishes_; }
 
  private:
+  /// "periodic discrete update of block 'a/b' (period 0.1, offset 0)".
+  std::string Describe(const char* kind, int leaf, const LeafSystem::EventTiming& timing) const;
+  [[noreturn]] void ThrowStuck(const char* kind, int leaf, const LeafSystem::EventTiming& timing, double t) const;
+
+  const std::vector<const LeafSystem*>& leaves_;
   std::vector<Update> updates_;
   std::vector<Publish> publishes_;
   std::vector<Witness> witnesses_;

@@ -68,6 +68,11 @@ TEST(Gain, SweepChangesTheGainInTheContextWithoutRebuilding) {
   s.SetGain(*sctx, Matrix::Constant(1, 1, 3.0));
   sctx->FixInputPortValue(s.u(), Vec({1.0, 2.0}));
   EXPECT_EQ(s.get_output_port().Eval(*sctx), Vec({3.0, 6.0}));
+  // The setter validates like the constructor: no NaN or Inf gain.
+  EXPECT_EQ(ErrorOf([&] { s.SetGain(*sctx, Matrix::Constant(1, 1, NAN)); }),
+            "Gain 's': parameter 'gain' is [nan]; expected every entry finite (entry 0 is not)");
+  EXPECT_THAT(ErrorOf([&] { g->SetGain(*ctx, Matrix::Constant(1, 2, INFINITY)); }), HasSubstr("expected every entry finite"));
+  EXPECT_EQ(s.get_output_port().Eval(*sctx), Vec({3.0, 6.0}));  // unchanged by the refused values
 }
 
 TEST(Gain, EvaluationDoesNotAllocate) {
