@@ -1,6 +1,6 @@
 // ContactForceSensor: unilateral compliant contact of the tool with the rigid
 // horizontal surface y = y_s, seen through the wrist sensor spring K_s
-// (spec §2; paper eq. 3 with K_s = diag(100, 100), normal part only).
+// (docs/model.md §2; paper eq. 3 with K_s = diag(100, 100), normal part only).
 //
 //   δ = y_s − y                    (penetration)
 //   f_n = −K_s δ  if δ > 0, else 0  (≤ 0: the tool pushes down on the surface)

@@ -1,7 +1,8 @@
 // DerivativeFilter: critically damped second-order state-variable filter that
 // gives a filtered copy of a vector input and its first two derivatives.
-// Spec §6 (τ̇_md, τ̈_md for the joint torque controller; also the
-// no_observer ablation of §11.3). Not in the paper (a spec **Decision:**).
+// docs/model.md §6 (τ̇_md, τ̈_md for the joint torque controller; also the
+// no_observer ablation, whose stability limit on ω_f is in docs/model.md §11).
+// Not in the paper: the model adds it (docs/model.md §6).
 //
 //   ż1 = z2
 //   ż2 = ω_f² (u − z1) − 2 ω_f z2          (per component)

@@ -1,5 +1,6 @@
 // FlexibleJointArm: 2-DOF planar arm with flexible joints, gravity and point
-// masses at the link ends (spec §1; paper eq. 1, simulated in joint space).
+// masses at the link ends (docs/model.md §1; paper eq. 1, simulated in joint
+// space).
 //
 //   M(q) q̈ + C(q,q̇) q̇ + G(q) = τ_j − Jᵀ(q) F_s
 //   H_m θ̈ + τ_j = u,   τ_j = K_j (θ − q)
@@ -17,7 +18,7 @@
 //          − G − Jᵀ F_s) and ẍ, shared by the ports and the derivatives.
 // State:   [q (2), q̇ (2), θ (2), θ̇ (2)].
 // Params:  FlexibleJointArmParams (geometry, H_m, K_j diagonals, initial state);
-//          SpecInitialCondition() gives the spec §9 start.
+//          SpecInitialCondition() gives the start of docs/model.md §9.
 #pragma once
 
 #include <blockwork/blocks/robot/arm_model.h>
@@ -59,8 +60,8 @@ class FlexibleJointArm final : public LeafSystem {
  public:
   explicit FlexibleJointArm(FlexibleJointArmParams params = {}, std::string name = "arm");
 
-  /// Spec §9: the tool at rest at x_tool (default (0.40, −0.40)), elbow up,
-  /// q̇ = θ̇ = 0, the motors holding gravity through the springs:
+  /// The start of docs/model.md §9: the tool at rest at x_tool (default
+  /// (0.40, −0.40)), elbow up, q̇ = θ̇ = 0, the motors holding gravity through the springs:
   /// θ0 = q0 + K_j⁻¹ G(q0). Other fields are copied from `base`.
   static FlexibleJointArmParams SpecInitialCondition(FlexibleJointArmParams base = {},
                                                      const Vec2& x_tool = Vec2(0.40, -0.40));

@@ -1,7 +1,7 @@
 // FrictionMRAC: model-reference adaptive estimator of the friction
 // coefficient μ and of the parameters (λ, ρ, k) of its differential form.
-// Spec §8, paper eq. (14) made consistent with spec §3 and with the
-// Lyapunov function V = ½ s'ᵀ H_r s' + ½ p̃ᵀ Γ_r⁻¹ p̃ + ½ μ̃² + ½ ρ_f (k̃² + λ̃² + ρ̃²).
+// docs/model.md §8, paper eq. (14) made consistent with docs/model.md §3 and
+// with the Lyapunov function V = ½ s'ᵀ H_r s' + ½ p̃ᵀ Γ_r⁻¹ p̃ + ½ μ̃² + ½ ρ_f (k̃² + λ̃² + ρ̃²).
 //
 //   ν = ẋ_x,  s = |ν|,  ν̇ = ẍ_x,  ṡ = sgn(ν) ν̇ (exact sign)
 //   f_n = F_s,y,  w = |f_n|,  f_t = F_s,x,  μ_m = |f_t| / w

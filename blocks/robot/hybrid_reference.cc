@@ -29,8 +29,9 @@ void HybridReferenceParams::Validate(const std::string& name) const {
   }
   block_checks::CheckFinite(kKind, name, "y_s", y_s);
   block_checks::CheckPositive(kKind, name, "K_s", K_s);
-  // The spec's pieces join continuously only when the first sine peaks at t1
-  // and the third one reaches zero at T_f; elsewhere F_d (hence y_d) jumps.
+  // The pieces of docs/model.md §4 join continuously only when the first sine
+  // peaks at t1 and the third one reaches zero at T_f; elsewhere F_d (hence
+  // y_d) jumps.
   const double tol = 1e-9 * T_f;
   if (std::abs(t1 - 0.25 * T_f) > tol) {
     block_checks::Throw(kKind, name, "t1", FormatDouble(t1),

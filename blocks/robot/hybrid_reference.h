@@ -1,5 +1,6 @@
 // HybridReference: desired tool motion along the surface and desired normal
-// force into it, in closed form (spec §4; paper §4, its force profile F(t)).
+// force into it, in closed form (docs/model.md §4; paper §4, its force
+// profile F(t)).
 //
 //   x_d(t) = x_0 + A_x (1 − cos(2π t/T_x))
 //   F_d(t) = a_f sin(2π t/T_f)              t < t_1
@@ -9,7 +10,7 @@
 //   y_d(t) = y_s + F_d(t)/K_s   (force goal as a position goal through the sensor spring)
 //   x_dh = [x_d, y_d], with ẋ_dh, ẍ_dh, F_d, Ḟ_d all differentiated analytically.
 //
-// F_d is continuous only if t_1 = T_f/4 and t_2 − t_1 = T_f/2 (the spec's
+// F_d is continuous only if t_1 = T_f/4 and t_2 − t_1 = T_f/2 (the default
 // values); other values throw at construction. F_d is C¹ at t_1 and t_2 but
 // Ḟ_d jumps at T_f (docs/model.md, "Changes to the spec"). Pieces are
 // right-continuous: at a breakpoint the value of the piece that starts there.
@@ -22,7 +23,7 @@
 // State:   none.
 // Events:  time breakpoints t_1, t_2, T_f (F̈_d jumps at t_1, t_2; Ḟ_d at T_f),
 //          shifted by k·T_f for each repeat of the force profile.
-// Params:  HybridReferenceParams (spec §4 defaults; y_s, K_s as in §2).
+// Params:  HybridReferenceParams (docs/model.md §4 defaults; y_s, K_s as in §2).
 #pragma once
 
 #include <blockwork/blocks/robot/arm_model.h>
@@ -42,7 +43,7 @@ struct HybridReferenceParams {
   double t2{7.5};    // end of the plateau [s]
   double y_s{-0.40}; // surface height [m]
   double K_s{100.0}; // sensor stiffness [N/m]
-  /// How many times the force profile runs back to back (1 = the spec: once,
+  /// How many times the force profile runs back to back (1, the default: once,
   /// then F_d = 0). Long-horizon runs repeat it: F_d(t) = F_d(t mod T_f) for
   /// t < force_repeats·T_f, with breakpoints in every period.
   int force_repeats{1};
@@ -59,7 +60,7 @@ struct HybridReferenceValue {
   double Fdd{0.0};         // F̈_d
 };
 
-/// Closed-form evaluation of spec §4 at time t.
+/// Closed-form evaluation of docs/model.md §4 at time t.
 HybridReferenceValue EvaluateHybridReference(const HybridReferenceParams& p, double t);
 
 class HybridReference final : public LeafSystem {

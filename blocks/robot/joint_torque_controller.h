@@ -9,7 +9,7 @@
 //
 // With A = H_m K_j⁻¹ the true torque dynamics are A τ̈_j = u − τ_j − H_m q̈,
 // so A ṡ = −P_J s − G_J sat(s/φ_J) + (Ĥ_m−H_m) q̈ + (Â−A)(τ̈_md − Λ_J ė_τ),
-// and G_J dominates the bracket. The spec adds Â τ̈_md (missing in the
+// and G_J dominates the bracket. docs/model.md §6 adds Â τ̈_md (missing in the
 // paper's eq. 30) and its bound in G_J. sat(s/φ_J) is Saturate(s, φ_J) of
 // switching.h; φ_J = 0 gives the paper's sign(s).
 //

@@ -1,5 +1,5 @@
 // RigidSubsystemController: adaptive hybrid sliding controller of the rigid
-// (link) subsystem. Spec §5, paper eqs. (8)–(13).
+// (link) subsystem. docs/model.md §5, paper eqs. (8)–(13).
 //
 //   e = x − x_dh,  ė = ẋ − ẋ_dh          (x = FK(q), ẋ = J q̇)
 //   s'_r = ė + Λ_r e                      position-form sliding error (eq. 9)

@@ -25,7 +25,7 @@ class ContactForceSensorTest : public ::testing::Test {
   double Contact() { return sensor_.get_output_port("contact").Eval(*ctx_)(0); }
   double Witness() { return sensor_.CalcWitnessValue(*ctx_, 0); }
 
-  ContactForceSensor sensor_;  // spec defaults: y_s = −0.40, K_s = 100
+  ContactForceSensor sensor_;  // defaults (docs/model.md §2): y_s = −0.40, K_s = 100
   std::unique_ptr<Context> ctx_ = sensor_.CreateDefaultContext();
 };
 
@@ -55,7 +55,7 @@ TEST_F(ContactForceSensorTest, SpringForceInContact) {
   EXPECT_EQ(F(0), 0.0);
   EXPECT_NEAR(F(1), -0.3, 1e-13);
   EXPECT_EQ(Contact(), 1.0);
-  // The spec's nominal force −2 N is 2 cm of spring compression.
+  // The nominal force goal −2 N (docs/model.md §4) is 2 cm of spring compression.
   SetY(-0.42);
   EXPECT_NEAR(Fn()(1), -2.0, 1e-12);
   // Independent of the x coordinate.

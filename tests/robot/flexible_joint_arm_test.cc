@@ -1,6 +1,6 @@
-// Tests of the FlexibleJointArm block (spec §1, §9): ports and feedthrough,
-// the equations of motion in residual form, the spec's static start, and
-// energy conservation of the unforced, undamped arm.
+// Tests of the FlexibleJointArm block (docs/model.md §1, §9): ports and
+// feedthrough, the equations of motion in residual form, the static start of
+// §9, and energy conservation of the unforced, undamped arm.
 #include <blockwork/blocks/robot/flexible_joint_arm.h>
 
 #include <blockwork/blocks/robot/arm_model.h>
@@ -95,7 +95,7 @@ TEST(FlexibleJointArmTest, DerivativesSatisfyTheEquationsOfMotion) {
     EXPECT_EQ(Vec2(xdot.segment<2>(0)), qd);
     EXPECT_EQ(Vec2(xdot.segment<2>(4)), Vec2(x.segment<2>(6)));
     const Vec2 qdd = xdot.segment<2>(2), thdd = xdot.segment<2>(6);
-    // Residual form of spec §1, independent of how the block solves for q̈.
+    // Residual form of docs/model.md §1, independent of how the block solves for q̈.
     const Vec2 link = MassMatrix(g, q) * qdd + CoriolisMatrix(g, q, qd) * qd + Gravity(g, q) -
                       tau_j + Jacobian(g, q).transpose() * F;
     EXPECT_LE(link.norm(), 1e-10 * (1 + tau_j.norm())) << "sample " << n;
@@ -138,7 +138,7 @@ TEST(FlexibleJointArmTest, SpecInitialConditionIsAnEquilibriumWithHeldTorque) {
   auto ctx = arm.CreateDefaultContext();
   ctx->FixInputPortValue("u", V2(0, 0));  // tau_j does not read u
   const Vector tau_j = arm.get_output_port("tau_j").Eval(*ctx);
-  EXPECT_NEAR(tau_j(0), 64.5497, 1e-4);  // G(q0), spec §9
+  EXPECT_NEAR(tau_j(0), 64.5497, 1e-4);  // G(q0), docs/model.md §9
   EXPECT_NEAR(tau_j(1), 55.6149, 1e-4);
   ctx->FixInputPortValue("u", tau_j);
   ctx->FixInputPortValue("F_s", V2(0, 0));

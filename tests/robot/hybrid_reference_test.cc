@@ -1,4 +1,4 @@
-// Tests of the HybridReference block (spec §4): values, continuity at the
+// Tests of the HybridReference block (docs/model.md §4): values, continuity at the
 // pieces' joints, analytic derivatives against finite differences, y_d from
 // F_d, breakpoints.
 #include <blockwork/blocks/robot/hybrid_reference.h>
@@ -25,9 +25,9 @@ double Fdd(double t) { return EvaluateHybridReference(kSpec, t).Fdd; }
 TEST(HybridReferenceTest, KnownValues) {
   const double wf = 2 * M_PI / 10.0;
   HybridReferenceValue v = EvaluateHybridReference(kSpec, 0.0);
-  EXPECT_EQ(v.x, Vec2(0.40, -0.40));  // the spec §9 start point
+  EXPECT_EQ(v.x, Vec2(0.40, -0.40));  // the start point of docs/model.md §9
   EXPECT_EQ(v.F, 0.0);
-  EXPECT_NEAR(v.Fd, -2.0 * wf, 1e-15);  // Ḟ_d(0) ≠ 0 (spec §4 note)
+  EXPECT_NEAR(v.Fd, -2.0 * wf, 1e-15);  // Ḟ_d(0) = a_f ω_f ≠ 0 (docs/model.md §4)
   EXPECT_NEAR(v.xd(0), 0.0, 1e-18);
   EXPECT_NEAR(v.xdd(0), 0.05 * std::pow(2 * M_PI / 1.5, 2), 1e-14);  // ẍ_d(0) ≠ 0
   EXPECT_NEAR(F(1.25), -2.0 * std::sin(M_PI / 4), 1e-15);
@@ -56,7 +56,7 @@ TEST(HybridReferenceTest, ForceAndItsRateAreContinuousAtT1AndT2) {
     EXPECT_NEAR(F(tb - e), F(tb + e), 1e-8) << tb;
     EXPECT_NEAR(Fd(tb - e), Fd(tb + e), 1e-8) << tb;
     EXPECT_NEAR(F(tb), -2.0, 1e-15) << tb;
-    // F̈_d jumps by ∓ a_f ω_f² = ∓0.79 N/s² (spec §4): why t1, t2 are breakpoints.
+    // F̈_d jumps by ∓ a_f ω_f² = ∓0.79 N/s² (docs/model.md §4): why t1, t2 are breakpoints.
     const double jump = Fdd(tb + e) - Fdd(tb - e);
     EXPECT_NEAR(std::abs(jump), 2.0 * std::pow(2 * M_PI / 10, 2), 1e-8) << tb;
   }
@@ -65,9 +65,10 @@ TEST(HybridReferenceTest, ForceAndItsRateAreContinuousAtT1AndT2) {
 }
 
 TEST(HybridReferenceTest, ForceIsContinuousAtTfButItsRateJumps) {
-  // Recorded in docs/model.md: the spec's third piece ends at T_f with slope
-  // −a_f ω_f, and F_d = 0 afterwards, so F_d is C⁰ (not C¹) at T_f. Irrelevant
-  // to the nominal 10 s run, which ends at T_f; T_f is a breakpoint.
+  // Recorded in docs/model.md ("Changes to the spec" 1): the third piece
+  // ends at T_f with slope −a_f ω_f, and F_d = 0 afterwards, so F_d is C⁰
+  // (not C¹) at T_f. Irrelevant to the nominal 10 s run, which ends at T_f;
+  // T_f is a breakpoint.
   const double e = 1e-9, wf = 2 * M_PI / 10;
   EXPECT_NEAR(F(kSpec.T_f - e), F(kSpec.T_f + e), 1e-8);
   EXPECT_NEAR(F(kSpec.T_f - e), -2.0 * wf * e, 1e-15);

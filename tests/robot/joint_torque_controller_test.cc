@@ -75,7 +75,7 @@ Vec2 EvalU(const JointTorqueController& ctrl, const Inputs& in) {
   return ctrl.get_output_port(ctrl.u_port()).Eval(*ContextWith(ctrl, in));
 }
 
-// The paper's law (30) with the spec's Â τ̈_md term and G_J of eq. (33),
+// The paper's law (30) with the Â τ̈_md term of docs/model.md §6 and G_J of eq. (33),
 // written out by hand with the given switching function.
 Vec2 HandLaw(const Inputs& in, double (*sw)(double s, double phi), double phi) {
   Vec2 u;
@@ -119,7 +119,7 @@ TEST(JointTorqueController, SmallBoundaryLayerMatchesSignLaw) {
 
 // Flexible subsystem alone: link motion q(t) is prescribed, the motor obeys
 // H_m θ̈ + τ_j = u with τ_j = K_j (θ − q). True H_m = 1, K_j = 100 (A = 0.01);
-// the controller uses Ĥ_m = 1.2, Â = 0.012 (spec defaults).
+// the controller uses Ĥ_m = 1.2, Â = 0.012 (the defaults, docs/model.md §6).
 constexpr double kH = 1.0, kK = 100.0;
 Vec2 LinkQ(double t) { return Vec2(0.3 * std::sin(3.0 * t), -0.2 * std::sin(2.0 * t)); }
 Vec2 LinkQd(double t) { return Vec2(0.9 * std::cos(3.0 * t), -0.4 * std::cos(2.0 * t)); }

@@ -205,7 +205,7 @@ TEST(SlidingObserver, ConvergesWithExactModel) {
 TEST(SlidingObserver, ConvergesBelowDeltaWithSpecModelError) {
   SlidingObserverParams p;  // Ĥ_m = 1.2, Â = 0.012 against H_m = 1, A = 0.01
   const ObserverRun r = RunObserver(p, 0.2, 3.0);
-  EXPECT_LE(r.d_over_bound_max, 1.0);  // the spec's bounds hold for this plant
+  EXPECT_LE(r.d_over_bound_max, 1.0);  // the default bounds hold for this plant
   EXPECT_GT(r.d_over_bound_max, 0.2);  // and the model error is substantial
   EXPECT_LT(r.x1_err_max, p.eps_o);
   EXPECT_LT(r.x2_err_max, p.delta) << "max |x̂_2 − τ̇_j| = " << r.x2_err_max;
