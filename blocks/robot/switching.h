@@ -21,6 +21,10 @@ namespace blockwork::robot {
 
 /// sgn(ν): the exact sign, or its tanh(ν/ε_v) regularization.
 enum class SignMode { kExact, kTanh };
+/// \var SignMode::kExact
+/// Sign(ν), discontinuous at ν = 0 (StribeckFriction then declares a witness there).
+/// \var SignMode::kTanh
+/// tanh(ν/ε_v), smooth; ε_v > 0 sets the width (the nominal setting).
 
 /// 1, −1 or 0 (for ±0 and NaN).
 inline double Sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
