@@ -22,18 +22,28 @@
 
 namespace blockwork::robot {
 
+/// Parameters of ContactForceSensor (docs/model.md §2).
 struct ContactForceSensorParams {
-  double y_s{-0.40};  // surface height [m]
-  double K_s{100.0};  // sensor stiffness, normal direction [N/m]
+  double y_s{-0.40};  ///< y_s, height of the surface y = y_s [m], finite.
+  double K_s{100.0};  ///< K_s, sensor stiffness in the normal direction [N/m], finite and > 0.
+  /// Throws blockwork::Error naming the block `name` and the parameter if
+  /// y_s is not finite or K_s is not finite and > 0.
   void Validate(const std::string& name) const;
 };
 
+/// Unilateral spring contact of the tool with the surface y = y_s, as the
+/// wrist sensor measures it (docs/model.md §2).
 class ContactForceSensor final : public LeafSystem {
  public:
+  /// Declares input x, outputs F_n and contact and the "penetration" witness;
+  /// throws blockwork::Error naming the block if `params` fail Validate or
+  /// `name` is not a valid system name.
   explicit ContactForceSensor(ContactForceSensorParams params = {},
                               std::string name = "contact");
 
+  /// The parameters the block was built with.
   const ContactForceSensorParams& params() const { return params_; }
+  /// Input x (2): the tool position [m]; only its y entry matters.
   InputPortIndex x_port() const { return x_; }
 
   /// δ = y_s − y for tool position x; > 0 means in contact.

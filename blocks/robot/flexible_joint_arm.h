@@ -28,14 +28,16 @@
 
 namespace blockwork::robot {
 
+/// Parameters and initial state of FlexibleJointArm (docs/model.md §1; the
+/// start of §9 is SpecInitialCondition, not these defaults).
 struct FlexibleJointArmParams {
-  ArmGeometry geometry;
-  Vec2 Hm{1.0, 1.0};      // diagonal of the motor inertia H_m [kg m²]
-  Vec2 Kj{100.0, 100.0};  // diagonal of the joint stiffness K_j [N m/rad]
-  Vec2 q0{Vec2::Zero()};
-  Vec2 qd0{Vec2::Zero()};
-  Vec2 theta0{Vec2::Zero()};
-  Vec2 thetad0{Vec2::Zero()};
+  ArmGeometry geometry;   ///< Link masses and lengths, m1, m2, l1, l2, g0 (docs/model.md §1).
+  Vec2 Hm{1.0, 1.0};      ///< Diagonal of the motor inertia H_m [kg m²], finite and > 0.
+  Vec2 Kj{100.0, 100.0};  ///< Diagonal of the joint stiffness K_j [N m/rad], finite and > 0.
+  Vec2 q0{Vec2::Zero()};       ///< q(0), initial link angles [rad], finite.
+  Vec2 qd0{Vec2::Zero()};      ///< q̇(0), initial link velocities [rad/s], finite.
+  Vec2 theta0{Vec2::Zero()};   ///< θ(0), initial motor angles [rad], finite.
+  Vec2 thetad0{Vec2::Zero()};  ///< θ̇(0), initial motor velocities [rad/s], finite.
   /// Throws blockwork::Error naming the block `name` and the bad parameter.
   void Validate(const std::string& name) const;
 };
@@ -43,31 +45,47 @@ struct FlexibleJointArmParams {
 /// What every port and the derivatives share, computed once per evaluation.
 struct ArmKinematics {
   Vec2 x{Vec2::Zero()}, xd{Vec2::Zero()};  // tool position FK(q) and velocity J q̇
-  Mat2 J{Mat2::Zero()};                    // tool Jacobian
-  Vec2 Jdot_qd{Vec2::Zero()};              // J̇ q̇
-  Mat2 M_inv{Mat2::Zero()};                // M(q)⁻¹
-  Vec2 tau_j{Vec2::Zero()};                // K_j (θ − q)
-  Vec2 rhs_free{Vec2::Zero()};             // τ_j − C(q, q̇) q̇ − G(q): link torques without the contact force
+  /// \var x
+  /// The tool position FK(q) [m].
+  /// \var xd
+  /// The tool velocity J q̇ [m/s].
+  Mat2 J{Mat2::Zero()};                    ///< The tool Jacobian J(q).
+  Vec2 Jdot_qd{Vec2::Zero()};              ///< J̇ q̇ [m/s²].
+  Mat2 M_inv{Mat2::Zero()};                ///< M(q)⁻¹.
+  Vec2 tau_j{Vec2::Zero()};                ///< τ_j = K_j (θ − q) [N m].
+  Vec2 rhs_free{Vec2::Zero()};             ///< τ_j − C(q, q̇) q̇ − G(q): link torques without
+                                           ///< the contact force [N m].
 };
 
 /// q̈ and ẍ, which read the contact force (computed after "kinematics").
 struct ArmAcceleration {
-  Vec2 qdd{Vec2::Zero()};
-  Vec2 xdd{Vec2::Zero()};  // J q̈ + J̇ q̇
+  Vec2 qdd{Vec2::Zero()};  ///< q̈ = M⁻¹ (τ_j − C q̇ − G − Jᵀ F_s) [rad/s²].
+  Vec2 xdd{Vec2::Zero()};  ///< ẍ = J q̈ + J̇ q̇ [m/s²].
 };
 
+/// 2-DOF planar arm with flexible joints, gravity and point masses,
+/// simulated in joint space (docs/model.md §1).
 class FlexibleJointArm final : public LeafSystem {
  public:
+  /// Declares inputs u, F_s, the nine outputs, the two cache entries and the
+  /// state [q, q̇, θ, θ̇] started at the params' initial values; throws
+  /// blockwork::Error naming the block if `params` fail Validate or `name`
+  /// is not a valid system name.
   explicit FlexibleJointArm(FlexibleJointArmParams params = {}, std::string name = "arm");
 
   /// The start of docs/model.md §9: the tool at rest at x_tool (default
-  /// (0.40, −0.40)), elbow up, q̇ = θ̇ = 0, the motors holding gravity through the springs:
-  /// θ0 = q0 + K_j⁻¹ G(q0). Other fields are copied from `base`.
+  /// (0.40, −0.40)), elbow up, q̇ = θ̇ = 0, the motors holding gravity
+  /// through the springs: θ0 = q0 + K_j⁻¹ G(q0). Other fields are copied
+  /// from `base`. Throws blockwork::Error if x_tool is out of reach.
   static FlexibleJointArmParams SpecInitialCondition(FlexibleJointArmParams base = {},
                                                      const Vec2& x_tool = Vec2(0.40, -0.40));
 
+  /// The parameters the block was built with.
   const FlexibleJointArmParams& params() const { return params_; }
+  /// Input u (2): the motor torques [N m].
   InputPortIndex u_port() const { return u_; }
+  /// Input F_s (2): the force the tool applies to the environment [N]; the
+  /// environment pushes back with −F_s.
   InputPortIndex F_s_port() const { return F_s_; }
 
   /// Total energy ½q̇ᵀMq̇ + ½θ̇ᵀH_mθ̇ + ½(θ−q)ᵀK_j(θ−q) + gravity potential,

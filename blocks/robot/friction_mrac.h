@@ -32,32 +32,51 @@
 
 namespace blockwork::robot {
 
+/// Gains, adaptation thresholds and initial estimates of FrictionMRAC
+/// (docs/model.md §8).
 struct FrictionMracParams {
-  double rho_f{50.0};      // ρ_f, inverse adaptation gain of (λ, ρ, k)
-  double eta{100.0};       // η, gain of the μ̃ feedback [1/s]
-  double f_min{0.05};      // minimum normal load for adaptation [N]
-  double v_min{5e-3};      // minimum sliding speed for adaptation [m/s]
-  double mu_hat0{0.1};
-  double lambda_hat0{1.0};
-  double rho_hat0{0.5};
-  double k_hat0{5.0};
-  SignMode sign_mode{SignMode::kTanh};  // same as the plant's StribeckFriction
-  double eps_v{1e-3};                   // same as the plant's StribeckFriction [m/s]
-  bool locate_guard_switches{true};     // declare the guard boundaries as witnesses
+  double rho_f{50.0};      ///< ρ_f, inverse adaptation gain of (λ, ρ, k), finite and > 0.
+  double eta{100.0};       ///< η, gain of the μ̃ feedback [1/s], finite and ≥ 0.
+  double f_min{0.05};      ///< f_min, minimum normal load w for adaptation [N], finite and > 0.
+  double v_min{5e-3};      ///< v_min, minimum sliding speed s for adaptation [m/s], finite and > 0;
+                           ///< with the tanh sign also ≥ 3 eps_v.
+  double mu_hat0{0.1};     ///< μ̂(0), initial estimate of μ, finite.
+  double lambda_hat0{1.0}; ///< λ̂(0), initial estimate of λ [s/m], finite.
+  double rho_hat0{0.5};    ///< ρ̂(0), initial estimate of ρ [s²/m²], finite.
+  double k_hat0{5.0};      ///< k̂(0), initial estimate of k [s/m], finite.
+  SignMode sign_mode{SignMode::kTanh};  ///< sgn(ν) of F̂_t; set as the plant's StribeckFriction.
+  double eps_v{1e-3};                   ///< ε_v of the tanh sign [m/s], finite and > 0; set as the
+                                        ///< plant's StribeckFriction.
+  bool locate_guard_switches{true};     ///< Declare the guard's edges s = v_min and w = f_min as
+                                        ///< witness functions (docs/model.md §8).
   /// Throws blockwork::Error naming `who` and the offending parameter.
   void Validate(const std::string& who) const;
 };
 
+/// Adaptive estimator of the tool–surface friction coefficient μ and of the
+/// friction force F̂_t it predicts (docs/model.md §8).
 class FrictionMRAC final : public LeafSystem {
  public:
+  /// Declares the four inputs, outputs mu_hat and Ft_hat, the state
+  /// [μ̂, λ̂, ρ̂, k̂] started at the params' initial estimates and, with
+  /// locate_guard_switches, the two guard witnesses; throws blockwork::Error
+  /// naming the block if `params` fail Validate or `name` is not a valid
+  /// system name.
   explicit FrictionMRAC(FrictionMracParams params = {}, std::string name = "friction_mrac");
 
+  /// The parameters the block was built with.
   const FrictionMracParams& params() const { return params_; }
+  /// Input xd (2): the tool velocity ẋ [m/s]; ν = ẋ_x.
   InputPortIndex xd_port() const { return xd_; }
+  /// Input xdd (2): the tool acceleration ẍ [m/s²]; ν̇ = ẍ_x.
   InputPortIndex xdd_port() const { return xdd_; }
+  /// Input F_s (2): the measured sensor force F_n + F_t [N]; w = |F_s,y|.
   InputPortIndex f_s_port() const { return f_s_; }
+  /// Input s_r_prime (2): s'_r of RigidSubsystemController [m/s].
   InputPortIndex s_r_prime_port() const { return s_r_prime_; }
+  /// Output mu_hat (1): μ̂, a view of the state.
   OutputPortIndex mu_hat_port() const { return mu_hat_out_; }
+  /// Output Ft_hat (2): F̂_t = [μ̂ w sgn(ν), 0] [N]; reads xd and F_s.
   OutputPortIndex ft_hat_port() const { return ft_hat_out_; }
 
   /// True when the context's inputs allow adaptation (w > f_min, s > v_min).

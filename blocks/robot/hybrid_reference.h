@@ -33,39 +33,53 @@
 
 namespace blockwork::robot {
 
+/// Parameters of HybridReference: the stroke along the surface and the force
+/// profile (docs/model.md §4).
 struct HybridReferenceParams {
-  double x0{0.40};   // x_d(0), left end of the stroke [m]
-  double A_x{0.05};  // x amplitude [m] (x_d ∈ [x0, x0 + 2 A_x])
-  double T_x{1.5};   // x period [s]
-  double a_f{-2.0};  // force amplitude [N] (< 0: pushing down)
-  double T_f{10.0};  // force period and end of the force profile [s]
-  double t1{2.5};    // start of the plateau [s]
-  double t2{7.5};    // end of the plateau [s]
-  double y_s{-0.40}; // surface height [m]
-  double K_s{100.0}; // sensor stiffness [N/m]
+  double x0{0.40};   ///< x_0 = x_d(0), left end of the stroke [m], finite.
+  double A_x{0.05};  ///< A_x, x amplitude [m] (x_d ∈ [x0, x0 + 2 A_x]), finite.
+  double T_x{1.5};   ///< T_x, period of the stroke [s], finite and > 0.
+  double a_f{-2.0};  ///< a_f, force amplitude [N] (< 0: pushing down), finite.
+  double T_f{10.0};  ///< T_f, period and end of the force profile [s], finite and > 0.
+  double t1{2.5};    ///< t_1, start of the plateau [s]; must be T_f/4.
+  double t2{7.5};    ///< t_2, end of the plateau [s]; must be t_1 + T_f/2.
+  double y_s{-0.40}; ///< y_s, surface height [m], finite; as ContactForceSensorParams::y_s.
+  double K_s{100.0}; ///< K_s, sensor stiffness [N/m], finite and > 0; as
+                     ///< ContactForceSensorParams::K_s.
   /// How many times the force profile runs back to back (1, the default: once,
-  /// then F_d = 0). Long-horizon runs repeat it: F_d(t) = F_d(t mod T_f) for
+  /// then F_d = 0); ≥ 1. Long-horizon runs repeat it: F_d(t) = F_d(t mod T_f) for
   /// t < force_repeats·T_f, with breakpoints in every period.
   int force_repeats{1};
+  /// Throws blockwork::Error naming the block `name` and the bad parameter:
+  /// a value out of the ranges above, or t1, t2 off T_f/4, t1 + T_f/2 (by
+  /// more than 1e-9 T_f), where F_d would jump.
   void Validate(const std::string& name) const;
 };
 
 /// The reference and its derivatives at one time.
 struct HybridReferenceValue {
-  Vec2 x{Vec2::Zero()};    // x_dh
-  Vec2 xd{Vec2::Zero()};   // ẋ_dh
-  Vec2 xdd{Vec2::Zero()};  // ẍ_dh
-  double F{0.0};           // F_d
-  double Fd{0.0};          // Ḟ_d
-  double Fdd{0.0};         // F̈_d
+  Vec2 x{Vec2::Zero()};    ///< x_dh = [x_d, y_d] [m].
+  Vec2 xd{Vec2::Zero()};   ///< ẋ_dh [m/s].
+  Vec2 xdd{Vec2::Zero()};  ///< ẍ_dh [m/s²].
+  double F{0.0};           ///< F_d [N].
+  double Fd{0.0};          ///< Ḟ_d [N/s].
+  double Fdd{0.0};         ///< F̈_d [N/s²].
 };
 
-/// Closed-form evaluation of docs/model.md §4 at time t.
+/// Closed-form evaluation of docs/model.md §4 at time t (t < 0 takes the
+/// first piece of F_d). Does not validate `p`.
 HybridReferenceValue EvaluateHybridReference(const HybridReferenceParams& p, double t);
 
+/// Desired tool motion along the surface and desired normal force, as
+/// functions of time only (docs/model.md §4).
 class HybridReference final : public LeafSystem {
  public:
+  /// Declares outputs x_d, xd_d, xdd_d, F_d, Fd_d, the "value" cache entry
+  /// and the breakpoints of every force profile; throws blockwork::Error
+  /// naming the block if `params` fail Validate or `name` is not a valid
+  /// system name.
   explicit HybridReference(HybridReferenceParams params = {}, std::string name = "reference");
+  /// The parameters the block was built with.
   const HybridReferenceParams& params() const { return params_; }
 
  private:

@@ -24,16 +24,18 @@
 
 namespace blockwork::robot {
 
+/// Parameters of StribeckFriction and FrictionCoefficient (docs/model.md §3).
 struct StribeckFrictionParams {
-  double mu_s{0.2};    // static coefficient μ(0)
-  double mu_c{0.15};   // Coulomb coefficient
-  double rho{1.0};     // viscous slope parameter ρ (μ grows as (ρ/k) s)
-  double k{10.0};      // decay rate of the Stribeck term [s/m]
-  SignMode sign_mode{SignMode::kTanh};
-  double eps_v{1e-3};  // tanh regularization width [m/s]
+  double mu_s{0.2};    ///< μ_s = μ(0), static coefficient, ≥ μ_c.
+  double mu_c{0.15};   ///< μ_c, Coulomb coefficient, ≥ 0.
+  double rho{1.0};     ///< ρ, viscous slope parameter (μ grows as (ρ/k) s) [s²/m²], ≥ 0.
+  double k{10.0};      ///< k, decay rate of the Stribeck term [s/m], > 0.
+  SignMode sign_mode{SignMode::kTanh};  ///< sgn(ν) of f_t: the exact sign or tanh(ν/ε_v).
+  double eps_v{1e-3};  ///< ε_v, tanh regularization width [m/s], > 0.
   /// λ = k μ_c + ρ/k (derived, docs/model.md §3).
   double lambda() const { return k * mu_c + rho / k; }
-  /// Requires 0 ≤ μ_c ≤ μ_s, ρ ≥ 0, k > 0, ε_v > 0, all finite.
+  /// Requires 0 ≤ μ_c ≤ μ_s, ρ ≥ 0, k > 0, ε_v > 0, all finite; throws
+  /// blockwork::Error naming the block `name` and the parameter otherwise.
   void Validate(const std::string& name) const;
 };
 
@@ -41,12 +43,20 @@ struct StribeckFrictionParams {
 /// (sgn(ν) is SignFunction of switching.h, shared with FrictionMRAC.)
 double FrictionCoefficient(const StribeckFrictionParams& p, double s);
 
+/// Stribeck friction between the tool and the surface, as a static function
+/// of the sliding velocity and the normal load (docs/model.md §3).
 class StribeckFriction final : public LeafSystem {
  public:
+  /// Declares inputs xd, F_n, outputs F_t and mu and, in SignMode::kExact,
+  /// the "sliding_velocity" witness; throws blockwork::Error naming the block
+  /// if `params` fail Validate or `name` is not a valid system name.
   explicit StribeckFriction(StribeckFrictionParams params = {}, std::string name = "friction");
 
+  /// The parameters the block was built with.
   const StribeckFrictionParams& params() const { return params_; }
+  /// Input xd (2): the tool velocity [m/s]; ν = ẋ_x.
   InputPortIndex xd_port() const { return xd_; }
+  /// Input F_n (2): the normal force [0, f_n] [N]; w = |f_n|.
   InputPortIndex F_n_port() const { return F_n_; }
 
  private:
