@@ -24,8 +24,8 @@ void FrictionMracParams::Validate(const std::string& who) const {
   block_checks::CheckFinite(kKind, who, "rho_hat0", rho_hat0);
   block_checks::CheckFinite(kKind, who, "k_hat0", k_hat0);
   CheckPositive(kKind, who, "eps_v", eps_v);
-  // With the tanh sign, μ_m = μ |tanh(ν/ε_v)| reads low near ν = 0: 24 % at
-  // s = ε_v, 1 % at 2.6 ε_v. Below 3 ε_v the estimator would learn a wrong μ.
+  // With the tanh sign, μ_m = μ |tanh(ν/ε_v)| reads low near ν = 0
+  // (docs/model.md §8): below 3 ε_v the estimator would learn a wrong μ.
   if (sign_mode == SignMode::kTanh && v_min < 3.0 * eps_v) {
     block_checks::Throw(kKind, who, "v_min", block_checks::FormatDouble(v_min),
                         ">= 3 eps_v = " + block_checks::FormatDouble(3.0 * eps_v) +

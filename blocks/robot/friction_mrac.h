@@ -22,7 +22,7 @@
 //          handlers), unless
 //          locate_guard_switches is false: the guard is a jump of the
 //          right-hand side, and a multistep integrator that steps across it
-//          lets the frozen estimates drift (~1e-6 per reversal).
+//          lets the frozen estimates drift (measured in docs/model.md §8).
 #pragma once
 
 #include <blockwork/blocks/robot/stribeck_friction.h>

@@ -24,7 +24,8 @@
 //   ports and dp̂/dt.
 // State: p̂ (5), the link-parameter estimate; p̂(0) = p_hat0_scale · p (or
 //   p_hat0 if given), p = LinkParameters(geometry).
-// With Γ_r = 0 the controller is non-adaptive (the no_adaptation ablation).
+// With Γ_r = 0 the controller is non-adaptive (the no_adaptation ablation,
+// docs/model.md §11).
 #pragma once
 
 #include <blockwork/blocks/robot/arm_model.h>

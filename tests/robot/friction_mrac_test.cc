@@ -238,12 +238,11 @@ TEST(FrictionMRAC, EstimateConvergesToTrueFrictionWithinLyapunovBound) {
   ASSERT_FALSE(r.stopped_early) << r.stop_reason;
   EXPECT_LE(max_increase, 1e-9 * v0);  // V_fr non-increasing (integration noise only)
   EXPECT_LT(v_end, v0);
-  EXPECT_LE(max_err_late, mu_bound) << "bound " << mu_bound;  // 0.0126, ~7 % of μ ≈ 0.17
+  EXPECT_LE(max_err_late, mu_bound) << "bound " << mu_bound;  // 0.0126 (docs/model.md §8)
   // Sharper: μ̃ follows its quasi-static value ṡ (λ̃ + ρ̃ s − k̃ μ)/(η + …) up
   // to the lag of a first-order filter of rate η = 100 on a drive of 3 rad/s
-  // (≈ 3 %). The terms of λ̃ + ρ̃ s − k̃ μ partly cancel (−0.6 − 0.05 + 0.85),
-  // so |μ̃| ≈ 6e-4, 0.4 % of μ. (λ̂, ρ̂, k̂ hardly move: their rates are
-  // ṡ μ̃ (…)/ρ_f ~ 3e-6 /s. With η = 100 the estimator learns μ, not θ.)
+  // (≈ 3 %). The measured |μ̃|, and why λ̂, ρ̂, k̂ hardly move (the estimator
+  // learns μ, not θ), are in docs/model.md §8.
   EXPECT_LE(max_qs_dev, 0.1 * max_qs) << max_qs_dev << " vs " << max_qs;
   EXPECT_GT(max_qs, 1e-4);
   EXPECT_LT(max_err_late, 1e-3);
@@ -291,16 +290,16 @@ TEST(FrictionMRAC, FreezesThroughVelocityReversals) {
   });
   const SimulationResult r = sim.AdvanceTo(5.0);  // three reversals
   ASSERT_FALSE(r.stopped_early) << r.stop_reason;
-  EXPECT_GT(frozen_steps, 50);  // 106 measured: every band is crossed in several steps
+  EXPECT_GT(frozen_steps, 50);  // every band is crossed in several steps
   // While frozen the derivative is exactly 0, and the witnesses restart the
-  // integrator at the band's edges, so μ̂ stays put; what is left (~3e-8) is
-  // the first step after the restart, taken from the edge point where the
-  // guard is still (by rounding) open. Without the witnesses BDF history
-  // carries ~2e-6 of drift into the band.
+  // integrator at the band's edges, so μ̂ stays put; what is left is the
+  // first step after the restart, taken from the edge point where the guard
+  // is still (by rounding) open. Without the witnesses BDF history carries
+  // drift into the band (both measured in docs/model.md §8).
   EXPECT_LE(max_frozen_drift, 1e-7);
   EXPECT_GE(sim.stats().witness_events, 6);  // entering and leaving at 3 reversals
   EXPECT_LE(max_err, mu_bound) << "bound " << mu_bound;  // the Lyapunov bound, 0.021
-  EXPECT_LT(max_err, 2.5e-3);  // and what it achieves (1.15e-3 measured), 18x inside it
+  EXPECT_LT(max_err, 2.5e-3);  // and what it achieves (measured in docs/model.md §8)
 }
 
 

@@ -355,11 +355,10 @@ TEST(RigidSubsystemController, IdealTorqueAdaptiveLyapunovDecreasesAndSlidingErr
   EXPECT_LE(r.max_increase, 1e-8 * r.v0);
   EXPECT_NEAR(r.v0 - r.v_end, r.dissipated, 1e-4 * r.v0);  // V(0) − V(T) = ∫ s'ᵀ R s' dt
   EXPECT_LT(r.v_end, r.v0);
-  // With the default Γ_r = 0.1 adaptation is slow: V(0) ≈ 7.2e3 is almost all
-  // ½ p̃ᵀΓ⁻¹p̃ (20 % of the gravity parameters), and it is dissipated at
-  // s'ᵀRs' ≈ 20 W, a time scale of minutes. Over 4 s the sliding error falls
-  // from 3.6 m/s to a residual ≈ 0.6 m/s sustained by the parameter error
-  // (|e| ≈ |s'|/Λ_r ≈ 2.4 mm). Regression bounds with ~25 % margin:
+  // With the default Γ_r = 0.1 adaptation is slow (V(0) is almost all
+  // ½ p̃ᵀΓ⁻¹p̃, dissipated at s'ᵀRs' over minutes), so after 4 s a residual
+  // s' sustained by the parameter error stays, and |e| ≈ |s'|/Λ_r (measured
+  // in docs/model.md §5, "Finding"). Regression bounds with ~25 % margin:
   EXPECT_LT(r.s_end, 0.22 * r.s0) << r.s_end << " vs " << r.s0;
   EXPECT_LT(r.e_end, 3e-3);
 }

@@ -195,9 +195,9 @@ TEST(SlidingObserver, ConvergesWithExactModel) {
   p.a_hat = Vec2(0.01, 0.01);
   const ObserverRun r = RunObserver(p, 0.2, 3.0);
   EXPECT_NEAR(r.x2_err0, 10.0 * std::cos(0.3), 1e-12);  // x̂_2(0) = 0 while τ̇_j(0) ≠ 0
-  // No model error: x̃_1 and x̃_2 are integration error only (measured
-  // 3e-14 N m and 3.4e-9 N m/s), far inside the boundary layer ε_o = 1e-3
-  // and far below δ = 0.1.
+  // No model error: x̃_1 and x̃_2 are integration error only (measured in
+  // docs/model.md §7), far inside the boundary layer ε_o = 1e-3 and far
+  // below δ = 0.1.
   EXPECT_LT(r.x1_err_max, 1e-10);
   EXPECT_LT(r.x2_err_max, 1e-6);
 }
