@@ -12,20 +12,28 @@
 #include <vector>
 
 namespace blockwork {
+/// Construction-time parameter checks shared by the primitive blocks; each
+/// throws blockwork::Error in the one message form given above.
 namespace block_checks {
 
 /// "[1, 2, 3]" (at most 8 entries, then "...").
 std::string FormatVector(const Vector& v);
+/// "[1, 2, 3]", every entry.
 std::string FormatInts(const std::vector<int>& v);
 /// Shortest round-trip text of a double ("0.1", "-2", "inf").
 std::string FormatDouble(double x);
 
+/// Always throws blockwork::Error "Kind 'name': parameter 'param' is
+/// value_text; expected expectation" (the one message form of every check).
 [[noreturn]] void Throw(const std::string& kind, const std::string& name, const std::string& param,
                         const std::string& value_text, const std::string& expectation);
 
+// Each Check below returns normally when its condition holds and otherwise
+// throws through Throw, with `value` formatted as the value text.
+
 /// size > 0.
 void CheckSize(const std::string& kind, const std::string& name, const std::string& param, int size);
-/// Every entry > 0.
+/// Not empty and every entry > 0.
 void CheckSizes(const std::string& kind, const std::string& name, const std::string& param,
                 const std::vector<int>& sizes);
 /// Finite and > 0.
@@ -34,9 +42,10 @@ void CheckPositive(const std::string& kind, const std::string& name, const std::
 /// Finite and >= 0.
 void CheckNonNegative(const std::string& kind, const std::string& name, const std::string& param,
                       double value);
-/// Every entry finite and > 0 (resp. >= 0).
+/// Every entry finite and > 0 (an empty vector passes).
 void CheckPositive(const std::string& kind, const std::string& name, const std::string& param,
                    const Vector& value);
+/// Every entry finite and >= 0 (an empty vector passes).
 void CheckNonNegative(const std::string& kind, const std::string& name, const std::string& param,
                       const Vector& value);
 /// Every entry finite (no NaN, no Inf).
@@ -67,8 +76,10 @@ void CheckVectorSizeOrEmpty(const std::string& kind, const std::string& name, co
 void CheckLimits(const std::string& kind, const std::string& name, const Vector& lower, const Vector& upper);
 
 /// `context` if it is `self`'s own context, else `self`'s subsystem context
-/// inside the root context `context` (accessors accept either).
+/// inside the root context `context` (accessors accept either). Throws
+/// blockwork::Error, naming both systems, if `self` is not part of it.
 const Context& OwnContext(const System& self, const Context& context);
+/// Writable OwnContext, with the same lookup and error.
 Context& OwnContext(const System& self, Context& context);
 
 }  // namespace block_checks

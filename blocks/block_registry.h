@@ -34,32 +34,52 @@
 
 namespace blockwork {
 
+/// Numeric parameters by name: each a list of doubles (integers as integral values).
 using ParameterMap = std::map<std::string, std::vector<double>>;
+/// String parameters by name (e.g. an adder's "signs").
 using StringParameterMap = std::map<std::string, std::string>;
 
 /// The parameters given to a factory, with typed accessors whose errors name
-/// the block type, the block and the parameter.
+/// the block type, the block and the parameter. Every accessor's error is a
+/// blockwork::Error thrown through Fail.
 class BlockArguments {
  public:
+  /// Refers to `numbers` and `strings` (not copied): they must outlive this object.
   BlockArguments(std::string type, std::string name, const ParameterMap& numbers,
                  const StringParameterMap& strings)
       : type_(std::move(type)), name_(std::move(name)), numbers_(numbers), strings_(strings) {}
 
+  /// The block type being made, e.g. "gain".
   const std::string& type() const { return type_; }
+  /// The name the new block gets.
   const std::string& name() const { return name_; }
+  /// True if `key` was given, as numbers or as a string.
   bool has(const std::string& key) const { return numbers_.count(key) || strings_.count(key); }
 
+  /// The numbers given for `key`, possibly empty; throws if `key` is missing.
   const std::vector<double>& numbers(const std::string& key) const;
+  /// `key` as a vector; throws if it is missing or empty.
   Vector vector(const std::string& key) const;
-  /// `key` as a vector of `size` entries: a single number is repeated.
+  /// `key` as a vector of `size` entries: a single number is repeated. Throws
+  /// if it is missing, empty, or has neither 1 nor `size` numbers.
   Vector vector(const std::string& key, int size) const;
+  /// `key`'s one number; throws if it is missing or has another count.
   double scalar(const std::string& key) const;
+  /// scalar(key), or `default_value` when `key` is not given.
   double scalar(const std::string& key, double default_value) const;
+  /// `key`'s one number as an int; throws unless it is integral and fits an int.
   int integer(const std::string& key) const;
+  /// integer(key), or `default_value` when `key` is not given.
   int integer(const std::string& key, int default_value) const;
+  /// Every number of `key` as an int; throws if `key` is missing or a number is not integral.
   std::vector<int> integers(const std::string& key) const;
+  /// `key`'s one number as an integer in [0, 2^53] (e.g. a seed), or
+  /// `default_value` when not given; throws for another value.
   std::uint64_t unsigned_integer(const std::string& key, std::uint64_t default_value) const;
-  bool flag(const std::string& key, bool default_value) const;  // 0 or 1
+  /// `key`'s one number, 0 (false) or 1 (true), or `default_value` when not
+  /// given; throws for any other value.
+  bool flag(const std::string& key, bool default_value) const;
+  /// The string given for `key`; throws if it is missing.
   const std::string& string(const std::string& key) const;
 
   /// Throws "MakeBlock('<type>', '<name>'): parameter '<key>' <what>".
@@ -71,28 +91,37 @@ class BlockArguments {
   const StringParameterMap& strings_;
 };
 
+/// Makes a block from checked arguments; may throw blockwork::Error (through
+/// BlockArguments' accessors or the block's own constructor).
 using BlockFactory = std::function<std::unique_ptr<System>(const BlockArguments&)>;
 
+/// One declared parameter of a block type, checked by MakeBlock before the factory runs.
 struct BlockParameterSpec {
-  enum class Kind { kNumbers, kString };
-  std::string key;
-  Kind kind{Kind::kNumbers};
-  bool required{false};
-  std::string description;
+  /// How the parameter is given.
+  enum class Kind {
+    kNumbers,  ///< a list of doubles, in the ParameterMap
+    kString    ///< a string, in the StringParameterMap
+  };
+  std::string key;                ///< the parameter's name, e.g. "k"
+  Kind kind{Kind::kNumbers};      ///< numbers or string; giving the other kind is an error
+  bool required{false};           ///< MakeBlock throws when a required parameter is missing
+  std::string description;        ///< one line for Describe and for the missing-parameter error
 };
 
+/// A registered block type: its description, declared parameters and factory.
 struct BlockType {
-  std::string description;
-  std::vector<BlockParameterSpec> parameters;
-  BlockFactory factory;
+  std::string description;                     ///< one line, e.g. "y = K u (matrix) or y = k u (scalar)"
+  std::vector<BlockParameterSpec> parameters;  ///< every parameter the type accepts
+  BlockFactory factory;                        ///< must not be empty (Register throws)
   /// The parameters Describe builds the block with to list its ports (port
   /// sizes and counts depend on the parameters, so they are shown for this
   /// example). Empty: the type's defaults, which suffice when every
   /// parameter is optional; a type that needs some gives an example.
   ParameterMap example_numbers{};
-  StringParameterMap example_strings{};
+  StringParameterMap example_strings{};  ///< string parameters of that example
 };
 
+/// Block types by name: the factories MakeBlock uses.
 class BlockRegistry {
  public:
   /// An empty registry.
@@ -102,6 +131,7 @@ class BlockRegistry {
 
   /// Adds a type; throws if `type` is empty, already registered, or has no factory.
   void Register(const std::string& type, BlockType spec);
+  /// True if `type` is registered.
   bool Has(const std::string& type) const { return types_.count(type) != 0; }
   /// Sorted type names.
   std::vector<std::string> type_names() const;
@@ -123,6 +153,10 @@ class BlockRegistry {
   /// Unknown types throw, listing the valid ones.
   std::string Describe(const std::string& type) const;
 
+  /// Builds a block of `type` called `name`. Throws blockwork::Error for an
+  /// unknown type (listing the valid ones), an unknown parameter or one of
+  /// the wrong kind (listing the valid ones), a missing required parameter,
+  /// or whatever the factory throws.
   std::unique_ptr<System> Make(const std::string& type, const std::string& name,
                                const ParameterMap& numbers,
                                const StringParameterMap& strings = {}) const;
@@ -134,7 +168,9 @@ class BlockRegistry {
 /// The process-wide registry used by MakeBlock / RegisterBlock, created on
 /// first use with the primitive blocks.
 BlockRegistry& DefaultBlockRegistry();
+/// DefaultBlockRegistry().Register: same checks and errors.
 void RegisterBlock(const std::string& type, BlockType spec);
+/// DefaultBlockRegistry().Make: same checks and errors.
 std::unique_ptr<System> MakeBlock(const std::string& type, const std::string& name,
                                   const ParameterMap& numbers,
                                   const StringParameterMap& strings = {});

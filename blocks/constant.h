@@ -6,7 +6,6 @@
 //   parameters:   "value" (numeric, size n; a sweep may change it in the context)
 //   equation:     y = value
 //   throws:       value empty or not finite
-// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include <blockwork/framework/leaf_system.h>
@@ -15,14 +14,20 @@
 
 namespace blockwork {
 
+/// y = value: a constant vector source (ports and parameter above).
 class Constant final : public LeafSystem {
  public:
+  /// Outputs `value` (n = value.size()); throws blockwork::Error if it is
+  /// empty or has a non-finite entry.
   explicit Constant(const Vector& value, std::string name = "constant");
-  /// A scalar constant (n = 1).
+  /// A scalar constant (n = 1); throws if `value` is not finite.
   explicit Constant(double value, std::string name = "constant");
 
+  /// The output y, a view of the "value" parameter (no feedthrough).
   OutputPortIndex y() const { return y_; }
+  /// The "value" parameter, which a context may change (a sweep).
   ParameterIndex value_parameter() const { return value_; }
+  /// The output size n.
   int size() const { return size_; }
 
  private:

@@ -10,7 +10,6 @@
 //   equations:    dx/dt = (u - x) / tau  (entrywise),  y = x
 //   throws:       size <= 0, tau <= 0 or not finite, initial value of the
 //                 wrong size
-// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include <blockwork/framework/leaf_system.h>
@@ -19,23 +18,34 @@
 
 namespace blockwork {
 
+/// The fixed options of a FirstOrderLag.
 struct FirstOrderLagOptions {
-  Vector initial_value;       // empty: zeros
-  bool start_at_rest{false};  // x(t0) = u(t0) (initialization event)
+  Vector initial_value;       ///< the default x(t0), size n; empty: zeros
+  bool start_at_rest{false};  ///< x(t0) = u(t0) (initialization event)
 };
 
+/// y = x, dx/dt = (u - x) / tau: first-order low-pass filters (ports and equations above).
 class FirstOrderLag final : public LeafSystem {
  public:
+  /// The options type (FirstOrderLagOptions).
   using Options = FirstOrderLagOptions;
 
+  /// One filter per entry of `tau` (n = tau.size()). Throws blockwork::Error
+  /// for an empty `tau`, an entry <= 0 or not finite, or an initial value
+  /// that is not finite or not of size n.
   FirstOrderLag(const Vector& tau, std::string name = "lag", Options options = {});
-  /// The same tau on each of `size` entries.
+  /// The same tau on each of `size` entries; throws as above and for size <= 0.
   FirstOrderLag(double tau, int size, std::string name = "lag", Options options = {});
 
+  /// The input u (size n).
   InputPortIndex u() const { return u_; }
+  /// The output y, the state (no feedthrough).
   OutputPortIndex y() const { return y_; }
+  /// The "tau" parameter, which a context may change (a sweep).
   ParameterIndex tau_parameter() const { return tau_; }
+  /// The number of filters n.
   int size() const { return size_; }
+  /// Whether an initialization event sets x(t0) = u(t0).
   bool start_at_rest() const { return start_at_rest_; }
 
  private:

@@ -34,19 +34,26 @@
 
 namespace blockwork {
 
+/// y = f(t, u) with a user function, stateless (ports, feedthrough and errors above).
 class FunctionBlock final : public LeafSystem {
  public:
   /// Writes y = f(t, u) into `y` (size p on entry; it must stay size p).
   using Function = std::function<void(double t, ConstVectorMap u, Vector& y)>;
 
+  /// m = input_size (0: no input port), p = output_size. Throws
+  /// blockwork::Error for m < 0, p <= 0 or an empty `f`.
   FunctionBlock(int input_size, int output_size, Function f, bool direct_feedthrough,
                 std::string name = "function");
 
   /// Invalid (is_valid() false) when input_size is 0.
   InputPortIndex u() const { return u_; }
+  /// The output y (size p); evaluating it throws if f writes another size.
   OutputPortIndex y() const { return y_; }
+  /// m, the size of u (0: no input port).
   int input_size() const { return input_size_; }
+  /// p, the size of y.
   int output_size() const { return output_size_; }
+  /// Whether y reads u in the same evaluation (else f is given an empty u).
   bool direct_feedthrough() const { return direct_feedthrough_; }
 
  private:

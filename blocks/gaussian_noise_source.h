@@ -19,8 +19,8 @@
 // sample period h has std sqrt(S / h): see FromPowerSpectralDensity.
 //
 //   throws: size <= 0, std < 0 or not finite, period <= 0, offset < 0
-// Spec: issue 2, "Primitive blocks"; used by closed-loop.md §11, ablation 6
-// (torque_sensor_noise: std 0.05 N m, 1 kHz, zero-order held, fixed seed).
+// Used by the torque_sensor_noise ablations (docs/model.md §11: std 0.05 N m,
+// 1 kHz, zero-order held, fixed seed).
 #pragma once
 
 #include <blockwork/framework/leaf_system.h>
@@ -31,23 +31,34 @@
 
 namespace blockwork {
 
+/// Band-limited white noise: seeded Gaussian samples at a fixed period, held (equations above).
 class GaussianNoiseSource final : public LeafSystem {
  public:
+  /// Entry i has standard deviation std_dev[i] (n = std_dev.size()). Throws
+  /// blockwork::Error for an empty std_dev, an entry < 0 or not finite,
+  /// period <= 0 or not finite, or offset < 0.
   GaussianNoiseSource(const Vector& std_dev, double period, std::uint64_t seed,
                       std::string name = "noise", double offset = 0.0);
-  /// The same std on each of `size` entries.
+  /// The same std on each of `size` entries; throws as above and for size <= 0.
   GaussianNoiseSource(double std_dev, int size, double period, std::uint64_t seed,
                       std::string name = "noise", double offset = 0.0);
   /// std_i = sqrt(psd_i / period) (Simulink's band-limited white noise).
+  /// Throws for a psd entry < 0 or not finite and as the constructor does.
   static std::unique_ptr<GaussianNoiseSource> FromPowerSpectralDensity(
       const Vector& psd, double period, std::uint64_t seed, std::string name = "noise",
       double offset = 0.0);
 
+  /// The output y, the held sample (no feedthrough).
   OutputPortIndex y() const { return y_; }
+  /// The "std" parameter, which a context may change (a sweep).
   ParameterIndex std_parameter() const { return std_; }
+  /// The sample period [s].
   double period() const { return period_; }
+  /// The first sample time [s].
   double offset() const { return offset_; }
+  /// The seed of z(seed, k, i).
   std::uint64_t seed() const { return seed_; }
+  /// The output size n.
   int size() const { return size_; }
 
   /// The standard normal z(seed, k, i) used for sample k, entry i.
@@ -64,7 +75,7 @@ class GaussianNoiseSource final : public LeafSystem {
   OutputPortIndex y_;
 };
 
-/// The name used by Simulink and issue 2 for the same block.
+/// Simulink's name for the same block.
 using BandLimitedNoise = GaussianNoiseSource;
 
 }  // namespace blockwork

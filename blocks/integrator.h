@@ -8,7 +8,6 @@
 //                 context's continuous state to start elsewhere)
 //   equations:    dx/dt = u,  y = x
 //   throws:       size <= 0, non-finite initial value
-// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include <blockwork/framework/leaf_system.h>
@@ -17,15 +16,20 @@
 
 namespace blockwork {
 
+/// dx/dt = u, y = x: a vector integrator (ports, state and equations above).
 class Integrator final : public LeafSystem {
  public:
-  /// Starts at zero.
+  /// Starts at zero. Throws blockwork::Error for size <= 0.
   explicit Integrator(int size, std::string name = "integrator");
-  /// Starts at `initial_value` (its size is the block's size).
+  /// Starts at `initial_value` (its size is the block's size). Throws for an
+  /// empty or non-finite initial value.
   explicit Integrator(const Vector& initial_value, std::string name = "integrator");
 
+  /// The input u, the state's derivative (size n).
   InputPortIndex u() const { return u_; }
+  /// The output y, a view of the state (no feedthrough).
   OutputPortIndex y() const { return y_; }
+  /// The state size n.
   int size() const { return size_; }
 
  private:

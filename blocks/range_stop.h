@@ -24,14 +24,21 @@
 
 namespace blockwork {
 
+/// Ends the simulation when an entry of u leaves [lower, upper] (events above).
 class RangeStop final : public LeafSystem {
  public:
+  /// Limits per entry (n = lower.size()). Throws blockwork::Error for an
+  /// empty `lower`, `upper` of another size, a NaN, or lower_i > upper_i.
   RangeStop(const Vector& lower, const Vector& upper, std::string name = "range_stop");
-  /// The same scalar limits on each of `size` entries.
+  /// The same scalar limits on each of `size` entries; throws as above and
+  /// for size <= 0.
   RangeStop(double lower, double upper, int size, std::string name = "range_stop");
 
+  /// The watched input u (size n).
   InputPortIndex u() const { return u_; }
+  /// The lower limits (-inf: none).
   const Vector& lower() const { return lower_; }
+  /// The upper limits (+inf: none).
   const Vector& upper() const { return upper_; }
 
  private:

@@ -21,7 +21,6 @@
 // the log grows). WriteCsv writes "time,<names>" then one row per sample,
 // atomically (a temporary file in the same folder, then rename), and throws
 // blockwork::Error naming the path if the folder cannot be written.
-// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include <blockwork/framework/leaf_system.h>
@@ -31,28 +30,40 @@
 
 namespace blockwork {
 
+/// A recorded signal: sample times and one value column per sample (see above).
 class SignalLog {
  public:
+  /// An empty log of samples with `size` entries each.
   explicit SignalLog(int size = 0) : size_(size) {}
 
   /// Entries per sample.
   int size() const { return size_; }
+  /// The number of samples appended since construction or the last Clear.
   int num_samples() const { return static_cast<int>(times_.size()); }
+  /// True when no sample is recorded.
   bool empty() const { return times_.empty(); }
+  /// The sample times, in the order appended.
   const std::vector<double>& times() const { return times_; }
   /// size() x num_samples(), column k is the value at times()[k].
   Eigen::Map<const Matrix> values() const {
     return Eigen::Map<const Matrix>(data_.data(), size_, num_samples());
   }
+  /// The value at times()[k], 0 <= k < num_samples() (not range-checked); a
+  /// view, valid until the log grows.
   ConstVectorMap value(int k) const { return ConstVectorMap(data_.data() + k * size_, size_); }
 
+  /// Appends the sample (t, value); throws blockwork::Error if value.size() != size().
   void Append(double t, const Eigen::Ref<const Vector>& value);
+  /// Removes every sample (the size stays).
   void Clear();
+  /// Reserves storage for `num_samples` samples, so appending that many does not reallocate.
   void Reserve(int num_samples);
 
   /// Writes the log as CSV. `column_names`: empty (then "time,u0,u1,..."),
   /// size() names for the value columns, or size() + 1 names including the
-  /// time column's. Full double precision (17 significant digits).
+  /// time column's. Full double precision (17 significant digits). Throws
+  /// blockwork::Error for another number of names, an empty path, or a
+  /// file that cannot be written (naming the path).
   void WriteCsv(const std::string& path, const std::vector<std::string>& column_names = {}) const;
 
  private:
@@ -61,22 +72,31 @@ class SignalLog {
   std::vector<double> data_;  // column-major, size_ per sample
 };
 
+/// Records u over time into a SignalLog held in the context (behaviour above).
 class SignalLogger final : public LeafSystem {
  public:
-  /// Logs after every integrator step (per-step publish).
+  /// Logs after every integrator step (per-step publish). Throws
+  /// blockwork::Error for size <= 0.
   explicit SignalLogger(int size, std::string name = "logger");
-  /// Logs at t = offset + k * period exactly.
+  /// Logs at t = offset + k * period exactly. Throws for size <= 0,
+  /// period <= 0 or not finite, or offset < 0.
   SignalLogger(int size, double period, double offset = 0.0, std::string name = "logger");
 
+  /// The logged input u (size n).
   InputPortIndex u() const { return u_; }
+  /// The input size n, the entries of each sample.
   int size() const { return size_; }
+  /// True when logging after every step, false at a fixed rate.
   bool per_step() const { return period_ == 0.0; }
-  double period() const { return period_; }  // 0 for per step
+  /// The log period [s]; 0 for per step.
+  double period() const { return period_; }
+  /// The first log time of the fixed rate [s]; 0 for per step.
   double offset() const { return offset_; }
 
   /// The log in `context`: this logger's own context or a root context of a
-  /// diagram containing it.
+  /// diagram containing it. Throws blockwork::Error if the logger is not part of it.
   const SignalLog& GetLog(const Context& context) const;
+  /// Writable GetLog (e.g. to Clear between runs), with the same lookup and error.
   SignalLog& GetMutableLog(Context& context) const;
 
  private:

@@ -16,7 +16,6 @@
 // simulator stops exactly there instead of integrating across them.
 //
 //   throws: size <= 0, empty function, non-finite breakpoints
-// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include <blockwork/framework/leaf_system.h>
@@ -27,17 +26,26 @@
 
 namespace blockwork {
 
+/// y = f(t): a source computed by a function of time (forms of f above).
 class TimeFunctionSource final : public LeafSystem {
  public:
+  /// Returns f(t); must return `size` entries (checked at every evaluation). Allocates per call.
   using ReturningFunction = std::function<Vector(double t)>;
+  /// Writes f(t) into y (sized n); allocates nothing.
   using WritingFunction = std::function<void(double t, VectorRef y)>;
 
+  /// The returning form. Throws blockwork::Error for size <= 0, an empty
+  /// `f` or a non-finite breakpoint; evaluating y throws, naming the block
+  /// and port, when f returns another size.
   TimeFunctionSource(int size, ReturningFunction f, std::string name = "source",
                      std::vector<double> breakpoints = {});
+  /// The writing form. Throws for size <= 0, an empty `f` or a non-finite breakpoint.
   TimeFunctionSource(int size, WritingFunction f, std::string name = "source",
                      std::vector<double> breakpoints = {});
 
+  /// The output y = f(t) (no inputs).
   OutputPortIndex y() const { return y_; }
+  /// The output size n.
   int size() const { return size_; }
 
  private:

@@ -10,7 +10,6 @@
 //                 y = x
 //   throws:       size <= 0, period <= 0, offset < 0, initial value of the
 //                 wrong size
-// Spec: issue 2, "Primitive blocks".
 #pragma once
 
 #include <blockwork/framework/leaf_system.h>
@@ -19,15 +18,24 @@
 
 namespace blockwork {
 
+/// Samples u at t_k = offset + k*period and holds it (ports, state and equations above).
 class ZeroOrderHold final : public LeafSystem {
  public:
+  /// Holds zeros before the first sample. Throws blockwork::Error for
+  /// size <= 0, period <= 0 or not finite, or offset < 0.
   ZeroOrderHold(int size, double period, double offset = 0.0, std::string name = "zoh");
+  /// Holds `initial_value` before the first sample (n = its size). Throws for
+  /// an empty or non-finite initial value and as above.
   ZeroOrderHold(const Vector& initial_value, double period, double offset = 0.0,
                 std::string name = "zoh");
 
+  /// The sampled input u (size n).
   InputPortIndex u() const { return u_; }
+  /// The output y, the held sample (no feedthrough: breaks algebraic loops).
   OutputPortIndex y() const { return y_; }
+  /// The sample period [s].
   double period() const { return period_; }
+  /// The first sample time [s].
   double offset() const { return offset_; }
 
  private:
