@@ -1,6 +1,6 @@
 // The paper's closed loop (docs/model.md §1–§9) as a Diagram, and its
-// ablation variants (docs/results.md, "Ablations") as rewirings of the same
-// blocks.
+// ablation variants (docs/model.md §11; results in docs/results.md,
+// "Ablations") as rewirings of the same blocks.
 //
 //   paper_closed_loop
 //   ├── robot_environment   (plant side: sensors and surface included)
@@ -68,46 +68,51 @@
 #include <string>
 #include <vector>
 
+/// The paper's closed loop and its ablations (docs/model.md): options,
+/// variants and the builder of the diagram, and the run that traces it.
 namespace blockwork::diagrams {
 
-/// The built-in variants of spec §11 (their registry names by to_string).
+/// The built-in variants of docs/model.md §11 (their registry names by to_string).
 enum class Ablation {
-  kNominal,                     // "nominal"
-  kNoFrictionComp,              // "no_friction_comp": F̂_t := 0
-  kMeasuredFriction,            // "measured_friction": F̂_t := measured [f_t, 0]
-  kNoObserver,                  // "no_observer": DerivativeFilter (ω_f = 5e4) on measured τ_j
-  kNoObserverSlowFilter,        // "no_observer_slow_filter": the same with ω_f = 1000 (diverges)
-  kRigidControlOnly,            // "rigid_control_only": u := τ_md (diverges)
-  kNoAdaptation,                // "no_adaptation": Γ_r = 0
-  kTorqueSensorNoise,           // "torque_sensor_noise": noise, observer uncapped (c_u = ∞)
-  kTorqueSensorNoiseCapped,     // "torque_sensor_noise_capped": noise, c_u = T_m
-  kTorqueSensorNoiseNoObserver, // "torque_sensor_noise_no_observer": noise + no_observer
-  kExactLinkParameters          // "exact_link_parameters": diagnostic, p̂(0) = p (not in spec §11)
+  kNominal,                     ///< "nominal"
+  kNoFrictionComp,              ///< "no_friction_comp": F̂_t := 0
+  kMeasuredFriction,            ///< "measured_friction": F̂_t := measured [f_t, 0]
+  kNoObserver,                  ///< "no_observer": DerivativeFilter (ω_f = 5e4) on measured τ_j
+  kNoObserverSlowFilter,        ///< "no_observer_slow_filter": the same with ω_f = 1000 (diverges)
+  kRigidControlOnly,            ///< "rigid_control_only": u := τ_md (diverges)
+  kNoAdaptation,                ///< "no_adaptation": Γ_r = 0
+  kTorqueSensorNoise,           ///< "torque_sensor_noise": noise, observer uncapped (c_u = ∞)
+  kTorqueSensorNoiseCapped,     ///< "torque_sensor_noise_capped": noise, c_u = T_m
+  kTorqueSensorNoiseNoObserver, ///< "torque_sensor_noise_no_observer": noise + no_observer
+  kExactLinkParameters          ///< "exact_link_parameters": diagnostic, p̂(0) = p (not in docs/model.md §11)
 };
+/// The registry name of `ablation`, e.g. "no_observer".
 std::string to_string(Ablation ablation);
+/// Every Ablation in declaration order, the order of VariantRegistry::BuiltIn().
 std::vector<Ablation> AllAblations();
 
-/// Everything the closed loop is made of, with the spec's values as defaults.
+/// Everything the closed loop is made of, with docs/model.md's values as defaults.
 struct ClosedLoopOptions {
   // ---- plant side -----------------------------------------------------------
-  robot::FlexibleJointArmParams arm{robot::FlexibleJointArm::SpecInitialCondition()};  // §1, §9
-  robot::ContactForceSensorParams contact{};    // §2
-  robot::StribeckFrictionParams friction{};     // §3 (sign mode: tanh, ε_v = 1e-3)
+  /// The arm (docs/model.md §1), started at the initial condition of §9.
+  robot::FlexibleJointArmParams arm{robot::FlexibleJointArm::SpecInitialCondition()};
+  robot::ContactForceSensorParams contact{};    ///< surface and force sensor (docs/model.md §2)
+  robot::StribeckFrictionParams friction{};     ///< contact friction (docs/model.md §3; tanh sign, ε_v = 1e-3)
   // ---- controller side ------------------------------------------------------
-  robot::HybridReferenceParams reference{};     // §4
-  robot::RigidSubsystemControllerParams rigid{};  // §5 (Γ_r, p̂(0) = 0.8 p)
-  robot::DerivativeFilterParams tau_md_filter{2, 1000.0};  // §6: τ̇_md, τ̈_md (ω_f)
-  robot::JointTorqueControllerParams joint_torque{};  // §6 (φ_J = 1)
-  robot::SlidingObserverParams observer{};      // §7 (ε_o = 1e-3, c_u = ∞)
-  robot::FrictionMracParams mrac{};             // §8
-  /// The filter that replaces the observer in the no_observer variants (§11.3).
+  robot::HybridReferenceParams reference{};     ///< desired motion and force (docs/model.md §4)
+  robot::RigidSubsystemControllerParams rigid{};  ///< rigid-subsystem controller (docs/model.md §5; Γ_r, p̂(0) = 0.8 p)
+  robot::DerivativeFilterParams tau_md_filter{2, 1000.0};  ///< filter giving τ̇_md, τ̈_md (docs/model.md §6; ω_f)
+  robot::JointTorqueControllerParams joint_torque{};  ///< joint torque controller (docs/model.md §6; φ_J = 1)
+  robot::SlidingObserverParams observer{};      ///< sliding observer (docs/model.md §7; ε_o = 1e-3, c_u = ∞)
+  robot::FrictionMracParams mrac{};             ///< friction estimator (docs/model.md §8)
+  /// The filter that replaces the observer in the no_observer variants (docs/model.md §11).
   robot::DerivativeFilterParams tau_j_filter{2, 5e4};
-  // ---- torque-sensor noise (§11.6; used by the noise variants) -------------
-  double torque_noise_std{0.05};      // [N m]
-  double torque_noise_period{1e-3};   // 1 kHz, held between samples
-  std::uint64_t torque_noise_seed{20240611};
+  // ---- torque-sensor noise (docs/model.md §11; used by the noise variants) ---
+  double torque_noise_std{0.05};      ///< standard deviation of the noise on each measured τ_j [N m]
+  double torque_noise_period{1e-3};   ///< sample period [s] (1 kHz), held between samples
+  std::uint64_t torque_noise_seed{20240611};  ///< the noise's seed: every run draws the same samples
   // ---- simulation -------------------------------------------------------------
-  SimulatorConfig simulator{};        // CVODE BDF; tolerances set in Defaults()
+  SimulatorConfig simulator{};        ///< integrator settings (CVODE BDF); tolerances set in Defaults()
   /// Absolute tolerance of the sliding observer's four states (x̂₁ [N m],
   /// x̂₂ [N m/s]); 0 means simulator.atol. When the built loop has the
   /// observer, BuildClosedLoop puts {"controller/observer", observer_atol}
@@ -118,21 +123,22 @@ struct ClosedLoopOptions {
   /// The observer's states' absolute tolerance in effect: observer_atol, or
   /// simulator.atol when it is 0.
   double effective_observer_atol() const { return observer_atol > 0.0 ? observer_atol : simulator.atol; }
-  std::string variant{"nominal"};
-  double log_period{1e-3};            // trace rate (1 kHz)
-  bool log{true};                     // add the trace logger
+  std::string variant{"nominal"};     ///< the variant BuildClosedLoop builds, by registry name
+  double log_period{1e-3};            ///< trace rate [s] (1 kHz); must be > 0
+  bool log{true};                     ///< add the trace logger
 
-  /// The spec's scenario: the defaults above plus the simulator settings
-  /// this reproduction uses (docs/results.md, chosen in docs/performance.md
-  /// §3): BDF, rtol 1e-7, atol 1e-9, the observer's states at atol 1e-6,
-  /// 10 Newton iterations per step.
+  /// The scenario of docs/model.md: the defaults above plus the simulator
+  /// settings this reproduction uses (docs/results.md, chosen in
+  /// docs/performance.md §3): BDF, rtol 1e-7, atol 1e-9, the observer's
+  /// states at atol 1e-6, 10 Newton iterations per step.
   static ClosedLoopOptions Defaults();
 
   /// Sets the sign function of the plant's friction and of the MRAC together
-  /// (they must agree, spec §8).
+  /// (they must agree, docs/model.md §8).
   void SetFrictionSign(robot::SignMode mode, double eps_v = 1e-3);
   /// Throws blockwork::Error when parameters that several blocks share
-  /// disagree (sign mode / ε_v; y_s, K_s; Ĥ_m, Â, D_H, D_A; geometry).
+  /// disagree (sign mode / ε_v; y_s, K_s; Ĥ_m, Â, D_H, D_A; geometry), when
+  /// log_period is not > 0, or when the variant name is empty.
   void CheckConsistency() const;
 };
 
@@ -144,25 +150,40 @@ struct ClosedLoopOptions {
 /// returns is valid until that block is removed: ask again after an edit
 /// rather than keep it. The accessors work until Build.
 struct ClosedLoopAssembly {
+  /// Adds the nominal blocks of both sides, made from `opts`, and wires them.
+  /// Throws blockwork::Error when a block rejects its parameters.
   explicit ClosedLoopAssembly(ClosedLoopOptions opts);
-  ClosedLoopOptions options;  // after the variant's configure
-  DiagramBuilder plant{"robot_environment"};
-  DiagramBuilder controller{"controller"};
+  ClosedLoopOptions options;  ///< the options the blocks were made from (after the variant's configure)
+  DiagramBuilder plant{"robot_environment"};  ///< the plant side's builder
+  DiagramBuilder controller{"controller"};    ///< the controller side's builder
   // plant side (in `plant`, by these names)
-  robot::FlexibleJointArm* arm() const;          // "arm"
-  robot::ContactForceSensor* contact() const;    // "contact"
-  robot::StribeckFriction* friction() const;     // "friction"
-  Adder* force_sum() const;                      // "force_sum"
-  Adder* torque_sensor() const;                  // "torque_sensor"
-  System* torque_noise() const;                  // "torque_noise": Constant 0 nominally
+  /// `plant`'s "arm", or nullptr.
+  robot::FlexibleJointArm* arm() const;
+  /// `plant`'s "contact", or nullptr.
+  robot::ContactForceSensor* contact() const;
+  /// `plant`'s "friction", or nullptr.
+  robot::StribeckFriction* friction() const;
+  /// `plant`'s "force_sum" (F_s = F_n + F_t), or nullptr.
+  Adder* force_sum() const;
+  /// `plant`'s "torque_sensor" (τ_j plus noise), or nullptr.
+  Adder* torque_sensor() const;
+  /// `plant`'s "torque_noise" (a Constant 0 nominally), or nullptr.
+  System* torque_noise() const;
   // controller side (in `controller`)
-  robot::HybridReference* reference() const;              // "reference"
-  robot::RigidSubsystemController* rigid() const;         // "rigid_controller"
-  robot::DerivativeFilter* tau_md_filter() const;         // "tau_md_filter"
-  robot::JointTorqueController* joint_torque() const;     // "joint_torque_controller"
-  robot::SlidingObserver* observer() const;               // "observer"
-  robot::FrictionMRAC* mrac() const;                      // "friction_mrac"
-  robot::DerivativeFilter* tau_j_filter() const;          // "tau_j_filter" (no_observer variants)
+  /// `controller`'s "reference", or nullptr.
+  robot::HybridReference* reference() const;
+  /// `controller`'s "rigid_controller", or nullptr.
+  robot::RigidSubsystemController* rigid() const;
+  /// `controller`'s "tau_md_filter", or nullptr.
+  robot::DerivativeFilter* tau_md_filter() const;
+  /// `controller`'s "joint_torque_controller", or nullptr.
+  robot::JointTorqueController* joint_torque() const;
+  /// `controller`'s "observer", or nullptr.
+  robot::SlidingObserver* observer() const;
+  /// `controller`'s "friction_mrac", or nullptr.
+  robot::FrictionMRAC* mrac() const;
+  /// `controller`'s "tau_j_filter" (only in the no_observer variants), or nullptr.
+  robot::DerivativeFilter* tau_j_filter() const;
 };
 
 /// The top-level builder of a closed loop: the two sub-diagrams built,
@@ -171,35 +192,41 @@ struct ClosedLoopAssembly {
 /// What a variant's `rewire_top` edits. The trace (names "trace_mux" and
 /// "trace_logger", added after it) logs the sub-diagrams' outputs by name.
 struct TopLevelAssembly {
+  /// Refers to `opts` (not copied): it must outlive this object.
   explicit TopLevelAssembly(const ClosedLoopOptions& opts) : options(opts) {}
-  const ClosedLoopOptions& options;  // the effective options
-  DiagramBuilder top{"paper_closed_loop"};
-  /// The sub-diagrams by name, nullptr when absent or not a Diagram.
-  const Diagram* plant() const;       // "robot_environment"
-  const Diagram* controller() const;  // "controller"
+  const ClosedLoopOptions& options;  ///< the effective options
+  DiagramBuilder top{"paper_closed_loop"};  ///< the top-level builder
+  /// `top`'s "robot_environment", nullptr when absent or not a Diagram.
+  const Diagram* plant() const;
+  /// `top`'s "controller", nullptr when absent or not a Diagram.
+  const Diagram* controller() const;
 };
 
 /// One ablation: a name, what it shows, and the edits that make it. The
 /// hooks run in the order configure, rewire, rewire_top (rewire_top is the
 /// last member so that {name, description, configure, rewire} still makes one).
 struct ClosedLoopVariant {
-  std::string name;
-  std::string description;
-  std::function<void(ClosedLoopOptions&)> configure;   // may be empty
-  std::function<void(ClosedLoopAssembly&)> rewire;     // may be empty
-  bool expected_to_diverge{false};
-  std::function<void(TopLevelAssembly&)> rewire_top{};  // may be empty
+  std::string name;         ///< the registry name (options.variant); not empty
+  std::string description;  ///< one line, printed by --help and into ablations.md
+  std::function<void(ClosedLoopOptions&)> configure;   ///< edits the options; may be empty
+  std::function<void(ClosedLoopAssembly&)> rewire;     ///< edits the sub-diagram builders; may be empty
+  bool expected_to_diverge{false};  ///< a divergence is this variant's expected result, not a failure
+  std::function<void(TopLevelAssembly&)> rewire_top{};  ///< edits the top-level builder; may be empty
 };
 
-/// Variants by name. BuiltIn() holds the spec's ablations; Register adds more.
+/// Variants by name. BuiltIn() holds docs/model.md §11's ablations; Register adds more.
 class VariantRegistry {
  public:
+  /// The variants of Ablation, in its order (the ablations of docs/model.md
+  /// §11 and the exact_link_parameters diagnostic).
   static VariantRegistry BuiltIn();
   /// Throws if the name is empty or taken.
   void Register(ClosedLoopVariant variant);
   /// Throws listing the known names.
   const ClosedLoopVariant& Get(const std::string& name) const;
+  /// True if a variant called `name` is registered.
   bool Has(const std::string& name) const;
+  /// The variant names, in registration order.
   std::vector<std::string> names() const;
 
  private:
@@ -209,42 +236,51 @@ class VariantRegistry {
 // Rewiring steps the built-in variants are made of (reusable by new ones).
 /// Disconnects the MRAC's F̂_t from the rigid controller (the caller then
 /// feeds rigid_controller.Ft_hat from elsewhere). The MRAC keeps running,
-/// out of the loop, so μ̂ is still traced.
+/// out of the loop, so μ̂ is still traced. Throws blockwork::Error when the
+/// assembly has no friction_mrac or rigid_controller.
 void DisconnectFrictionEstimate(ClosedLoopAssembly& a);
 /// Replaces the observer by a DerivativeFilter (options.tau_j_filter) on the
-/// measured τ_j; its y, yd become the exported x1_hat, x2_hat.
+/// measured τ_j; its y, yd become the exported x1_hat, x2_hat. Throws
+/// blockwork::Error when the assembly has no observer or joint_torque_controller.
 void ReplaceObserverByDerivativeFilter(ClosedLoopAssembly& a);
 /// Swaps the zero torque-sensor noise for a GaussianNoiseSource
-/// (options.torque_noise_std, _period, _seed).
+/// (options.torque_noise_std, _period, _seed). Throws blockwork::Error when
+/// the assembly has no torque_noise or torque_sensor.
 void AddTorqueSensorNoise(ClosedLoopAssembly& a);
 
 /// One column group of the trace logger's input.
 struct TraceSignal {
-  std::string name;   // exported port name, e.g. "q" (plant) or "x1_hat" (controller)
-  int offset;         // first entry in the logged vector
-  int size;
+  std::string name;   ///< exported port name, e.g. "q" (plant) or "x1_hat" (controller)
+  int offset;         ///< first entry in the logged vector
+  int size;           ///< number of entries, the port's size
 };
 
+/// A built closed loop: the diagram, its effective options, handles to its
+/// blocks and the layout of its trace.
 struct ClosedLoop {
-  std::unique_ptr<Diagram> diagram;
-  ClosedLoopOptions options;  // effective options (after the variant's configure and rewire)
+  std::unique_ptr<Diagram> diagram;  ///< the built top-level diagram "paper_closed_loop"
+  ClosedLoopOptions options;  ///< effective options (after the variant's configure and rewire)
   // Blocks, looked up by path in `diagram` once it is built ("controller",
   // "controller/observer", ...): nullptr when the variant removed the block
   // or put a system of another type under its name. Valid while `diagram` is.
-  const Diagram* plant{nullptr};       // "robot_environment"
-  const Diagram* controller{nullptr};  // "controller"
-  const robot::FlexibleJointArm* arm{nullptr};
-  const robot::StribeckFriction* friction{nullptr};
-  const robot::RigidSubsystemController* rigid{nullptr};
-  const robot::JointTorqueController* joint_torque{nullptr};
-  const robot::SlidingObserver* observer{nullptr};
-  const robot::FrictionMRAC* mrac{nullptr};
-  const SignalLogger* logger{nullptr};  // "trace_logger" (options.log)
+  const Diagram* plant{nullptr};       ///< "robot_environment", or nullptr
+  const Diagram* controller{nullptr};  ///< "controller", or nullptr
+  const robot::FlexibleJointArm* arm{nullptr};  ///< "robot_environment/arm", or nullptr
+  const robot::StribeckFriction* friction{nullptr};  ///< "robot_environment/friction", or nullptr
+  const robot::RigidSubsystemController* rigid{nullptr};  ///< "controller/rigid_controller", or nullptr
+  const robot::JointTorqueController* joint_torque{nullptr};  ///< "controller/joint_torque_controller", or nullptr
+  const robot::SlidingObserver* observer{nullptr};  ///< "controller/observer", or nullptr
+  const robot::FrictionMRAC* mrac{nullptr};  ///< "controller/friction_mrac", or nullptr
+  const SignalLogger* logger{nullptr};  ///< "trace_logger"; nullptr when options.log is false
   /// What the logger's columns hold, in order.
   std::vector<TraceSignal> trace_signals;
 };
 
 /// Builds the closed loop of options.variant (looked up in `registry`).
+/// Throws blockwork::Error for an unknown variant (listing the known ones),
+/// options that fail CheckConsistency after the variant's configure, an
+/// observer_atol < 0 or not finite, a controller input that the plant does
+/// not output, or a failing edit or Build.
 ClosedLoop BuildClosedLoop(const ClosedLoopOptions& options,
                            const VariantRegistry& registry = VariantRegistry::BuiltIn());
 
