@@ -47,7 +47,8 @@ void SignalLog::WriteCsv(const std::string& path, const std::vector<std::string>
   if (path.empty()) throw Error("SignalLog::WriteCsv: empty path");
 
   // Numbers as printf's %.17g (round trip) by std::to_chars: the text an
-  // ostream writes at max_digits10, several times faster.
+  // ostream writes at max_digits10, without the ostream's cost
+  // (docs/performance.md, "CSV output").
   std::string text;
   char buf[32];
   auto append = [&](double x) {

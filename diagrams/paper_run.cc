@@ -41,8 +41,8 @@ void Trace::WriteCsv(const std::string& path) const {
   for (size_t i = 0; i < columns.size(); ++i) s += (i ? "," : "") + columns[i];
   s += '\n';
   // Each number as printf's %.17g (round trip), written by std::to_chars:
-  // the same text as an ostream at precision 17, without the locale and
-  // stream machinery that made this half of the paper run's instructions.
+  // the same text as an ostream at precision 17, without its locale and
+  // stream machinery (the cost: docs/performance.md, "CSV output").
   char buf[32];
   for (const auto& row : rows) {
     for (size_t i = 0; i < row.size(); ++i) {
