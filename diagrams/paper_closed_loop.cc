@@ -49,12 +49,10 @@ ClosedLoopOptions ClosedLoopOptions::Defaults() {
   o.simulator.integrator = IntegratorKind::kCvodeBdf;
   o.simulator.rtol = 1e-7;
   o.simulator.atol = 1e-9;
-  // From the evidence in docs/performance.md §3: the observer's states limit
-  // BDF's step (x̂₁ in N m, x̂₂ in N m/s; 1e-6 is far below any torque that
-  // matters), and Newton failures at the boundary layers cost fresh
-  // Jacobians (10 iterations instead of 3 halve them). Together: 0.52x the
-  // CPU time of the uniform settings, tool position still within 1 nm of a
-  // tight run.
+  // The observer's states limit BDF's step (x̂₁ in N m, x̂₂ in N m/s; 1e-6 is
+  // far below any torque that matters), and Newton failures at the boundary
+  // layers cost fresh Jacobians, which more iterations per step avoid. The
+  // measurements behind both: docs/performance.md §3, "Choosing the defaults".
   o.observer_atol = 1e-6;
   o.simulator.max_nonlinear_iterations = 10;
   // The loop is stiff and fast (ω_f = 1000 rad/s, observer gains ~1e4/s);
@@ -259,7 +257,7 @@ void AddTorqueSensorNoise(ClosedLoopAssembly& a) {
 
 VariantRegistry VariantRegistry::BuiltIn() {
   VariantRegistry r;
-  r.Register({to_string(Ablation::kNominal), "the paper's closed loop (spec §1–§9)", {}, {}, false});
+  r.Register({to_string(Ablation::kNominal), "the paper's closed loop (docs/model.md §1–§9)", {}, {}, false});
   r.Register({to_string(Ablation::kNoFrictionComp), "F̂_t := 0 (MRAC out of the loop, still estimating)", {},
               [](ClosedLoopAssembly& a) {
                 DisconnectFrictionEstimate(a);
@@ -281,7 +279,7 @@ VariantRegistry VariantRegistry::BuiltIn() {
               "τ̇_j from a DerivativeFilter (ω_f = 5e4 rad/s) on the measured τ_j", {},
               ReplaceObserverByDerivativeFilter, false});
   r.Register({to_string(Ablation::kNoObserverSlowFilter),
-              "no_observer with ω_f = 1000 rad/s (below the ≈2.4e4 stability limit of spec §11.3)",
+              "no_observer with ω_f = 1000 rad/s (below the ≈2.4e4 stability limit of docs/model.md §11)",
               [](ClosedLoopOptions& o) { o.tau_j_filter.omega_f = 1000.0; }, ReplaceObserverByDerivativeFilter,
               true});
   r.Register({to_string(Ablation::kRigidControlOnly), "u := τ_md (no joint torque loop, no observer)", {},
@@ -310,9 +308,9 @@ VariantRegistry VariantRegistry::BuiltIn() {
                 ReplaceObserverByDerivativeFilter(a);
               },
               false});
-  // A diagnostic beyond spec §11: how much of the error is the 20 % link-parameter error.
+  // A diagnostic beyond docs/model.md §11: how much of the error is the 20 % link-parameter error.
   r.Register({to_string(Ablation::kExactLinkParameters),
-              "diagnostic (not in spec §11): p̂(0) = p, the rigid controller's model exact",
+              "diagnostic (not in docs/model.md §11): p̂(0) = p, the rigid controller's model exact",
               [](ClosedLoopOptions& o) { o.rigid.p_hat0_scale = 1.0; }, {}, false});
   return r;
 }

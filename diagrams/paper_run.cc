@@ -130,7 +130,7 @@ Trace AssembleTrace(const ClosedLoop& loop, const SignalLog& log) {
     row[c_t] = t;
     for (size_t i = 0; i < index.size(); ++i)
       if (index[i] >= 0) row[i] = v(index[i]);
-    // True τ̇_j = K_j (θ̇ − q̇), from the plant state (spec §10).
+    // True τ̇_j = K_j (θ̇ − q̇), from the plant state (docs/model.md §10).
     row[c_td1] = Kj(0) * (row[c_th1] - row[c_qd1]);
     row[c_td2] = Kj(1) * (row[c_th2] - row[c_qd2]);
     trace.rows.push_back(std::move(row));
