@@ -1,4 +1,4 @@
-// Van der Pol from primitive blocks (issue 5, item 5):
+// Van der Pol from primitive blocks (docs/performance.md §5):
 //   x1' = x2,  x2' = mu (1 - x1^2) x2 - x1,  x(0) = [2, 0],
 // built from two integrators, a constant, products, adders and a gain, and
 // checked against reference values of x(20) for mu = 1.
@@ -16,7 +16,7 @@ namespace {
 
 using block_test::Vec;
 
-// The same diagram the benchmark times (benchmarks/vanderpol.h), so the
+// The same diagram the benchmark times (tests/support/vanderpol.h), so the
 // benchmarked model is the tested one.
 std::unique_ptr<Diagram> VanDerPol(double mu) { return test::BuildVanDerPolDiagram(mu); }
 

@@ -62,7 +62,7 @@ Parameters Of(const robot::FlexibleJointArmParams& p) {
   AddGeometry(r.numbers, p.geometry);
   auto& m = r.numbers;
   m["Hm"] = N(p.Hm), m["Kj"] = N(p.Kj);
-  // The spec §9 start is plain Params fields (SpecInitialCondition fills them).
+  // The docs/model.md §9 start is plain Params fields (SpecInitialCondition fills them).
   m["q0"] = N(p.q0), m["qd0"] = N(p.qd0), m["theta0"] = N(p.theta0), m["thetad0"] = N(p.thetad0);
   return r;
 }
@@ -398,7 +398,7 @@ TEST_F(PaperLoopByName, BlocksByNameGetTheOptionsValues) {
     }
   }
   EXPECT_EQ(checked, 11);  // all but the Constant, whose value is compared as an output
-  // The arm starts at the spec §9 pose, not at the Params default q0 = 0.
+  // The arm starts at the docs/model.md §9 pose, not at the Params default q0 = 0.
   const auto arm = std::find_if(s_->by_name.blocks.begin(), s_->by_name.blocks.end(),
                                 [](const BlockSpec& b) { return b.name == "arm"; });
   ASSERT_NE(arm, s_->by_name.blocks.end());

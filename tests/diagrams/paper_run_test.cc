@@ -1,6 +1,6 @@
 // Runs of the paper's closed loop: a short nominal regression against a
 // quasi-static analytic prediction, the claims that hold, determinism, and
-// what the ablations must show (spec §11).
+// what the ablations must show (docs/model.md §11).
 #include <blockwork/diagrams/paper_run.h>
 
 #include <gtest/gtest.h>
@@ -66,19 +66,19 @@ TEST_F(NominalRun, CompletesWithTheTraceAt1kHz) {
 TEST_F(NominalRun, StartsAtTheSpecInitialCondition) {
   const Trace& tr = result_->trace;
   const auto& row0 = RowAt(tr, 0.0);
-  // Spec §9: q(0) from the elbow-up inverse kinematics of (0.40, −0.40).
+  // docs/model.md §9: q(0) from the elbow-up inverse kinematics of (0.40, −0.40).
   EXPECT_NEAR(row0[tr.column("q1")], -1.5206548625, 1e-9);
   EXPECT_NEAR(row0[tr.column("q2")], 1.6246501056, 1e-9);
   EXPECT_NEAR(row0[tr.column("tau_j1")], 64.5497, 1e-4);  // τ_j(0) = G(q(0))
   EXPECT_NEAR(row0[tr.column("tau_j2")], 55.6149, 1e-4);
   EXPECT_NEAR(row0[tr.column("f_n")], 0.0, 1e-12);
-  // p̂(0) = 0.8 p (spec §5): p4 = 0.8 · 178.26732.
+  // p̂(0) = 0.8 p (docs/model.md §5): p4 = 0.8 · 178.26732.
   EXPECT_NEAR(row0[tr.column("p_hat4")], 0.8 * 178.26732, 1e-9);
 }
 
 // The tool's steady force error is set by the 20 % link-parameter error:
 // quasi-statically τ_md ≈ τ_j ≈ G + Jᵀ F_s, and τ_md = Ĝ + Jᵀ(−R s' + F_n + F̂_t)
-// with Ĝ from p̂, so −Jᵀ R s' = G − Ĝ, e ≈ s'/Λ_r and (spec §2, §4)
+// with Ĝ from p̂, so −Jᵀ R s' = G − Ĝ, e ≈ s'/Λ_r and (docs/model.md §2, §4)
 // f_n − F_d = K_s (y − y_d) = −K_s/(R Λ_r) [J⁻ᵀ (G − Ĝ)]_y.
 // Neglected: inertial and Coriolis terms (ẍ_d ≤ 0.9 m/s², a few N m against
 // ~12 N m of gravity deficit) and the torque loop's lag; they bound the
@@ -115,7 +115,7 @@ TEST_F(NominalRun, MetricsRegression) {
   EXPECT_NEAR(m.tau_dot_err.rms_1_10, 0.02694, 0.05 * 0.02694);
   // The paper's observer claim holds: |x̂₂ − τ̇_j| < δ = 0.1 after convergence.
   EXPECT_LT(m.tau_dot_err.max_1_10, 0.1);
-  // The start transient the spec warns of: |u| ~ 1e6 N m at t = 0.
+  // The start transient (docs/results.md, "Transients that are real"): |u| ~ 1e6 N m at t = 0.
   EXPECT_GT(m.max_abs_u, 5e5);
   // After it, the motors work at gravity scale (≤ ~1e3 N m at velocity reversals).
   EXPECT_LT(m.max_abs_u_1_10, 5e3);
@@ -159,8 +159,9 @@ TEST(PaperRun, RigidControlOnlyIsWorseThanNominal) {
   EXPECT_GT(mr.x_err.max_all, 100.0 * mn.x_err.max_all);
 }
 
-// Spec §11.3: a derivative filter on τ_j with ω_f = 1000 rad/s destabilizes
-// the torque loop; ω_f = 5e4 rad/s (above ≈ 2.4e4) does not.
+// docs/model.md §11 (no_observer): a derivative filter on τ_j with
+// ω_f = 1000 rad/s destabilizes the torque loop; ω_f = 5e4 rad/s (above
+// ≈ 2.4e4) does not.
 TEST(PaperRun, NoObserverNeedsAFastFilter) {
   const RunResult slow = RunVariant("no_observer_slow_filter", 0.05);
   EXPECT_TRUE(slow.diverged) << slow.status;
@@ -169,8 +170,9 @@ TEST(PaperRun, NoObserverNeedsAFastFilter) {
   EXPECT_TRUE(fast.completed) << fast.status;
 }
 
-// Spec §7, §11.6: under torque-sensor noise the uncapped observer diverges
-// within milliseconds; capping |u − x_1| at T_m keeps it bounded.
+// docs/model.md §7, §11 (torque_sensor_noise): under torque-sensor noise the
+// uncapped observer diverges within milliseconds; capping |u − x_1| at T_m
+// keeps it bounded.
 TEST(PaperRun, NoiseDivergesUncappedButNotCapped) {
   const RunResult uncapped = RunVariant("torque_sensor_noise", 0.02);
   EXPECT_TRUE(uncapped.diverged) << uncapped.status;

@@ -1,4 +1,4 @@
-// The flat baseline of the closed-loop benchmarks (benchmarks/closed_loop_flat.h)
+// The flat baseline of the closed-loop benchmarks (tests/support/closed_loop_flat.h)
 // computes the same derivatives as the diagram (diagrams/paper_closed_loop.h),
 // to 1e-12 relative, at states on the nominal trajectory and at random
 // perturbations of them (contact on and off, MRAC adapting and frozen).

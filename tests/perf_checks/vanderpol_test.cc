@@ -1,4 +1,4 @@
-// Van der Pol as benchmarked (benchmarks/vanderpol.h): the diagram of
+// Van der Pol as benchmarked (tests/support/vanderpol.h): the diagram of
 // primitive blocks and the flat leaf at the benchmark's settings (CVODE BDF,
 // rtol = atol = 1e-6) reach the reference final states, and take exactly
 // the same steps (the diagram adds no arithmetic, only calls).

@@ -18,7 +18,7 @@
 
 namespace blockwork::test {
 
-/// Reference final states (issue 5): x(20) for mu = 1, x(3000) for mu = 1000.
+/// Reference final states (docs/performance.md §5): x(20) for mu = 1, x(3000) for mu = 1000.
 struct VanDerPolReference {
   double mu, t_final, x1, x2;
 };
