@@ -19,7 +19,7 @@ namespace blockwork {
 /// y = Σ s_i u_i: the signed sum of n inputs of equal size (ports and equation above).
 class Adder final : public LeafSystem {
  public:
-  /// One input per character of `signs`, e.g. "+-+" for u0 - u1 + u2.
+  /// One input per character of `signs`: "+-+" makes u0 - u1 + u2.
   /// Throws blockwork::Error for empty `signs`, a character other than
   /// '+'/'-', or size <= 0.
   Adder(const std::string& signs, int size, std::string name = "adder");

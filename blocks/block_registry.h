@@ -36,7 +36,7 @@ namespace blockwork {
 
 /// Numeric parameters by name: each a list of doubles (integers as integral values).
 using ParameterMap = std::map<std::string, std::vector<double>>;
-/// String parameters by name (e.g. an adder's "signs").
+/// String parameters by name, such as an adder's "signs".
 using StringParameterMap = std::map<std::string, std::string>;
 
 /// The parameters given to a factory, with typed accessors whose errors name
@@ -49,7 +49,7 @@ class BlockArguments {
                  const StringParameterMap& strings)
       : type_(std::move(type)), name_(std::move(name)), numbers_(numbers), strings_(strings) {}
 
-  /// The block type being made, e.g. "gain".
+  /// The block type being made, such as "gain".
   const std::string& type() const { return type_; }
   /// The name the new block gets.
   const std::string& name() const { return name_; }
@@ -73,7 +73,7 @@ class BlockArguments {
   int integer(const std::string& key, int default_value) const;
   /// Every number of `key` as an int; throws if `key` is missing or a number is not integral.
   std::vector<int> integers(const std::string& key) const;
-  /// `key`'s one number as an integer in [0, 2^53] (e.g. a seed), or
+  /// `key`'s one number as an integer in [0, 2^53] (such as a seed), or
   /// `default_value` when not given; throws for another value.
   std::uint64_t unsigned_integer(const std::string& key, std::uint64_t default_value) const;
   /// `key`'s one number, 0 (false) or 1 (true), or `default_value` when not
@@ -102,7 +102,7 @@ struct BlockParameterSpec {
     kNumbers,  ///< a list of doubles, in the ParameterMap
     kString    ///< a string, in the StringParameterMap
   };
-  std::string key;                ///< the parameter's name, e.g. "k"
+  std::string key;                ///< the parameter's name, such as "k"
   Kind kind{Kind::kNumbers};      ///< numbers or string; giving the other kind is an error
   bool required{false};           ///< MakeBlock throws when a required parameter is missing
   std::string description;        ///< one line for Describe and for the missing-parameter error
@@ -110,7 +110,7 @@ struct BlockParameterSpec {
 
 /// A registered block type: its description, declared parameters and factory.
 struct BlockType {
-  std::string description;                     ///< one line, e.g. "y = K u (matrix) or y = k u (scalar)"
+  std::string description;                     ///< one line, such as "y = K u (matrix) or y = k u (scalar)"
   std::vector<BlockParameterSpec> parameters;  ///< every parameter the type accepts
   BlockFactory factory;                        ///< must not be empty (Register throws)
   /// The parameters Describe builds the block with to list its ports (port

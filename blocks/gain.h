@@ -41,8 +41,9 @@ class Gain final : public LeafSystem {
   /// p, the size of y.
   int output_size() const { return rows_; }
 
-  /// `context`: this block's own context or a root context containing it.
   /// The gain in `context` as a p x m matrix (k*I for the scalar form). Allocates.
+  /// `context`: this block's own context or a root context containing it
+  /// (throws blockwork::Error otherwise).
   Matrix GetGain(const Context& context) const;
   /// Sets the matrix form's K (shape p x m) or the scalar form's k (1 x 1) in
   /// `context` (own or root). Throws blockwork::Error for another shape.

@@ -96,7 +96,7 @@ class SignalLogger final : public LeafSystem {
   /// The log in `context`: this logger's own context or a root context of a
   /// diagram containing it. Throws blockwork::Error if the logger is not part of it.
   const SignalLog& GetLog(const Context& context) const;
-  /// Writable GetLog (e.g. to Clear between runs), with the same lookup and error.
+  /// Writable GetLog (to Clear the log between runs, say), with the same lookup and error.
   SignalLog& GetMutableLog(Context& context) const;
 
  private:

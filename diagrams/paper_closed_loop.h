@@ -86,7 +86,7 @@ enum class Ablation {
   kTorqueSensorNoiseNoObserver, ///< "torque_sensor_noise_no_observer": noise + no_observer
   kExactLinkParameters          ///< "exact_link_parameters": diagnostic, p̂(0) = p (not in docs/model.md §11)
 };
-/// The registry name of `ablation`, e.g. "no_observer".
+/// The registry name of `ablation`, such as "no_observer".
 std::string to_string(Ablation ablation);
 /// Every Ablation in declaration order, the order of VariantRegistry::BuiltIn().
 std::vector<Ablation> AllAblations();
@@ -250,7 +250,7 @@ void AddTorqueSensorNoise(ClosedLoopAssembly& a);
 
 /// One column group of the trace logger's input.
 struct TraceSignal {
-  std::string name;   ///< exported port name, e.g. "q" (plant) or "x1_hat" (controller)
+  std::string name;   ///< exported port name, such as "q" (plant) or "x1_hat" (controller)
   int offset;         ///< first entry in the logged vector
   int size;           ///< number of entries, the port's size
 };

@@ -71,7 +71,7 @@ struct ErrorStats {
       rms_all{0},     ///< RMS over the whole trace (NaN when not available)
       max_1_10{0},    ///< max over t ∈ [1, 10] s (NaN when no sample is in it)
       rms_1_10{0};    ///< RMS over t ∈ [1, 10] s (NaN when no sample is in it)
-  bool available{false};  ///< false when the variant lacks the signal (e.g. no x̂_2)
+  bool available{false};  ///< false when the variant lacks the signal (such as x̂_2 in rigid_control_only)
 };
 
 /// The summary metrics of docs/model.md §10, from a trace (ComputeMetrics).
