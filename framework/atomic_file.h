@@ -12,6 +12,8 @@
 
 namespace blockwork {
 
+/// Writes `text` to `path` whole or not at all (see the file comment); errors
+/// start with `who`.
 void WriteFileAtomically(const std::string& path, const std::string& text,
                          const std::string& who = "WriteFileAtomically");
 

@@ -298,7 +298,7 @@ class LeafSystem : public System {
     AddWitnessFunction(std::move(name), direction, std::move(guard), std::move(h), &reads, std::move(caches));
   }
   /// Runs once before the first step, in schedule order (upstream blocks'
-  /// outputs are already valid), e.g. to start a filter at rest on its input.
+  /// outputs are already valid), for example to start a filter at rest on its input.
   template <class F>
   void DeclareInitializationEvent(F&& handler) {
     AddInitializationEvent(

@@ -50,7 +50,7 @@ struct SimulatorConfig {
   /// Absolute tolerances by system, applied after atol / atol_per_state, in
   /// order (a later entry overrides an earlier one): {path, a} gives every
   /// continuous state of the system at `path` (a leaf or a sub-diagram, as
-  /// Diagram::GetSystemByPath takes it, e.g. "controller/observer"; for a
+  /// Diagram::GetSystemByPath takes it, for example "controller/observer"; for a
   /// leaf simulated alone, its name) the absolute tolerance a. Unlike
   /// atol_per_state it does not depend on the order of the leaves. An
   /// unknown path, a system without continuous state or a bad value throws.

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+/// blockwork: block diagrams of typed ports, contexts that hold everything
+/// that changes, and a SUNDIALS simulator (docs/framework.md).
 namespace blockwork {
 
 /// A dynamic-size column vector of doubles.
