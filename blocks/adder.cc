@@ -1,13 +1,15 @@
 #include <blockwork/blocks/adder.h>
 
 #include <blockwork/blocks/block_checks.h>
+#include <blockwork/framework/limits.h>
 
 namespace blockwork {
 
 namespace {
 std::string AllPlus(const std::string& kind, const std::string& name, int n) {
-  if (n <= 0) {
-    block_checks::Throw(kind, name, "num_inputs", std::to_string(n), "at least one input");
+  if (n <= 0 || n > limits::kMaxPorts) {  // before a string of n characters is made
+    block_checks::Throw(kind, name, "num_inputs", std::to_string(n),
+                        "1 to " + std::to_string(limits::kMaxPorts) + " inputs (limits::kMaxPorts)");
   }
   return std::string(static_cast<size_t>(n), '+');
 }

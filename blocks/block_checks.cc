@@ -1,5 +1,7 @@
 #include <blockwork/blocks/block_checks.h>
 
+#include <blockwork/framework/limits.h>
+
 #include <charconv>
 #include <cmath>
 
@@ -42,6 +44,9 @@ void Throw(const std::string& kind, const std::string& name, const std::string& 
 
 void CheckSize(const std::string& kind, const std::string& name, const std::string& param, int size) {
   if (size <= 0) Throw(kind, name, param, std::to_string(size), "a size > 0");
+  if (size > limits::kMaxVectorSize)
+    Throw(kind, name, param, std::to_string(size),
+          "a size <= " + std::to_string(limits::kMaxVectorSize) + " (limits::kMaxVectorSize)");
 }
 
 void CheckSizes(const std::string& kind, const std::string& name, const std::string& param,
@@ -49,6 +54,9 @@ void CheckSizes(const std::string& kind, const std::string& name, const std::str
   if (sizes.empty()) Throw(kind, name, param, "empty", "at least one size");
   for (int s : sizes) {
     if (s <= 0) Throw(kind, name, param, FormatInts(sizes), "every size > 0");
+    if (s > limits::kMaxVectorSize)
+      Throw(kind, name, param, FormatInts(sizes),
+            "every size <= " + std::to_string(limits::kMaxVectorSize) + " (limits::kMaxVectorSize)");
   }
 }
 

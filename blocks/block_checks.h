@@ -31,9 +31,9 @@ std::string FormatDouble(double x);
 // Each Check below returns normally when its condition holds and otherwise
 // throws through Throw, with `value` formatted as the value text.
 
-/// size > 0.
+/// 0 < size <= limits::kMaxVectorSize.
 void CheckSize(const std::string& kind, const std::string& name, const std::string& param, int size);
-/// Not empty and every entry > 0.
+/// Not empty and every entry in 1..limits::kMaxVectorSize.
 void CheckSizes(const std::string& kind, const std::string& name, const std::string& param,
                 const std::vector<int>& sizes);
 /// Finite and > 0.

@@ -14,6 +14,7 @@
 #include <blockwork/blocks/saturation.h>
 #include <blockwork/blocks/signal_logger.h>
 #include <blockwork/blocks/zero_order_hold.h>
+#include <blockwork/framework/limits.h>
 
 #include <algorithm>
 #include <cmath>
@@ -44,6 +45,9 @@ Vector BlockArguments::vector(const std::string& key) const {
 
 Vector BlockArguments::vector(const std::string& key, int size) const {
   Vector v = vector(key);
+  if (size <= 0 || size > limits::kMaxVectorSize)  // before a vector of `size` entries is made
+    Fail(key, "would need " + std::to_string(size) + " entries; expected 1.." + std::to_string(limits::kMaxVectorSize) +
+                  " (limits::kMaxVectorSize)");
   if (v.size() == 1 && size != 1) return Vector::Constant(size, v[0]);
   if (v.size() != size) {
     Fail(key, "has " + std::to_string(v.size()) + " numbers; expected 1 or " + std::to_string(size));

@@ -10,7 +10,7 @@ Demux::Demux(int input_size, std::vector<int> output_sizes, std::string name)
     : LeafSystem(std::move(name)), sizes_(std::move(output_sizes)), input_size_(input_size) {
   block_checks::CheckSize("Demux", this->name(), "input_size", input_size_);
   block_checks::CheckSizes("Demux", this->name(), "output_sizes", sizes_);
-  const int total = std::accumulate(sizes_.begin(), sizes_.end(), 0);
+  const long long total = std::accumulate(sizes_.begin(), sizes_.end(), 0LL);  // 64 bits: no overflow
   if (total != input_size_) {
     block_checks::Throw("Demux", this->name(), "output_sizes",
                         block_checks::FormatInts(sizes_) + " (sum " + std::to_string(total) + ")",

@@ -3,6 +3,7 @@
 #include <blockwork/framework/diagram.h>
 #include <blockwork/framework/internal/access.h>
 #include <blockwork/framework/leaf_system.h>
+#include <blockwork/framework/limits.h>
 
 namespace blockwork {
 
@@ -14,8 +15,10 @@ Context::Context(const System* system) : system_(system) {}
 Context::~Context() = default;
 
 namespace {
+// Summed in 64 bits: the caps are checked on the sums before anything is allocated.
 struct Totals {
-  int xc = 0, xd = 0, params = 0, outputs = 0, abstract = 0, caches = 0;
+  long long xc = 0, xd = 0, params = 0, outputs = 0, abstract = 0, caches = 0;
+  long long entries() const { return xc + xd + params + outputs; }
 };
 
 Totals Count(const std::vector<const LeafSystem*>& leaves) {
@@ -24,19 +27,35 @@ Totals Count(const std::vector<const LeafSystem*>& leaves) {
     t.xc += leaf->num_continuous_states();
     t.xd += leaf->num_discrete_states();
     for (int p = 0; p < leaf->num_numeric_parameters(); ++p)
-      t.params += static_cast<int>(LeafSystemAccess::default_parameter(*leaf, p).size());
+      t.params += LeafSystemAccess::default_parameter(*leaf, p).size();
     for (int j = 0; j < leaf->num_output_ports(); ++j) {
       const OutputPort& port = leaf->get_output_port(OutputPortIndex(j));
       if (!PortAccess::is_view(port)) t.outputs += port.size();
     }
-    t.abstract += static_cast<int>(LeafSystemAccess::abstract_state_models(*leaf).size());
+    t.abstract += static_cast<long long>(LeafSystemAccess::abstract_state_models(*leaf).size());
     t.caches += leaf->num_cache_entries();
   }
   return t;
 }
 }  // namespace
 
+void internal::ContextAccess::CheckSize(const System& root, const char* caller) {
+  CheckSize(root.leaves(), root.path_name(), caller);
+}
+
+void internal::ContextAccess::CheckSize(const std::vector<const LeafSystem*>& leaves, const std::string& who,
+                                        const char* caller) {
+  const Totals t = Count(leaves);
+  if (t.entries() > limits::kMaxContextEntries)
+    throw Error(std::string(caller) + ": system '" + who + "' needs " + std::to_string(t.entries()) +
+                " numbers in a context (" + std::to_string(t.xc) + " continuous states, " + std::to_string(t.xd) +
+                " discrete states, " + std::to_string(t.params) + " parameters, " + std::to_string(t.outputs) +
+                " outputs), more than the limit of " + std::to_string(limits::kMaxContextEntries) +
+                " (limits::kMaxContextEntries)");
+}
+
 std::unique_ptr<Context> internal::ContextAccess::CreateFor(const System& root) {
+  CheckSize(root, "CreateDefaultContext");
   const auto& leaves = root.leaves();
   const Totals totals = Count(leaves);
   std::unique_ptr<Context> ctx(new Context(&root));
@@ -117,9 +136,9 @@ std::unique_ptr<Context> internal::ContextAccess::CreateFor(const System& root) 
     ctx->time_ = &s.time;
     ctx->params_ = s.params.data();
     ctx->xc_ = s.xc.data();
-    ctx->xc_size_ = totals.xc;
+    ctx->xc_size_ = static_cast<int>(totals.xc);
     ctx->xd_ = s.xd.data();
-    ctx->xd_size_ = totals.xd;
+    ctx->xd_size_ = static_cast<int>(totals.xd);
     // Leaf inputs point at the connected output buffers; exported ones stay
     // unset until the root's input is fixed.
     for (size_t k = 0; k < leaves.size(); ++k) {

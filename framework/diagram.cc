@@ -2,6 +2,7 @@
 
 #include <blockwork/framework/context.h>
 #include <blockwork/framework/internal/access.h>
+#include <blockwork/framework/limits.h>
 
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/depth_first_search.hpp>
@@ -62,6 +63,17 @@ std::vector<char> Reachable(const Graph& g, const std::vector<Vertex>& seeds) {
 }  // namespace
 
 Diagram::Diagram(std::string name, Blueprint blueprint) : System(std::move(name)) {
+  for (const auto& child : blueprint.systems)
+    if (child->is_diagram()) depth_ = std::max(depth_, static_cast<const Diagram&>(*child).depth_ + 1);
+  if (depth_ > limits::kMaxDiagramDepth)
+    throw Error("Build: diagram '" + this->name() + "' would nest diagrams " + std::to_string(depth_) +
+                " levels deep, more than the limit of " + std::to_string(limits::kMaxDiagramDepth) +
+                " (limits::kMaxDiagramDepth)");
+  {  // the size cap, in 64 bits, before Flatten sums offsets in int
+    std::vector<const LeafSystem*> leaves;
+    for (const auto& child : blueprint.systems) leaves.insert(leaves.end(), child->leaves().begin(), child->leaves().end());
+    ContextAccess::CheckSize(leaves, this->name(), "Build");
+  }
   children_ = std::move(blueprint.systems);
   connections_ = std::move(blueprint.connections);
   exported_inputs_ = std::move(blueprint.exported_inputs);

@@ -122,6 +122,7 @@ class Diagram final : public System {
   std::vector<EvalNode> evaluation_order_;  // schedule_ with the cache entries
   std::map<const System*, int> leaf_index_;
   std::map<const System*, int> first_leaf_;  // every system at any depth below this one
+  int depth_{1};  // levels of diagrams: 1 for a diagram of leaves
 };
 
 }  // namespace blockwork

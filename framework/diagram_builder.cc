@@ -1,6 +1,7 @@
 #include <blockwork/framework/diagram_builder.h>
 
 #include <blockwork/framework/internal/access.h>
+#include <blockwork/framework/limits.h>
 
 #include <algorithm>
 
@@ -21,7 +22,9 @@ std::vector<std::string> ExportNames(const Exports& exports) {
 }
 }  // namespace
 
-DiagramBuilder::DiagramBuilder(std::string name) : name_(std::move(name)) {}
+DiagramBuilder::DiagramBuilder(std::string name) : name_(std::move(name)) {
+  CheckName(name_, "DiagramBuilder: the diagram");
+}
 DiagramBuilder::~DiagramBuilder() = default;
 
 void DiagramBuilder::ThrowIfBuilt(const char* what) const {
@@ -197,6 +200,7 @@ InputPortIndex DiagramBuilder::ExportInput(const InputPort& input, std::string n
   ThrowIfBuilt("ExportInput");
   ThrowIfNotOwned(input, "ExportInput");
   if (name.empty()) name = input.name();
+  CheckName(name, "ExportInput: diagram '" + name_ + "': the input");
   if (const auto it = source_of_.find(&input); it != source_of_.end())
     throw Error("ExportInput: " + Describe(input) + " is already connected to " + Describe(*it->second) +
                 " (Disconnect it first)");
@@ -223,6 +227,7 @@ OutputPortIndex DiagramBuilder::ExportOutput(const OutputPort& output, std::stri
   ThrowIfBuilt("ExportOutput");
   ThrowIfNotOwned(output, "ExportOutput");
   if (name.empty()) name = output.name();
+  CheckName(name, "ExportOutput: diagram '" + name_ + "': the output");
   for (const auto& e : exported_outputs_)
     if (e.name == name)
       throw Error("ExportOutput: diagram '" + name_ + "' already exports an output named '" + name + "' (" +

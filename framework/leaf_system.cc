@@ -1,6 +1,7 @@
 #include <blockwork/framework/leaf_system.h>
 
 #include <blockwork/framework/internal/access.h>
+#include <blockwork/framework/limits.h>
 
 #include <algorithm>
 #include <cmath>
@@ -154,17 +155,14 @@ CacheIndex LeafSystem::AddCacheEntry(std::string name, Feedthrough inputs, std::
 }
 
 void LeafSystem::DeclareContinuousState(int size) {
-  if (size <= 0)
-    throw Error("DeclareContinuousState: system '" + name() + "' needs a positive state size, got " +
-                std::to_string(size));
+  CheckVectorSize(size, "DeclareContinuousState: the continuous state of system '" + name() + "'");
   DeclareContinuousState(Vector::Zero(size));
 }
 
 void LeafSystem::DeclareContinuousState(const Vector& initial_value, std::vector<std::string> names) {
   if (num_continuous_states() > 0)
     throw Error("DeclareContinuousState: system '" + name() + "' declared its continuous state twice");
-  if (initial_value.size() == 0)
-    throw Error("DeclareContinuousState: system '" + name() + "' needs a positive state size, got 0");
+  CheckVectorSize(initial_value.size(), "DeclareContinuousState: the continuous state of system '" + name() + "'");
   if (!names.empty() && static_cast<int>(names.size()) != initial_value.size())
     throw Error("DeclareContinuousState: system '" + name() + "' gave " + std::to_string(names.size()) +
                 " state names for " + std::to_string(initial_value.size()) + " states");
@@ -176,13 +174,16 @@ void LeafSystem::DeclareContinuousState(const Vector& initial_value, std::vector
 void LeafSystem::DeclareDiscreteState(const Vector& initial_value) {
   if (num_discrete_states() > 0)
     throw Error("DeclareDiscreteState: system '" + name() + "' declared its discrete state twice");
-  if (initial_value.size() == 0)
-    throw Error("DeclareDiscreteState: system '" + name() + "' needs a positive state size, got 0");
+  CheckVectorSize(initial_value.size(), "DeclareDiscreteState: the discrete state of system '" + name() + "'");
   default_xd_ = initial_value;
   SystemAccess::set_num_discrete_states(*this, static_cast<int>(initial_value.size()));
 }
 
 ParameterIndex LeafSystem::DeclareNumericParameter(std::string name, const Vector& default_value) {
+  CheckName(name, "DeclareNumericParameter: system '" + this->name() + "': the parameter");
+  if (default_value.size() > limits::kMaxVectorSize)
+    CheckVectorSize(default_value.size(), "DeclareNumericParameter: parameter '" + name + "' of system '" +
+                                               this->name() + "'");
   for (const auto& p : parameters_)
     if (p.name == name)
       throw Error("DeclareNumericParameter: system '" + this->name() + "' already has a parameter '" + name + "'");

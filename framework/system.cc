@@ -2,6 +2,7 @@
 
 #include <blockwork/framework/context.h>
 #include <blockwork/framework/internal/access.h>
+#include <blockwork/framework/limits.h>
 
 #include <sstream>
 
@@ -47,11 +48,7 @@ ConstVectorMap OutputPort::Eval(const Context& context) const {
   return ConstVectorMap(buffer.data(), buffer.size());
 }
 
-System::System(std::string name) : name_(std::move(name)) {
-  if (name_.empty()) throw Error("System: a system needs a non-empty name");
-  if (name_.find_first_of("./ ") != std::string::npos)
-    throw Error("System '" + name_ + "': names may not contain '.', '/' or spaces");
-}
+System::System(std::string name) : name_(std::move(name)) { CheckName(name_, "System: the system"); }
 
 System::~System() = default;
 
@@ -123,9 +120,11 @@ const OutputPort& System::get_output_port() const {
 }
 
 InputPortIndex System::AddInputPort(std::string name, int size) {
-  if (size <= 0)
-    throw Error("DeclareInputPort: input port '" + name + "' of system '" + name_ +
-                "' must have a positive size, got " + std::to_string(size));
+  CheckName(name, "DeclareInputPort: system '" + name_ + "': the input port");
+  CheckVectorSize(size, "DeclareInputPort: input port '" + name + "' of system '" + name_ + "'");
+  if (num_input_ports() >= limits::kMaxPorts)
+    throw Error("DeclareInputPort: system '" + name_ + "' would have more than " +
+                std::to_string(limits::kMaxPorts) + " input ports (limits::kMaxPorts)");
   if (HasInputPort(name))
     throw Error("DeclareInputPort: system '" + name_ + "' already has an input port named '" + name + "'");
   InputPortIndex index(num_input_ports());
@@ -135,9 +134,11 @@ InputPortIndex System::AddInputPort(std::string name, int size) {
 
 OutputPortIndex System::AddOutputPort(std::string name, int size, std::vector<InputPortIndex> feedthrough,
                                       OutputCalc calc) {
-  if (size <= 0)
-    throw Error("DeclareVectorOutputPort: output port '" + name + "' of system '" + name_ +
-                "' must have a positive size, got " + std::to_string(size));
+  CheckName(name, "DeclareVectorOutputPort: system '" + name_ + "': the output port");
+  CheckVectorSize(size, "DeclareVectorOutputPort: output port '" + name + "' of system '" + name_ + "'");
+  if (num_output_ports() >= limits::kMaxPorts)
+    throw Error("DeclareVectorOutputPort: system '" + name_ + "' would have more than " +
+                std::to_string(limits::kMaxPorts) + " output ports (limits::kMaxPorts)");
   if (HasOutputPort(name))
     throw Error("DeclareVectorOutputPort: system '" + name_ + "' already has an output port named '" + name +
                 "'");

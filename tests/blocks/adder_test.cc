@@ -81,7 +81,7 @@ TEST(Adder, RejectsBadArguments) {
   EXPECT_THAT(ErrorOf([] { Adder("++", 0, "sum"); }),
               HasSubstr("Adder 'sum': parameter 'size' is 0; expected a size > 0"));
   EXPECT_THAT(ErrorOf([] { Adder(0, 2, "sum"); }),
-              HasSubstr("Adder 'sum': parameter 'num_inputs' is 0; expected at least one input"));
+              HasSubstr("Adder 'sum': parameter 'num_inputs' is 0; expected 1 to 4096 inputs (limits::kMaxPorts)"));
 }
 
 }  // namespace

@@ -201,5 +201,37 @@ TEST(BlockRegistry, OtherLibrariesRegisterTheirBlocks) {
   EXPECT_EQ(MakeBlock("test_doubler", "d2", {{"size", {3}}})->get_output_port().size(), 3);
 }
 
+// Every primitive type with a size, built by name with a size of -1, 2^20 + 1,
+// 10^9 or 2^31 - 1: a named error before anything that size is allocated,
+// never an Eigen assertion or std::bad_alloc.
+TEST(BlockRegistry, AbsurdSizesByNameAreNamedErrors) {
+  const BlockRegistry registry = BlockRegistry::WithPrimitiveBlocks();
+  int checked = 0;
+  for (const std::string& type : registry.type_names()) {
+    const BlockType& spec = registry.Get(type);
+    bool has_size = false;
+    for (const auto& p : spec.parameters) has_size = has_size || p.key == "size";
+    if (!has_size) continue;
+    for (double size : {-1.0, 1048577.0, 1e9, 2147483647.0}) {
+      ParameterMap numbers = spec.example_numbers;
+      numbers["size"] = {size};
+      std::string error = "(no error)";
+      try {
+        registry.Make(type, "b", numbers, spec.example_strings);
+      } catch (const Error& e) {
+        error = e.what();
+      } catch (const std::exception& e) {
+        error = std::string("not a blockwork::Error: ") + e.what();
+      }
+      EXPECT_THAT(error, HasSubstr("'b'")) << type << " size " << size << ": " << error;
+      EXPECT_THAT(error, ::testing::AnyOf(HasSubstr("parameter 'size'"), HasSubstr("would need"),
+                                          HasSubstr("(limits::kMaxVectorSize)"), HasSubstr("expected a size")))
+          << type << " size " << size << ": " << error;
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 9);
+}
+
 }  // namespace
 }  // namespace blockwork

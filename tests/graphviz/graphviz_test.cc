@@ -73,9 +73,9 @@ class OddNames : public LeafSystem {
   OddNames() : LeafSystem("odd{1}|<2>") {
     DeclareInputPort("a|b", 1);
     DeclareInputPort("<c>", 1);
-    DeclareInputPort("q\"uote", 1);
+    DeclareInputPort("{q}", 1);
     DeclareInputPort("back\\slash", 1);
-    DeclareVectorOutputPort("x y", 1, Feedthrough::None(), [](const Context&, VectorRef y) { y.setZero(); });
+    DeclareVectorOutputPort("x>y", 1, Feedthrough::None(), [](const Context&, VectorRef y) { y.setZero(); });
   }
 };
 
@@ -364,8 +364,9 @@ TEST(Graphviz, SanitizedIdsStayUnique) {
 TEST(Graphviz, EscapesRecordSpecialCharacters) {
   OddNames odd;
   const std::string dot = GetGraphvizString(odd);
-  EXPECT_TRUE(Contains(dot, "blk_odd_1___2_ [shape=Mrecord, label=\"{{<i0> a\\|b|<i1> \\<c\\>|<i2> q\\\"uote|"
-                            "<i3> back\\\\slash}|odd\\{1\\}\\|\\<2\\>|{<o0> x\\ y}}\"];"))
+  // (Quotes and spaces are refused in names now; record labels still escape them in titles.)
+  EXPECT_TRUE(Contains(dot, "blk_odd_1___2_ [shape=Mrecord, label=\"{{<i0> a\\|b|<i1> \\<c\\>|<i2> \\{q\\}|"
+                            "<i3> back\\\\slash}|odd\\{1\\}\\|\\<2\\>|{<o0> x\\>y}}\"];"))
       << dot;
 }
 

@@ -1,0 +1,153 @@
+// The name rule and the size and depth limits (framework/limits.h): a bad
+// name or an absurd size is a named error before anything is allocated.
+#include <blockwork/framework/diagram_builder.h>
+#include <blockwork/framework/limits.h>
+
+#include "framework/test_blocks.h"
+#include "support/allocation_counter.h"
+#include "support/error_of.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+namespace blockwork {
+namespace {
+
+using test::ErrorOf;
+using test::TestGain;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+TEST(NameRule, RefusesWhatPathsReserveAndWhatMessagesCannotShow) {
+  const std::string rule = " (a name is 1 to 255 bytes of UTF-8";
+  struct Case {
+    std::string name, why;
+  };
+  const std::vector<Case> refused = {
+      {"a.b", "it contains '.'"},           {"a/b", "it contains '/'"},
+      {"a[0]", "it contains '['"},          {"a]", "it contains ']'"},
+      {"a,b", "it contains ','"},           {"a->b", "it contains '->'"},
+      {"a b", "it contains whitespace"},    {"a\tb", "it contains a control character"},
+      {"a\nb", "it contains a control character"}, {"a\x7f", "it contains a control character"},
+      {"a\xc2\xa0" "b", "it contains whitespace"},  // U+00A0, no-break space
+      {"q'x", "it contains a quote"},       {"q\"x", "it contains a quote"},
+      {"q`x", "it contains a quote"},       {"bad\xff", "it is not valid UTF-8 (at byte 3)"},
+      {"\xc0\x80", "it is not valid UTF-8 (at byte 0)"},  // overlong NUL
+      {"\xed\xa0\x80", "it is not valid UTF-8 (at byte 0)"},  // a surrogate
+  };
+  for (const Case& c : refused) {
+    const std::string error = ErrorOf([&] { CheckName(c.name, "Test: the system"); });
+    EXPECT_THAT(error, StartsWith("Test: the system name '")) << c.name;
+    EXPECT_THAT(error, HasSubstr("' is invalid: " + c.why + rule)) << c.name;
+  }
+  // Control characters and invalid bytes are shown escaped, not raw.
+  EXPECT_THAT(ErrorOf([] { CheckName("a\nb", "T"); }), HasSubstr("T name 'a\\x0ab' is invalid"));
+  EXPECT_THAT(ErrorOf([] { CheckName("", "T"); }), StartsWith("T name is empty (a name is 1 to 255 bytes"));
+  EXPECT_THAT(ErrorOf([] { CheckName(std::string(256, 'a'), "T"); }), HasSubstr("it is 256 bytes long"));
+  for (const std::string& ok : std::vector<std::string>{"arm", "u0", "tau_j_meas", "a-b", "x>y", "odd{1}|<2>", "τ_j",
+                                                        "μ̂", std::string(255, 'a')})
+    EXPECT_EQ(ErrorOf([&] { CheckName(ok, "T"); }), "(no error)") << ok;
+}
+
+TEST(NameRule, AppliesToSystemsPortsExportsParametersAndDiagrams) {
+  class Named : public LeafSystem {
+   public:
+    Named(std::string name, std::string port, std::string parameter) : LeafSystem(std::move(name)) {
+      DeclareInputPort(std::move(port), 1);
+      if (!parameter.empty()) DeclareNumericParameter(std::move(parameter), Vector::Zero(1));
+    }
+  };
+  EXPECT_THAT(ErrorOf([] { Named("a.b", "u", ""); }), StartsWith("System: the system name 'a.b' is invalid"));
+  EXPECT_THAT(ErrorOf([] { Named("ok", "u\n", ""); }),
+              StartsWith("DeclareInputPort: system 'ok': the input port name 'u\\x0a' is invalid"));
+  EXPECT_THAT(ErrorOf([] { Named("ok", "u", "k.x"); }),
+              StartsWith("DeclareNumericParameter: system 'ok': the parameter name 'k.x' is invalid"));
+  EXPECT_THAT(ErrorOf([] { DiagramBuilder b("my diagram"); }),
+              StartsWith("DiagramBuilder: the diagram name 'my diagram' is invalid"));
+  DiagramBuilder b("d");
+  auto* g = b.AddSystem<TestGain>("g", 1, 1.0);
+  EXPECT_THAT(ErrorOf([&] { b.ExportInput(g->get_input_port(), "in put"); }),
+              StartsWith("ExportInput: diagram 'd': the input name 'in put' is invalid"));
+  EXPECT_THAT(ErrorOf([&] { b.ExportOutput(g->get_output_port(), "y\""); }),
+              StartsWith("ExportOutput: diagram 'd': the output name 'y\"' is invalid"));
+}
+
+// A port, a state of 2^30 entries, or 10^9 ports: refused before any
+// allocation of that size (the allocation counter sees at most a message).
+TEST(SizeLimits, AbsurdSizesAreRefusedBeforeTheyAreAllocated) {
+  class Sized : public LeafSystem {
+   public:
+    Sized(int port, int state, int ports) : LeafSystem("sized") {
+      if (port != 0) DeclareInputPort("u", port);
+      if (state != 0) DeclareContinuousState(state);
+      for (int i = 0; i < ports; ++i) DeclareInputPort("", 1);
+    }
+  };
+  EXPECT_EQ(ErrorOf([] { Sized(1 << 30, 0, 0); }),
+            "DeclareInputPort: input port 'u' of system 'sized' has size 1073741824, more than the limit of 1048576 "
+            "entries (limits::kMaxVectorSize)");
+  EXPECT_EQ(ErrorOf([] { Sized(-1, 0, 0); }),
+            "DeclareInputPort: input port 'u' of system 'sized' must have a positive size, got -1");
+  long allocations = test::CountAllocations([] { ErrorOf([] { Sized(0, 1 << 30, 0); }); });
+  EXPECT_LT(allocations, 20);  // the message's strings, never 8 GiB
+  EXPECT_EQ(ErrorOf([] { Sized(0, 1 << 30, 0); }),
+            "DeclareContinuousState: the continuous state of system 'sized' has size 1073741824, more than the "
+            "limit of 1048576 entries (limits::kMaxVectorSize)");
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(ErrorOf([] { Sized(0, 0, 1000000000); }),
+            "DeclareInputPort: system 'sized' would have more than 4096 input ports (limits::kMaxPorts)");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
+}
+
+TEST(SizeLimits, AContextOfMoreThanTheLimitIsRefusedAtBuild) {
+  // Four states of 2^20 entries fill the limit of 2^22 exactly; one more
+  // output entry is one too many. (Each block allocates its 8 MiB default state.)
+  class Big : public LeafSystem {
+   public:
+    Big(std::string name, int outputs) : LeafSystem(std::move(name)) {
+      DeclareContinuousState(limits::kMaxVectorSize);
+      if (outputs > 0)
+        DeclareVectorOutputPort("y", outputs, Feedthrough::None(), [](const Context&, VectorRef y) { y.setZero(); });
+    }
+
+   private:
+    void DoCalcTimeDerivatives(const Context&, VectorRef xdot) const override { xdot.setZero(); }
+  };
+  DiagramBuilder full("full");
+  for (int i = 0; i < 4; ++i) full.AddSystem<Big>("b" + std::to_string(i), 0);
+  EXPECT_EQ(full.Build()->num_continuous_states(), 1 << 22);
+  DiagramBuilder over("over");
+  for (int i = 0; i < 3; ++i) over.AddSystem<Big>("b" + std::to_string(i), 0);
+  over.AddSystem<Big>("b3", 1);
+  EXPECT_EQ(ErrorOf([&] { over.Build(); }),
+            "Build: system 'over' needs 4194305 numbers in a context (4194304 continuous states, 0 discrete states, 0 "
+            "parameters, 1 outputs), more than the limit of 4194304 (limits::kMaxContextEntries)");
+}
+
+TEST(DepthLimit, NestingBeyondTheLimitIsRefusedAtBuild) {
+  std::unique_ptr<Diagram> d;
+  {
+    DiagramBuilder b("level1");
+    b.AddSystem<TestGain>("g", 1, 1.0);
+    b.ExportInput(b.GetInputPortByName("g.u0"), "u");
+    d = b.Build();
+  }
+  for (int level = 2; level <= limits::kMaxDiagramDepth; ++level) {
+    DiagramBuilder b("level" + std::to_string(level));
+    b.AddSystem(std::move(d));
+    b.ExportInput(b.GetInputPortByName("level" + std::to_string(level - 1) + ".u"), "u");
+    d = b.Build();
+  }
+  EXPECT_EQ(d->leaves().size(), 1u);
+  DiagramBuilder b("level1001");
+  b.AddSystem(std::move(d));
+  b.ExportInput(b.GetInputPortByName("level1000.u"), "u");
+  EXPECT_EQ(ErrorOf([&] { b.Build(); }),
+            "Build: diagram 'level1001' would nest diagrams 1001 levels deep, more than the limit of 1000 "
+            "(limits::kMaxDiagramDepth)");
+}
+
+}  // namespace
+}  // namespace blockwork
