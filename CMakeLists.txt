@@ -12,6 +12,7 @@ option(BLOCKWORK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BLOCKWORK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(BLOCKWORK_BUILD_EXAMPLES "Build the examples" ON)
 option(BLOCKWORK_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(BLOCKWORK_SANITIZE_THREAD "Build with ThreadSanitizer (scripts/test.sh builds the framework tests so)" OFF)
 # Debian 12's SUNDIALS has KLU. Without it the KLU tests accept the "built
 # without KLU" error, so scripts/test.sh requires it: a broken detection
 # fails the configure step instead of passing those tests vacuously.
@@ -25,9 +26,16 @@ find_package(SUNDIALS REQUIRED)
 find_package(Boost 1.71 REQUIRED)  # Boost.Graph is header-only
 
 set(BLOCKWORK_WARNINGS -Wall -Wextra -Wpedantic)
+if(BLOCKWORK_SANITIZE AND BLOCKWORK_SANITIZE_THREAD)
+  message(FATAL_ERROR "BLOCKWORK_SANITIZE and BLOCKWORK_SANITIZE_THREAD exclude each other: use two build folders")
+endif()
 if(BLOCKWORK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(BLOCKWORK_SANITIZE_THREAD)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 include(GNUInstallDirs)

@@ -25,6 +25,11 @@ class ContextAccess;
 
 /// Everything about a system that changes: time, state, parameters, fixed
 /// inputs and the values computed from them (see the file comment).
+///
+/// A context refers to the system that created it, which must outlive it
+/// (system(), Clone() and every evaluation read it). A context is used by
+/// one thread at a time; contexts of one system are independent of each
+/// other and may be used in parallel threads.
 class Context {
  public:
   Context(const Context&) = delete;

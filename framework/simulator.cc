@@ -13,6 +13,7 @@
 #include <blockwork/framework/sundials/integrator.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -32,6 +33,24 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 class Simulator::Impl final : public internal::OdeProblem {
  public:
+  /// Marks the simulator busy for one Initialize or AdvanceTo call; a second
+  /// call while it is (another thread, or a handler calling back) throws.
+  class Busy {
+   public:
+    Busy(Impl& impl, const char* caller) : impl_(impl) {
+      if (impl_.busy_.exchange(true, std::memory_order_acquire))
+        throw Error(std::string("Simulator::") + caller +
+                    ": the simulator is already running Initialize or AdvanceTo (in another thread, or a handler "
+                    "or monitor called back into it); use one thread at a time per Simulator and its Context");
+    }
+    ~Busy() { impl_.busy_.store(false, std::memory_order_release); }
+    Busy(const Busy&) = delete;
+    Busy& operator=(const Busy&) = delete;
+
+   private:
+    Impl& impl_;
+  };
+
   Impl(const System& system, Context& context, const SimulatorConfig& config);
 
   void Initialize();
@@ -109,6 +128,7 @@ class Simulator::Impl final : public internal::OdeProblem {
   bool at_final_{false};  // ProcessEventsAt runs at AdvanceTo's final time
   long steps_since_event_{0};
   std::exception_ptr pending_;  // an evaluation's error, to rethrow outside SUNDIALS
+  std::atomic<bool> busy_{false};
   // The first EventStatus::ReachedTermination not yet returned by AdvanceTo.
   bool termination_pending_{false};
   std::string termination_reason_, termination_block_;
@@ -599,7 +619,14 @@ const SimulatorStats& Simulator::stats() const { return impl_->stats(); }
 std::optional<LinearSolverKind> Simulator::linear_solver() const { return impl_->linear_solver(); }
 const Vector& Simulator::absolute_tolerances() const { return impl_->absolute_tolerances(); }
 void Simulator::set_monitor(Monitor monitor) { impl_->set_monitor(std::move(monitor)); }
-void Simulator::Initialize() { impl_->Initialize(); }
-SimulationResult Simulator::AdvanceTo(double t_final) { return impl_->AdvanceTo(t_final); }
+void Simulator::Initialize() {
+  Impl::Busy busy(*impl_, "Initialize");
+  impl_->Initialize();
+}
+
+SimulationResult Simulator::AdvanceTo(double t_final) {
+  Impl::Busy busy(*impl_, "AdvanceTo");
+  return impl_->AdvanceTo(t_final);
+}
 
 }  // namespace blockwork

@@ -61,6 +61,12 @@ struct SimulationResult {
 
 /// Integrates a system and runs its events on a context it owns (see the
 /// file comment and docs/simulator.md).
+///
+/// Threads and lifetimes: one thread at a time per Simulator and its
+/// Context (a second Initialize or AdvanceTo while one runs throws). Several
+/// simulators may share one Diagram in parallel threads: a built diagram is
+/// immutable, and everything that changes is in each simulator's context.
+/// The system must outlive the simulator and its context.
 class Simulator {
  public:
   /// Creates a default context for `system`. The simulator keeps a

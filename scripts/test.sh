@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds and runs every test: a Release build, then the same suite under
-# AddressSanitizer + UndefinedBehaviorSanitizer in a separate build folder.
+# AddressSanitizer + UndefinedBehaviorSanitizer in a separate build folder,
+# then the framework's tests under ThreadSanitizer.
 #   scripts/test.sh          everything (what CI runs)
 #   scripts/test.sh --fast   Release build only, for everyday work
 set -euo pipefail
@@ -26,4 +27,14 @@ if [ "$fast" -eq 0 ]; then
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   (cd build-asan && ctest --output-on-failure -j"$jobs" -LE no_sanitizer)
+
+  # ThreadSanitizer: the framework's test programs only (the thread rules,
+  # docs/hardening.md "Limits and rules"); nothing else needs a threaded build.
+  cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+        -DBLOCKWORK_SANITIZE_THREAD=ON -DBLOCKWORK_REQUIRE_KLU=ON \
+        -DBLOCKWORK_BUILD_BENCHMARKS=OFF -DBLOCKWORK_BUILD_EXAMPLES=OFF
+  cmake --build build-tsan -j"$jobs" --target framework_tests simulator_tests
+  export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
+  build-tsan/tests/framework_tests
+  build-tsan/tests/simulator_tests
 fi

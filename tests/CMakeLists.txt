@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
 include(GoogleTest)
 
 # One test program per folder of tests/ (tests/<area>/*.cc -> <area>_tests),
@@ -23,9 +24,11 @@ foreach(area IN LISTS areas)
   add_executable(${name} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cc)
   # Framework-level tests depend on the framework alone.
   if(area STREQUAL "framework" OR area STREQUAL "simulator" OR area STREQUAL "randomized" OR area STREQUAL "graphviz")
-    target_link_libraries(${name} PRIVATE blockwork::framework GTest::gmock GTest::gtest GTest::gtest_main)
+    target_link_libraries(${name} PRIVATE blockwork::framework GTest::gmock GTest::gtest GTest::gtest_main
+                                          Threads::Threads)
   else()
-    target_link_libraries(${name} PRIVATE ${BLOCKWORK_TEST_LIBS} GTest::gmock GTest::gtest GTest::gtest_main)
+    target_link_libraries(${name} PRIVATE ${BLOCKWORK_TEST_LIBS} GTest::gmock GTest::gtest GTest::gtest_main
+                                          Threads::Threads)
   endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE ${BLOCKWORK_WARNINGS})

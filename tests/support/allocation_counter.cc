@@ -8,8 +8,8 @@ std::atomic<long> g_allocation_count{0};
 std::atomic<bool> g_allocation_counting{false};
 }  // namespace blockwork::test
 
-#if defined(__SANITIZE_ADDRESS__)
-// AddressSanitizer replaces malloc; count operator new only.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+// AddressSanitizer and ThreadSanitizer replace malloc; count operator new only.
 namespace blockwork::test {
 const bool kCountsMalloc = false;
 }
