@@ -265,7 +265,14 @@ void Diagram::ComputeSchedule() {
     std::reverse(cycle.begin(), cycle.end());
     std::ostringstream os;
     os << "Build: diagram '" << name() << "' has an algebraic loop: ";
-    for (Vertex v : cycle) os << vertex_name(v) << " -> ";
+    constexpr std::size_t kShown = 40;  // a loop through 10,000 blocks must not make a 200 KB message
+    for (std::size_t k = 0; k < cycle.size(); ++k) {
+      if (cycle.size() > kShown + 1 && k == kShown - 1) {
+        os << "... (" << cycle.size() - kShown << " more) ... -> ";
+        k = cycle.size() - 1;
+      }
+      os << vertex_name(cycle[k]) << " -> ";
+    }
     os << vertex_name(cycle.front())
        << ". Every output on this path reads an input directly; break the loop with a block that has "
           "state, or check whether a block declares more feedthrough than it uses.";

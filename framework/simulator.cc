@@ -29,6 +29,9 @@ using internal::SystemAccess;
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEps = std::numeric_limits<double>::epsilon();
+// SUNDIALS cannot step an interval this short: its products of the interval
+// and the step underflow (measured: every integrator fails below 1.6e-162).
+constexpr double kMinInterval = 1e-150;
 }  // namespace
 
 class Simulator::Impl final : public internal::OdeProblem {
@@ -90,6 +93,7 @@ class Simulator::Impl final : public internal::OdeProblem {
   void DetectExternalChanges();
   void CheckOutputsFinite(double t, bool evaluated);
   [[noreturn]] void ThrowStepFailure(int flag, double t_from, double t_stop);
+  [[noreturn]] void ThrowIntervalTooShort(double t, double t_stop, double t_final) const;
 
   const System& system_;
   Context& context_;
@@ -127,6 +131,7 @@ class Simulator::Impl final : public internal::OdeProblem {
   bool need_reinit_{false};
   bool at_final_{false};  // ProcessEventsAt runs at AdvanceTo's final time
   long steps_since_event_{0};
+  bool saw_non_finite_{false};  // a derivative was NaN/Inf since the last event (check_finite off)
   std::exception_ptr pending_;  // an evaluation's error, to rethrow outside SUNDIALS
   std::atomic<bool> busy_{false};
   // The first EventStatus::ReachedTermination not yet returned by AdvanceTo.
@@ -176,7 +181,11 @@ int Simulator::Impl::Derivatives(double t, const double* x, double* xdot, bool p
     context_.SetTime(t);
     VectorMap d(xdot, nx_);
     system_.CalcTimeDerivatives(context_, d);
-    if (config_.check_finite && !probe && !d.allFinite()) {
+    if (!probe && !d.allFinite()) {
+      if (!config_.check_finite) {
+        saw_non_finite_ = true;  // for the max_steps message
+        return 0;
+      }
       pending_ = std::make_exception_ptr(
           Error(internal::NonFiniteDerivativeMessage(system_, context_, t, ConstVectorMap(xdot, nx_))));
       return -1;
@@ -256,6 +265,18 @@ void Simulator::Impl::ThrowStepFailure(int flag, double t_from, double t_stop) {
   throw Error("Simulator (" + to_string(config_.integrator) + ") failed at t = " + Num(t_fail) +
               " (stepping from t = " + Num(t_from) + " toward " + Num(t_stop) +
               "): " + integrator_->DescribeFlag(flag));
+}
+
+void Simulator::Impl::ThrowIntervalTooShort(double t, double t_stop, double t_final) const {
+  std::string which = "the final time " + Num(t_final);
+  for (const Update& u : updates_)
+    if (u.next == t_stop && t_stop < t_final)
+      which = "the next sample of the periodic discrete update of block '" + system_.leaves()[u.leaf]->path_name() +
+              "' (period " + Num(u.timing.period) + ")";
+  throw Error("Simulator::AdvanceTo(" + Num(t_final) + "): the interval from t = " + Num(t) + " to " + which +
+              " is " + Num(t_stop - t, 3) + " s, below the " + Num(kMinInterval, 3) +
+              " s the integrator can step (a time this close is below its resolution); choose a later final time or a "
+              "longer period");
 }
 
 void Simulator::Impl::CheckOutputsFinite(double t, bool evaluated) {
@@ -527,6 +548,7 @@ SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
   DetectExternalChanges();
   schedule_.CheckFirings(t, t_final, config_.max_events);
   steps_since_event_ = 0;
+  saw_non_finite_ = false;
   SimulationResult result;
   while (t < t_final && !termination_pending_) {  // a termination at Initialize returns at once
     const double t_stop = std::min(schedule_.NextEventTime(integrator_ != nullptr), t_final);
@@ -534,6 +556,7 @@ SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
     // Two event times within roundoff of each other: SUNDIALS refuses to
     // step that far; treat it as the same instant.
     const bool too_close = t_stop - t <= 4 * kEps * std::max(std::abs(t), std::abs(t_stop));
+    if (integrator_ && !too_close && t_stop - t < kMinInterval) ThrowIntervalTooShort(t, t_stop, t_final);
     if (integrator_ && !too_close) {
       if (need_reinit_) RestartIntegrator();
       double t_ret = t;
@@ -562,10 +585,17 @@ SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
           break;
         }
       }
-      if (++steps_since_event_ > config_.max_steps)
+      if (++steps_since_event_ > config_.max_steps) {
+        // With the finite checks off, a NaN or Inf in the state or in a
+        // derivative evaluated since the last event is the likelier cause.
+        const bool non_finite = saw_non_finite_ || (nx_ > 0 && !context_.continuous_state().allFinite());
         throw Error("Simulator: more than SimulatorConfig.max_steps = " + std::to_string(config_.max_steps) +
                     " integrator steps without an event, at t = " + Num(t_ret) +
-                    " (a stiff system under a non-stiff integrator? raise max_steps or use bdf/esdirk)");
+                    (non_finite ? " (the continuous state or its derivative is not finite: a NaN or Inf, not "
+                                  "stiffness, stalls the integrator; SimulatorConfig.check_finite = true names where it "
+                                  "was born)"
+                                : " (a stiff system under a non-stiff integrator? raise max_steps or use bdf/esdirk)"));
+      }
       t = t_ret;
     } else {
       // Nothing to integrate (or no time to integrate over): jump.
@@ -574,7 +604,10 @@ SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
       if (integrator_) need_reinit_ = true;
     }
     // At the final time, a sample that k * period rounds just above it is due (docs/simulator.md).
-    if (ProcessEventsAt(t, root_found, t == t_final)) steps_since_event_ = 0;
+    if (ProcessEventsAt(t, root_found, t == t_final)) {
+      steps_since_event_ = 0;
+      saw_non_finite_ = false;
+    }
     if (termination_pending_) break;
     if (monitor_) {
       MonitorStatus status = monitor_(context_);

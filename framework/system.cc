@@ -4,13 +4,16 @@
 #include <blockwork/framework/internal/access.h>
 #include <blockwork/framework/limits.h>
 
+#include <algorithm>
 #include <sstream>
 
 namespace blockwork {
 
-std::string QuoteList(const std::vector<std::string>& names) {
+std::string QuoteList(const std::vector<std::string>& names, std::size_t max_items) {
   std::ostringstream os;
-  for (size_t i = 0; i < names.size(); ++i) os << (i ? ", '" : "'") << names[i] << "'";
+  const std::size_t shown = std::min(names.size(), max_items);
+  for (size_t i = 0; i < shown; ++i) os << (i ? ", '" : "'") << names[i] << "'";
+  if (shown < names.size()) os << " ... and " << names.size() - shown << " more";
   if (names.empty()) os << "(none)";
   return os.str();
 }
@@ -150,8 +153,11 @@ OutputPortIndex System::AddOutputPort(std::string name, int size, std::vector<In
 
 void System::ValidateContext(const Context& context, const char* caller) const {
   if (&context.system() == this) return;
-  std::string msg = std::string(caller) + ": the context was created by system '" +
-                    context.system().path_name() + "', not by system '" + path_name() + "'";
+  const std::string theirs = context.system().path_name(), ours = path_name();
+  std::string msg = theirs == ours ? std::string(caller) + ": the context was created by another system with the same "
+                                                          "path '" + ours + "' (two different systems of that name)"
+                                   : std::string(caller) + ": the context was created by system '" + theirs +
+                                         "', not by system '" + ours + "'";
   if (context.is_root() && context.system().is_diagram() && !is_diagram())
     msg += "; for a block inside a diagram pass diagram_context.GetSubsystemContext(block)";
   else if (!context.is_root())

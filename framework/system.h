@@ -198,7 +198,8 @@ class System {
   std::vector<const LeafSystem*> leaves_;
 };
 
-/// Joins names for messages: "'a', 'b', 'c'" ("(none)" for no names).
-std::string QuoteList(const std::vector<std::string>& names);
+/// Joins names for messages: "'a', 'b', 'c'" ("(none)" for no names); after
+/// `max_items` of them, "... and N more".
+std::string QuoteList(const std::vector<std::string>& names, std::size_t max_items = 20);
 
 }  // namespace blockwork

@@ -149,5 +149,33 @@ TEST(DepthLimit, NestingBeyondTheLimitIsRefusedAtBuild) {
             "(limits::kMaxDiagramDepth)");
 }
 
+// Messages stay readable at any size: a loop through 10,000 blocks and
+// 10,000 unconnected inputs list their first items and how many more.
+TEST(Messages, LongListsAreCutWithACount) {
+  DiagramBuilder loop("loop");
+  for (int i = 0; i < 10000; ++i) loop.AddSystem<TestGain>("g" + std::to_string(i), 1, 1.0);
+  for (int i = 0; i < 10000; ++i)
+    loop.Connect("g" + std::to_string(i) + ".y0", "g" + std::to_string((i + 1) % 10000) + ".u0");
+  const std::string message = ErrorOf([&] { loop.Build(); });
+  EXPECT_LT(message.size(), 2000u);
+  EXPECT_THAT(message, StartsWith("Build: diagram 'loop' has an algebraic loop: g"));
+  EXPECT_THAT(message, HasSubstr(" -> ... (19960 more) ... -> "));
+  DiagramBuilder open("open");
+  for (int i = 0; i < 10000; ++i) open.AddSystem<TestGain>("g" + std::to_string(i), 1, 1.0);
+  const std::string unconnected = ErrorOf([&] { open.Build(); });
+  EXPECT_LT(unconnected.size(), 1000u);
+  EXPECT_THAT(unconnected, HasSubstr("has 10000 unconnected input port(s): 'g0.u0', 'g1.u0'"));
+  EXPECT_THAT(unconnected, HasSubstr(" ... and 9980 more; connect each one"));
+}
+
+TEST(Messages, TwoSystemsWithTheSamePathAreToldApart) {
+  TestGain a("d", 1, 1.0), b("d", 1, 2.0);
+  auto context = a.CreateDefaultContext();
+  Vector out(1);
+  EXPECT_EQ(ErrorOf([&] { b.CalcOutput(*context, OutputPortIndex(0), out); }),
+            "CalcOutput: the context was created by another system with the same path 'd' (two different systems "
+            "of that name)");
+}
+
 }  // namespace
 }  // namespace blockwork

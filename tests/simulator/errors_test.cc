@@ -251,5 +251,28 @@ TEST(SimulatorErrors, StatisticsSurviveAThrowAfterRestarts) {
   EXPECT_GT(s.rhs_evals, before.rhs_evals);
 }
 
+// With the finite checks off, a NaN stalls the integrator until max_steps:
+// the message then says the state is not finite instead of blaming stiffness.
+TEST(SimulatorErrors, MaxStepsWithANonFiniteStateSaysSo) {
+  class GoesNan : public LeafSystem {
+   public:
+    GoesNan() : LeafSystem("nan") { DeclareContinuousState(Vector::Ones(1)); }
+
+   private:
+    void DoCalcTimeDerivatives(const Context& c, VectorRef xdot) const override {
+      xdot(0) = c.time() > 0.5 ? std::numeric_limits<double>::quiet_NaN() : 1.0;
+    }
+  } block;
+  SimulatorConfig config;
+  config.check_finite = false;
+  config.integrator = IntegratorKind::kArkodeErk;
+  config.max_steps = 50;
+  Simulator sim(block, config);
+  const std::string error = ErrorOf([&] { sim.AdvanceTo(10.0); });
+  EXPECT_THAT(error, HasSubstr("Simulator: more than SimulatorConfig.max_steps = 50 integrator steps without an event"));
+  EXPECT_THAT(error, HasSubstr("the continuous state or its derivative is not finite: a NaN or Inf, not stiffness, "
+                               "stalls the integrator; SimulatorConfig.check_finite = true names where it was born"));
+}
+
 }  // namespace
 }  // namespace blockwork::simtest

@@ -170,5 +170,26 @@ TEST(SimulatorMisuse, AFixedInputChangedBetweenCallsRestartsTheIntegrator) {
   EXPECT_NEAR(sim.get_context().continuous_state()(0), 1.0 - std::exp(-1.0), 1e-9);
 }
 
+// SUNDIALS cannot step an interval below ~1.6e-162 (it says "tstop is
+// behind current t"): the simulator names which value is too close.
+TEST(SimulatorMisuse, AnIntervalBelowTheIntegratorsResolutionNamesTheValue) {
+  LinearOde ode("decay", Matrix::Constant(1, 1, -1.0), Vector::Ones(1));
+  Simulator sim(ode);
+  EXPECT_EQ(ErrorOf([&] { sim.AdvanceTo(1e-300); }),
+            "Simulator::AdvanceTo(1e-300): the interval from t = 0 to the final time 1e-300 is 1e-300 s, below the "
+            "1e-150 s the integrator can step (a time this close is below its resolution); choose a later final time "
+            "or a longer period");
+  sim.AdvanceTo(1e-100);  // far enough: integrated
+  EXPECT_EQ(sim.get_context().time(), 1e-100);
+  DiagramBuilder b("d");
+  b.AddSystem<LinearOde>("decay", Matrix::Constant(1, 1, -1.0), Vector::Ones(1));
+  b.AddSystem<DiscreteAffine>("tick", 1.0, 1.0, 0.0, 1e-300);
+  auto d = b.Build();
+  Simulator with_tick(*d);
+  EXPECT_THAT(ErrorOf([&] { with_tick.AdvanceTo(5e-300); }),
+              HasSubstr("the interval from t = 0 to the next sample of the periodic discrete update of block "
+                        "'d/tick' (period 1e-300) is 1e-300 s, below the 1e-150 s"));
+}
+
 }  // namespace
 }  // namespace blockwork::simtest
