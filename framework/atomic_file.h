@@ -6,6 +6,16 @@
 // processes of a parameter sweep writing into one folder never share a
 // temporary. On failure the temporary is removed and a blockwork::Error
 // says "<who>: cannot write '<path>': <what failed> (<system reason>)".
+// An empty or all-blank path, or one that names a folder ("out/"), is an
+// error before anything is written.
+//
+// Interruption. While a temporary file is being written its path is in a
+// fixed-size, lock-free registry, and RemovePendingTemporaries() unlinks
+// every registered one using nothing but atomic loads and unlink(2), so a
+// program's SIGINT/SIGTERM handler may call it. The library installs no
+// signal handler and changes no signal mask: that is the program's choice
+// (examples/paper_reproduction installs one that removes the temporaries
+// and exits with 128 + the signal; docs/hardening.md, "Run directories").
 #pragma once
 
 #include <string>
@@ -14,5 +24,40 @@ namespace blockwork {
 
 void WriteFileAtomically(const std::string& path, const std::string& text,
                          const std::string& who = "WriteFileAtomically");
+
+/// Unlinks every temporary file that is being written right now (by
+/// WriteFileAtomically, or registered with PendingTemporary), in any thread.
+/// Async-signal-safe: made for a signal handler that then ends the process
+/// (the writers are not told; a write that goes on after this fails or
+/// renames nothing). At most kMaxPendingTemporaries are registered at once
+/// and each path must be shorter than kMaxPendingTemporaryPath bytes; a
+/// write beyond either limit still happens, unregistered.
+void RemovePendingTemporaries() noexcept;
+
+constexpr int kMaxPendingTemporaries = 64;
+constexpr int kMaxPendingTemporaryPath = 4096;
+
+/// A temporary file made beside `target` for someone else to fill (a child
+/// program's output, e.g. `dot -o`): the constructor creates it empty, with a
+/// unique name (".<name>.tmp.<pid>.<random>", O_EXCL) and registers it for
+/// RemovePendingTemporaries; Commit() renames it over the target; the
+/// destructor removes it unless committed. Throws blockwork::Error (naming
+/// `who`, the target and the reason) when it cannot be created or renamed.
+class PendingTemporary {
+ public:
+  PendingTemporary(const std::string& target, const std::string& who);
+  ~PendingTemporary();
+  PendingTemporary(const PendingTemporary&) = delete;
+  PendingTemporary& operator=(const PendingTemporary&) = delete;
+
+  const std::string& path() const { return path_; }
+  void Commit();
+
+ private:
+  std::string target_, who_, path_;
+  int slot_{-1};
+  unsigned generation_{0};
+  bool committed_{false};
+};
 
 }  // namespace blockwork
