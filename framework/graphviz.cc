@@ -2,6 +2,7 @@
 
 #include <blockwork/framework/diagram.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <sstream>
@@ -57,7 +58,16 @@ std::string EscapeText(const std::string& text) {
   return s;
 }
 
-std::string Indent(int level) { return std::string(2 * static_cast<size_t>(level), ' '); }
+// Indentation shows the nesting of the first levels only: deeper lines are
+// indented as level kMaxIndentLevel, so a line's length never grows with the
+// depth (the text stays linear in the size of the diagram).
+constexpr int kMaxIndentLevel = 16;
+std::string Indent(int level) { return std::string(2 * static_cast<size_t>(std::min(level, kMaxIndentLevel)), ' '); }
+
+// Longest id made from a path ("outer__inner__leaf"); a longer one is replaced
+// by a short one ("s<k>", k the system's number in pre-order), so ids, and
+// the lines that repeat them, do not grow with the depth either.
+constexpr size_t kMaxPathId = 64;
 
 bool InputFeedsThrough(const InputPort& input) {
   const System& s = input.system();
@@ -88,10 +98,12 @@ class DotWriter {
   bool expanded(const System& s) const { return expanded_.at(&s); }
   const std::string& id(const System& s) const { return ids_.at(&s); }
 
-  // Ids in pre-order: "outer__inner__leaf", made unique by a numeric suffix
-  // if sanitizing merged two names. Only the traversal order decides them.
+  // Ids in pre-order: "outer__inner__leaf" (or "s<k>" when that would be
+  // longer than kMaxPathId), made unique by a numeric suffix if sanitizing
+  // merged two names. Only the traversal order decides them.
   void AssignIds(const System& s, const std::string& parent_id, int depth) {
     std::string base = parent_id.empty() ? Sanitize(s.name()) : parent_id + "__" + Sanitize(s.name());
+    if (base.size() > kMaxPathId) base = "s" + std::to_string(ids_.size());
     std::string unique = base;
     for (int k = 2; used_.count(unique) > 0; ++k) unique = base + "_" + std::to_string(k);
     used_.insert(unique);

@@ -21,9 +21,11 @@
 //   were made.
 //
 // Output is deterministic: ids come from the system paths (sanitized to
-// [A-Za-z0-9_], made unique in traversal order), never from addresses, and
-// the traversal follows the builders' insertion order. The function returns
-// text only; it never runs `dot`.
+// [A-Za-z0-9_], made unique in traversal order; a path longer than 64
+// characters gives a short id "s<k>" instead), never from addresses, and
+// the traversal follows the builders' insertion order. The text is linear
+// in the size of the diagram at any depth (bounded ids and indentation).
+// The function returns text only; it never runs `dot`.
 #pragma once
 
 #include <blockwork/framework/system.h>
@@ -32,13 +34,20 @@
 
 namespace blockwork {
 
+/// GraphvizOptions::max_depth by default: every diagram nested less deeply
+/// is drawn whole, deeper nesting is folded. Graphviz's `dot` (2.43) lays
+/// out 100 nested clusters in 0.2 s and fails ("trouble in init_rank", then
+/// a crash) from 256 on (docs/graphviz.md).
+constexpr int kGraphvizDefaultMaxDepth = 100;
+
 /// What GetGraphvizString draws.
 struct GraphvizOptions {
   /// How many diagram levels are drawn expanded; -1 means all. The root is at
   /// depth 0, its children at depth 1, ...; a diagram at depth == max_depth is
   /// drawn as one record block listing its exported ports (so 0 draws the
-  /// root as a single block).
-  int max_depth{-1};
+  /// root as a single block). The default folds only nesting deeper than
+  /// any hand-made diagram, which `dot` could not lay out.
+  int max_depth{kGraphvizDefaultMaxDepth};
   /// Marks direct-feedthrough paths. Every record gets a note listing which
   /// inputs each output reads directly ("u -> y"), and an edge is drawn bold
   /// red when the value it carries reaches an output in the same evaluation:
