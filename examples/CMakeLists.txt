@@ -36,6 +36,25 @@ if(BLOCKWORK_BUILD_TESTS)
   else()
     message(STATUS "gnuplot not found: test paper_figures_without_observer not registered (scripts/setup.sh installs it)")
   endif()
+  # Every file the program writes (figures, SVG views, --all-variants'
+  # folders) lands inside --out, also for a folder name with a quote.
+  find_program(BLOCKWORK_DOT dot)
+  if(BLOCKWORK_GNUPLOT AND BLOCKWORK_DOT)
+    add_test(NAME paper_reproduction_writes_inside_out
+             COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:paper_reproduction>
+                     -DWORK=${PROJECT_BINARY_DIR}/inside_out_test -P ${CMAKE_CURRENT_SOURCE_DIR}/inside_out_test.cmake)
+  else()
+    message(STATUS "gnuplot or dot not found: test paper_reproduction_writes_inside_out not registered")
+  endif()
+  # tests/hardening/run_directory_test.cc starts the program (signals, the
+  # run directory): hardening_tests, made in tests/ after this folder, is
+  # built with it, so ctest never runs a stale program.
+  function(blockwork_hardening_needs_paper_reproduction)
+    if(TARGET hardening_tests)
+      add_dependencies(hardening_tests paper_reproduction)
+    endif()
+  endfunction()
+  cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL blockwork_hardening_needs_paper_reproduction)
 endif()
 
 # The examples of docs/examples.md. Each checks its numbers (against a closed

@@ -6,6 +6,8 @@
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 file(WRITE ${WORK}/a_file "not a folder\n")
+# The program runs in an empty folder of its own: nothing may appear there.
+file(MAKE_DIRECTORY ${WORK}/cwd)
 
 # Runs the program with a short, figure-less run's options followed by ARGN
 # (a later option overrides an earlier one), and expects exit status `code`
@@ -13,7 +15,7 @@ file(WRITE ${WORK}/a_file "not a folder\n")
 function(expect_failure code expected)
   file(REMOVE_RECURSE ${WORK}/out)
   execute_process(COMMAND ${PROGRAM} --no-figures --t-final 0.01 --out ${WORK}/out ${ARGN}
-                  RESULT_VARIABLE r OUTPUT_VARIABLE out ERROR_VARIABLE err)
+                  WORKING_DIRECTORY ${WORK}/cwd RESULT_VARIABLE r OUTPUT_VARIABLE out ERROR_VARIABLE err)
   string(JOIN " " what paper_reproduction ${ARGN})
   if(NOT r STREQUAL "${code}")
     message(FATAL_ERROR "${what}: exit status '${r}', expected ${code}; stderr:\n${err}")
@@ -46,6 +48,26 @@ expect_failure(2 "--integrator foo is invalid: Unknown integrator 'foo'; valid n
 expect_failure(2 "--variant nope is invalid: must be one of 'nominal', " --variant nope)
 expect_failure(2 "--force-repeats 1.5 is invalid: must be an integer >= 1" --force-repeats 1.5)
 expect_failure(2 "--bogus" --bogus)
+# An output folder that is no name: empty or blank (an unset or mistyped
+# shell variable), or the next option taken for the value (`--out $DIR
+# --no-figures` with DIR unset). Refused, naming the option; nothing written.
+expect_failure(2 "--out '  ' is invalid: must name a folder (it is blank)" --out "  ")
+expect_failure(2 "--out '	' is invalid: must name a folder (it is blank)" --out "	")
+expect_failure(2 "--out --no-figures is invalid: must name a folder, not an option" --out --no-figures)
+expect_failure(2 "--out -x is invalid: must name a folder, not an option (write ./-x" --out=-x)
+expect_failure(2 "--scripts '  ' is invalid: must name a folder (it is blank)" --scripts "  ")
+expect_failure(2 "--check '  ' is invalid: must name a folder (it is blank)" --check "  ")
+# --check of a folder that holds no run: exit status 1, and why.
+expect_failure(1 "is not one complete run: no completion marker 'run.json'" --check ${WORK})
+execute_process(COMMAND ${PROGRAM} --no-figures --t-final 0.01 --out ""
+                WORKING_DIRECTORY ${WORK}/cwd RESULT_VARIABLE r ERROR_VARIABLE err)
+if(NOT r EQUAL 2 OR NOT err MATCHES "^paper_reproduction: --out '' is invalid: must name a folder")
+  message(FATAL_ERROR "--out '': exit status ${r}, expected 2 and the option named; stderr:\n${err}")
+endif()
+file(GLOB left RELATIVE ${WORK}/cwd ${WORK}/cwd/* ${WORK}/cwd/.*)
+if(left)
+  message(FATAL_ERROR "a refused --out wrote into the working directory: ${left}")
+endif()
 # Run failures: exit status 1, the folder and the OS reason.
 expect_failure(1 "cannot create folder '${WORK}/a_file/sub' (Not a directory)" --out ${WORK}/a_file/sub)
 expect_failure(1 "cannot create folder '${WORK}/a_file' (File exists)" --out ${WORK}/a_file)

@@ -14,10 +14,20 @@
 // DIR/figures/ablation_*.{png,svg}. Every file is written atomically; a run
 // that diverges says so in its metrics ("status"), never "completed".
 //
+// DIR holds one run (docs/hardening.md, "Run directories"): the run's id is
+// printed and written into metrics.json, metrics.md and ablations.md; a new
+// run first removes the previous run's marker and files; the completion
+// marker DIR/run.json, written last, names the id and lists every file with
+// its size and SHA-256. `paper_reproduction --check DIR` verifies a folder.
+// SIGINT/SIGTERM: temporary files are removed, the exit status is 128 + the
+// signal, and there is no marker.
+//
 // Exit status: 0 when every run reached its final time (or a variant
 // expected to diverge did); 1 when a run stopped early or failed, or its
-// output could not be written; 2 for an invalid command line (one line on
-// stderr naming the option, the value and what is expected).
+// output could not be written (--check: the folder is not one complete
+// run); 2 for an invalid command line (one line on stderr naming the
+// option, the value and what is expected); 128 + N when stopped by signal N
+// (SIGINT, SIGTERM).
 #include <blockwork/diagrams/paper_closed_loop.h>
 #include <blockwork/diagrams/paper_run.h>
 #include <blockwork/framework/atomic_file.h>
@@ -25,18 +35,23 @@
 
 #include <CLI/CLI.hpp>
 
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <chrono>
 #include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <iomanip>
 #include <iostream>
@@ -49,6 +64,8 @@ using namespace blockwork;
 using namespace blockwork::diagrams;
 
 namespace {
+
+namespace fs = std::filesystem;
 
 constexpr const char* kProgram = "paper_reproduction";
 
@@ -64,11 +81,28 @@ struct Args {
   std::optional<IntegratorKind> integrator;
   std::string scripts{std::string(BLOCKWORK_SOURCE_DIR) + "/scripts"};
   bool figures{true};
+  std::string check;  // --check DIR: verify a run folder instead of running
 };
 
-/// A usage error: "OPTION VALUE is invalid: RULE".
+bool IsBlank(const std::string& text) {
+  return std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isspace(c) != 0; });
+}
+
+/// A usage error: "OPTION VALUE is invalid: RULE" (an empty or blank value
+/// in quotes, so that it shows).
 CLI::ValidationError Invalid(const std::string& option, const std::string& text, const std::string& rule) {
-  return CLI::ValidationError(option + " " + (text.empty() ? "''" : text) + " is invalid: " + rule);
+  const bool quote = text.empty() || IsBlank(text);
+  return CLI::ValidationError(option + " " + (quote ? "'" + text + "'" : text) + " is invalid: " + rule);
+}
+
+/// A folder named on the command line: not empty or blank (an unset or
+/// mistyped shell variable), and not an option taken for the value
+/// (`--out $DIR --no-figures` with DIR unset).
+void CheckFolder(const std::string& option, const std::string& text) {
+  if (text.empty()) throw Invalid(option, text, "must name a folder");
+  if (IsBlank(text)) throw Invalid(option, text, "must name a folder (it is blank)");
+  if (text[0] == '-')
+    throw Invalid(option, text, "must name a folder, not an option (write ./" + text + " for a folder of that name)");
 }
 
 /// The whole of `text` as a finite double (no trailing characters, no nan,
@@ -113,7 +147,14 @@ void DeclareOptions(CLI::App& app, Args& a, const VariantRegistry& registry) {
            help)
         ->type_name(type);
   };
-  app.add_option("--out", a.out, "output folder (default results/paper)")->type_name("DIR");
+  app.add_option_function<std::string>(
+         "--out",
+         [&a](const std::string& dir) {
+           CheckFolder("--out", dir);
+           a.out = dir;
+         },
+         "output folder (default results/paper); it holds one run")
+      ->type_name("DIR");
   app.add_option_function<std::string>(
          "--variant",
          [&a, &registry](const std::string& name) {
@@ -159,16 +200,31 @@ void DeclareOptions(CLI::App& app, Args& a, const VariantRegistry& registry) {
          },
          "bdf (default), adams, erk, esdirk")
       ->type_name("K");
-  app.add_option("--scripts", a.scripts, "where plot_paper.gp / plot_ablations.gp are (default: the source tree)")
+  app.add_option_function<std::string>(
+         "--scripts",
+         [&a](const std::string& dir) {
+           CheckFolder("--scripts", dir);
+           a.scripts = dir;
+         },
+         "where plot_paper.gp / plot_ablations.gp are (default: the source tree)")
       ->type_name("DIR");
   app.add_flag_callback("--no-figures", [&a] { a.figures = false; }, "skip gnuplot")->disable_flag_override();
+  app.add_option_function<std::string>(
+         "--check",
+         [&a](const std::string& dir) {
+           CheckFolder("--check", dir);
+           a.check = dir;
+         },
+         "run nothing: check that DIR holds one complete run (its run.json\n"
+         "lists every file as it is); exit status 0 if so, 1 if not")
+      ->type_name("DIR");
 }
 
 /// The checks after parsing: --out names a folder; with --rtol 0 every
 /// absolute tolerance must be > 0 (SimulatorConfig's rule; the observer's
 /// falls back to --atol).
 void CheckTogether(const Args& a) {
-  if (a.out.empty()) throw Invalid("--out", a.out, "must name a folder");
+  CheckFolder("--out", a.out);
   const ClosedLoopOptions d = ClosedLoopOptions::Defaults();
   const double rtol = a.rtol.value_or(d.simulator.rtol);
   const double atol = a.atol.value_or(d.simulator.atol);
@@ -181,11 +237,14 @@ std::string HelpFooter(const VariantRegistry& registry) {
   std::ostringstream s;
   s << "Writes trace.csv (1 kHz, SI units), metrics.json, metrics.md, diagram.dot, diagram.svg\n"
        "(when `dot` is installed) and figures/ (PNG + SVG via gnuplot, when installed).\n"
+       "DIR holds one run: the previous run's files are removed first, and run.json,\n"
+       "written last, names the run's id and lists every file (size, SHA-256).\n"
        "--opt=value works as --opt value; a repeated option: the last one counts.\n"
        "\n"
        "Exit status: 0 when every run reached T (or a variant expected to diverge did);\n"
        "1 when a run stopped early or failed, or its output could not be written;\n"
-       "2 for an invalid command line.\n"
+       "2 for an invalid command line; 128 + N when stopped by signal N (SIGINT,\n"
+       "SIGTERM: no temporary file is left, and no run.json).\n"
        "\nVariants:\n";
   for (const auto& name : registry.names())
     s << "  " << std::left << std::setw(34) << name << registry.Get(name).description << "\n";
@@ -214,20 +273,135 @@ void MakeDirs(const std::string& path) {
   if (!S_ISDIR(st.st_mode)) fail(path, EEXIST);
 }
 
-bool HaveProgram(const std::string& name) {
-  return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;
+// ---- signals and helper programs ------------------------------------------------------
+//
+// SIGINT and SIGTERM end the program with 128 + the signal after removing
+// every temporary file in progress (RemovePendingTemporaries: unlink(2)
+// only, async-signal-safe); the run folder then has no run.json, so it does
+// not pass for complete. A signal that was ignored when the program started
+// (nohup, a background job of a non-interactive shell) stays ignored. While
+// gnuplot or dot runs, the two signals are blocked and taken by RunHelper,
+// which stops the helper, removes its output and exits the same way (no
+// shell: std::system would ignore SIGINT while it waits).
+
+sigset_t g_handled;  // the signals the handler took over (the others keep their disposition)
+
+extern "C" void OnSignal(int sig) {
+  RemovePendingTemporaries();
+  ::_exit(128 + sig);
 }
 
-/// Runs a shell command, returns its exit status (-1 if it did not exit normally).
-int Run(const std::string& command) {
-  const int rc = std::system(command.c_str());
-  if (rc == -1 || !WIFEXITED(rc)) return -1;
-  return WEXITSTATUS(rc);
+void InstallSignalHandlers() {
+  sigemptyset(&g_handled);
+  for (int sig : {SIGINT, SIGTERM}) {
+    struct sigaction old {};
+    if (::sigaction(sig, nullptr, &old) != 0 || old.sa_handler == SIG_IGN) continue;
+    struct sigaction sa {};
+    sa.sa_handler = OnSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaddset(&sa.sa_mask, SIGINT);  // one handler at a time
+    sigaddset(&sa.sa_mask, SIGTERM);
+    if (::sigaction(sig, &sa, nullptr) == 0) sigaddset(&g_handled, sig);
+  }
 }
 
-std::string Quote(const std::string& s) {
+/// Blocks the handled signals for a short step that must not be cut (moving
+/// finished figures into place); one that arrives meanwhile is delivered,
+/// and ends the program, when the step is over.
+class SignalsBlocked {
+ public:
+  SignalsBlocked() { ::sigprocmask(SIG_BLOCK, &g_handled, &old_); }
+  ~SignalsBlocked() { ::sigprocmask(SIG_SETMASK, &old_, nullptr); }
+  SignalsBlocked(const SignalsBlocked&) = delete;
+  SignalsBlocked& operator=(const SignalsBlocked&) = delete;
+
+ private:
+  sigset_t old_;
+};
+
+/// The full path of program `name` on $PATH, or "".
+std::string FindProgram(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "/usr/bin:/bin");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    const std::string candidate = (dir.empty() ? "." : dir) + "/" + name;
+    struct stat st {};
+    if (::stat(candidate.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(candidate.c_str(), X_OK) == 0)
+      return candidate;
+  }
+  return "";
+}
+
+/// A path as a helper program's argument: never read as an option.
+std::string Arg(const std::string& path) { return !path.empty() && path[0] == '-' ? "./" + path : path; }
+
+/// Runs `program` (a full path) with `args` in folder `cwd` ("": this one),
+/// with SIGINT/SIGTERM at their defaults, and returns its exit status (-1
+/// if it could not run or did not exit normally). A SIGINT or SIGTERM that
+/// arrives meanwhile (or is pending, blocked by the caller) stops the helper
+/// (SIGTERM, then SIGKILL after 2 s), calls `on_interrupt` (remove the
+/// helper's output), removes the pending temporaries and exits with 128 +
+/// the signal. The signal mask is the caller's again on return.
+int RunHelper(const std::string& program, const std::vector<std::string>& args, const std::string& cwd,
+              const std::function<void()>& on_interrupt) {
+  std::vector<std::string> all = {program};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  sigset_t old;
+  ::sigprocmask(SIG_BLOCK, &g_handled, &old);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    // The child: the signals this program handles at their defaults and
+    // not blocked (the caller may block them), stdin from /dev/null.
+    sigset_t mask = old;
+    for (int sig : {SIGINT, SIGTERM})
+      if (sigismember(&g_handled, sig)) {
+        ::signal(sig, SIG_DFL);
+        sigdelset(&mask, sig);
+      }
+    ::sigprocmask(SIG_SETMASK, &mask, nullptr);
+    const int null = ::open("/dev/null", O_RDONLY);
+    if (null >= 0) ::dup2(null, 0);
+    if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(126);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  bool done = pid < 0;
+  while (!done) {
+    const timespec tick{0, 20 * 1000 * 1000};
+    siginfo_t info{};
+    const int sig = ::sigtimedwait(&g_handled, &info, &tick);
+    if (sig == SIGINT || sig == SIGTERM) {
+      ::kill(pid, SIGTERM);
+      const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+      while (::waitpid(pid, &status, WNOHANG) == 0) {
+        if (std::chrono::steady_clock::now() > give_up) {
+          ::kill(pid, SIGKILL);
+          ::waitpid(pid, &status, 0);
+          break;
+        }
+        const timespec pause{0, 5 * 1000 * 1000};
+        ::nanosleep(&pause, nullptr);
+      }
+      if (on_interrupt) on_interrupt();
+      RemovePendingTemporaries();
+      ::_exit(128 + sig);
+    }
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    done = r == pid || (r < 0 && errno != EINTR);
+  }
+  ::sigprocmask(SIG_SETMASK, &old, nullptr);
+  if (pid < 0 || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
+}
+
+/// `text` as a gnuplot single-quoted string ('' stands for one quote).
+std::string GnuplotString(const std::string& text) {
   std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  for (char c : text) q += (c == '\'') ? std::string("''") : std::string(1, c);
   return q + "'";
 }
 
@@ -264,9 +438,10 @@ std::string StatsJson(const ErrorStats& s) {
 }
 
 std::string MetricsJson(const RunResult& r, const ClosedLoopOptions& o, double t_final_requested,
-                        const Metrics& m) {
+                        const Metrics& m, const std::string& run_id) {
   std::ostringstream j;
   j << "{\n"
+    << "  \"run_id\": " << JsonString(run_id) << ",\n"
     << "  \"variant\": " << JsonString(r.variant) << ",\n"
     << "  \"status\": " << JsonString(r.status) << ",\n"
     << "  \"completed\": " << (r.completed ? "true" : "false") << ",\n"
@@ -302,10 +477,10 @@ std::string Verdict(double value, double bound) {
 }
 
 std::string MetricsMarkdown(const RunResult& r, const ClosedLoopOptions& o, const Metrics& m,
-                            const std::string& description) {
+                            const std::string& description, const std::string& run_id) {
   std::ostringstream s;
   s << "# Metrics: " << r.variant << "\n\n" << description << "\n\n"
-    << "Status: **" << r.status << "** (t reached " << Num(r.t_reached, 6) << " s).\n\n"
+    << "Status: **" << r.status << "** (t reached " << Num(r.t_reached, 6) << " s). Run `" << run_id << "`.\n\n"
     << "| error | max, whole run | RMS, whole run | max, t ∈ [1, 10] s | RMS, t ∈ [1, 10] s |\n"
     << "|---|---|---|---|---|\n";
   auto row = [&](const char* name, const char* unit, const ErrorStats& e) {
@@ -350,32 +525,62 @@ struct VariantOutcome {
   std::string description;
 };
 
-void Figures(const Args& a, const std::string& gp, const std::string& vars, const std::string& dir) {
+/// Draws the figures of scripts/`gp` (gnuplot variables `vars`) into
+/// `dir`/figures/ and adds them to `written` (as `rel`figures/<name>).
+void Figures(const Args& a, const std::string& gp, const std::string& vars, const std::string& dir,
+             const std::string& rel, std::vector<std::string>& written) {
   if (!a.figures) return;
-  if (!HaveProgram("gnuplot")) {
+  const std::string gnuplot = FindProgram("gnuplot");
+  if (gnuplot.empty()) {
     std::cerr << "note: gnuplot not found; no figures (install gnuplot-nox)\n";
     return;
   }
   MakeDirs(dir + "/figures");
-  // gnuplot writes into a temporary folder; each figure is then renamed into place.
-  const std::string tmp = dir + "/figures/.tmp";
-  MakeDirs(tmp);
-  const std::string cmd = "gnuplot -e " + Quote(vars + "outdir='" + tmp + "'") + " " + Quote(a.scripts + "/" + gp);
-  const int rc = Run(cmd);
+  // From the new folder to the last move, SIGINT/SIGTERM are blocked: while
+  // gnuplot runs RunHelper takes them (and removes the folder), after that
+  // they end the program once the folder is gone.
+  const SignalsBlocked hold;
+  // gnuplot writes into a new folder of its own, as its working directory
+  // (outdir='.': no path is spliced into the commands its scripts build);
+  // each finished figure is then renamed into place.
+  std::string folder = dir + "/figures/.tmp." + std::to_string(::getpid()) + ".XXXXXX";
+  if (::mkdtemp(folder.data()) == nullptr)
+    throw Error("cannot create a folder in '" + dir + "/figures' (" + std::strerror(errno) + ")");
+  const std::string tmp = folder;
+  auto remove_tmp = [tmp] {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+  };
+  const std::string script = fs::absolute(a.scripts + "/" + gp).string();
+  const int rc = RunHelper(gnuplot, {"-e", vars + "outdir='.'", Arg(script)}, tmp, remove_tmp);
   if (rc != 0) {
     // A failed script may leave half-written files: keep none of them.
-    std::cerr << "warning: gnuplot exited with status " << rc << " (" << cmd << "); no figures kept\n";
-    Run("rm -rf " + Quote(tmp));
+    std::cerr << "warning: gnuplot exited with status " << rc << " (" << script << "); no figures kept\n";
+    remove_tmp();
     return;
   }
-  // Move the finished files into place (rename within one folder tree).
-  const int mv = Run("cd " + Quote(tmp) + " && for f in *.png *.svg; do [ -f \"$f\" ] && mv -f \"$f\" ../\"$f\"; done; "
-                     "cd .. && rmdir .tmp 2>/dev/null; true");
-  if (mv != 0) std::cerr << "warning: moving figures out of " << tmp << " failed\n";
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(tmp, ec))
+    if (e.is_regular_file() && (e.path().extension() == ".png" || e.path().extension() == ".svg"))
+      names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  for (const std::string& name : names) {
+    fs::rename(fs::path(tmp) / name, fs::path(dir) / "figures" / name, ec);
+    if (ec) {
+      std::cerr << "warning: moving " << name << " out of " << tmp << " failed (" << ec.message() << ")\n";
+      continue;
+    }
+    written.push_back(rel + "figures/" + name);
+  }
+  remove_tmp();
 }
 
+/// Runs `variant` and writes its files into `dir`, adding each (as `rel` +
+/// its name) to `written`.
 VariantOutcome RunVariant(const Args& a, const VariantRegistry& registry, const std::string& variant,
-                          const std::string& dir) {
+                          const std::string& dir, const std::string& run_id, const std::string& rel,
+                          std::vector<std::string>& written) {
   ClosedLoopOptions o = ClosedLoopOptions::Defaults();
   o.variant = variant;
   o.reference.force_repeats = a.force_repeats;
@@ -399,14 +604,23 @@ VariantOutcome RunVariant(const Args& a, const VariantRegistry& registry, const 
     g.mark_feedthrough = true;
     g.title = "paper_closed_loop (" + variant + "); bold red: direct feedthrough";
     WriteFileAtomically(dir + "/diagram.dot", GetGraphvizString(*loop.diagram, g));
+    written.push_back(rel + "diagram.dot");
     g.max_depth = 1;
     WriteFileAtomically(dir + "/diagram_overview.dot", GetGraphvizString(*loop.diagram, g));
-    if (HaveProgram("dot")) {
+    written.push_back(rel + "diagram_overview.dot");
+    const std::string dot = FindProgram("dot");
+    if (!dot.empty()) {
       for (const char* name : {"diagram", "diagram_overview"}) {
         const std::string base = dir + "/" + name;
-        const int rc = Run("dot -Tsvg " + Quote(base + ".dot") + " -o " + Quote(base + ".svg.tmp"));
-        if (rc == 0 && std::rename((base + ".svg.tmp").c_str(), (base + ".svg").c_str()) == 0) continue;
-        std::remove((base + ".svg.tmp").c_str());
+        // dot writes into a registered temporary beside the target (removed
+        // on a signal), renamed into place when it succeeded.
+        PendingTemporary svg(base + ".svg", "dot");
+        const int rc = RunHelper(dot, {"-Tsvg", "-o", Arg(svg.path()), Arg(base + ".dot")}, "", nullptr);
+        if (rc == 0) {
+          svg.Commit();
+          written.push_back(rel + name + ".svg");
+          continue;
+        }
         std::cerr << "warning: dot exited with status " << rc << "; no " << name << ".svg\n";
       }
     } else {
@@ -427,8 +641,12 @@ VariantOutcome RunVariant(const Args& a, const VariantRegistry& registry, const 
   if (registry.Get(variant).configure) registry.Get(variant).configure(effective);
 
   out.result.trace.WriteCsv(dir + "/trace.csv");
-  WriteFileAtomically(dir + "/metrics.json", MetricsJson(out.result, effective, a.t_final, out.metrics));
-  WriteFileAtomically(dir + "/metrics.md", MetricsMarkdown(out.result, effective, out.metrics, out.description));
+  written.push_back(rel + "trace.csv");
+  WriteFileAtomically(dir + "/metrics.json", MetricsJson(out.result, effective, a.t_final, out.metrics, run_id));
+  written.push_back(rel + "metrics.json");
+  WriteFileAtomically(dir + "/metrics.md",
+                      MetricsMarkdown(out.result, effective, out.metrics, out.description, run_id));
+  written.push_back(rel + "metrics.md");
   if (out.result.trace.rows.size() >= 2) {
     // Signals this variant does not have (no finite sample, e.g. x̂ without
     // the observer): the script skips their figures and draws the rest.
@@ -437,8 +655,10 @@ VariantOutcome RunVariant(const Args& a, const VariantRegistry& registry, const 
     for (std::size_t c = 0; c < tr.columns.size(); ++c)
       if (std::none_of(tr.rows.begin(), tr.rows.end(), [c](const auto& row) { return std::isfinite(row[c]); }))
         absent += tr.columns[c] + " ";
-    Figures(a, "plot_paper.gp", "trace='" + dir + "/trace.csv'; variant='" + variant + "'; absent='" + absent + "'; ",
-            dir);
+    Figures(a, "plot_paper.gp",
+            "trace=" + GnuplotString(fs::absolute(dir + "/trace.csv").string()) +
+                "; variant=" + GnuplotString(variant) + "; absent=" + GnuplotString(absent) + "; ",
+            dir, rel, written);
   } else {
     std::cerr << "[" << variant << "] fewer than two trace samples (stopped at t = " << out.result.t_reached
               << " s): no figures\n";
@@ -449,9 +669,11 @@ VariantOutcome RunVariant(const Args& a, const VariantRegistry& registry, const 
 
 // ---- all variants ---------------------------------------------------------------------------------
 
-void WriteComparison(const Args& a, const std::vector<VariantOutcome>& v) {
+void WriteComparison(const Args& a, const std::vector<VariantOutcome>& v, const std::string& run_id,
+                     std::vector<std::string>& written) {
   std::ostringstream md, csv;
   md << "# Ablations (docs/model.md §11)\n\n"
+     << "Run `" << run_id << "`.\n\n"
      << "Every variant is the same diagram rewired (diagrams/paper_closed_loop.cc). " << a.t_final
      << " s each; errors over t ∈ [1, 10] s unless stated; x in mm, force in mN, τ̇ in N m/s.\n\n"
      << "| variant | status | x_err max | x_err RMS | force_err max | force_err RMS | tau_dot_err max | "
@@ -484,7 +706,9 @@ void WriteComparison(const Args& a, const std::vector<VariantOutcome>& v) {
   }
   md << "\nA variant that stopped early has its errors over the time it ran (see its status).\n";
   WriteFileAtomically(a.out + "/ablations.md", md.str());
+  written.push_back("ablations.md");
   WriteFileAtomically(a.out + "/ablations.csv", csv.str());
+  written.push_back("ablations.csv");
 }
 
 }  // namespace
@@ -506,26 +730,49 @@ int main(int argc, char** argv) {
     // --help arrives here too: app.exit prints it and returns 0.
     return app.exit(e) == 0 ? 0 : 2;
   }
+  if (!a.check.empty()) {
+    const std::string problem = CheckRunDirectory(a.check);
+    if (!problem.empty()) {
+      std::cerr << kProgram << ": " << a.check << " is not one complete run: " << problem << "\n";
+      return 1;
+    }
+    std::cout << a.check << ": one complete run (" << kRunMarker << ")\n";
+    return 0;
+  }
+  InstallSignalHandlers();
+  const std::string run_id = NewRunId();
   try {
     MakeDirs(a.out);
+    // One run per folder: the previous run's marker and files go first.
+    ClearRunDirectory(a.out);
+    std::cerr << kProgram << ": run " << run_id << " into " << a.out << "/\n";
+    std::vector<std::string> written;
+    bool ok = true;
     if (!a.all_variants) {
-      const VariantOutcome o = RunVariant(a, registry, a.variant, a.out);
+      const VariantOutcome o = RunVariant(a, registry, a.variant, a.out, run_id, "", written);
       // Exit status: 0 when the run reached t_final, or when a variant
       // expected to diverge did (its status says so); 1 otherwise.
-      const bool ok = o.result.completed || registry.Get(a.variant).expected_to_diverge;
-      return ok ? 0 : 1;
+      ok = o.result.completed || registry.Get(a.variant).expected_to_diverge;
+    } else {
+      std::vector<VariantOutcome> outcomes;
+      std::string names;
+      for (const auto& name : registry.names()) {
+        if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
+          throw Error("variant '" + name + "' cannot name a folder inside '" + a.out + "'");
+        outcomes.push_back(RunVariant(a, registry, name, a.out + "/" + name, run_id, name + "/", written));
+        if (outcomes.back().result.trace.rows.size() >= 2) names += (names.empty() ? "" : " ") + name;
+        ok = ok && (outcomes.back().result.completed || registry.Get(name).expected_to_diverge);
+      }
+      WriteComparison(a, outcomes, run_id, written);
+      Figures(a, "plot_ablations.gp",
+              "dir=" + GnuplotString(fs::absolute(a.out).string()) + "; variants=" + GnuplotString(names) + "; ",
+              a.out, "", written);
+      std::cerr << "wrote " << a.out << "/ablations.md\n";
     }
-    std::vector<VariantOutcome> outcomes;
-    std::string names;
-    bool ok = true;
-    for (const auto& name : registry.names()) {
-      outcomes.push_back(RunVariant(a, registry, name, a.out + "/" + name));
-      if (outcomes.back().result.trace.rows.size() >= 2) names += (names.empty() ? "" : " ") + name;
-      ok = ok && (outcomes.back().result.completed || registry.Get(name).expected_to_diverge);
-    }
-    WriteComparison(a, outcomes);
-    Figures(a, "plot_ablations.gp", "dir='" + a.out + "'; variants='" + names + "'; ", a.out);
-    std::cerr << "wrote " << a.out << "/ablations.md\n";
+    // Last: the marker that says the folder holds this run, whole.
+    WriteRunMarker(a.out, run_id, kProgram, written);
+    std::cerr << kProgram << ": run " << run_id << " complete; " << a.out << "/" << kRunMarker << " lists its "
+              << written.size() << " files\n";
     return ok ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << kProgram << ": " << e.what() << "\n";

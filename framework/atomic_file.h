@@ -45,12 +45,16 @@ constexpr int kMaxPendingTemporaryPath = 4096;
 /// `who`, the target and the reason) when it cannot be created or renamed.
 class PendingTemporary {
  public:
+  /// Creates the empty temporary for `target`; `who` names the caller in errors.
   PendingTemporary(const std::string& target, const std::string& who);
+  /// Unregisters it; removes the file unless committed.
   ~PendingTemporary();
   PendingTemporary(const PendingTemporary&) = delete;
   PendingTemporary& operator=(const PendingTemporary&) = delete;
 
+  /// The temporary's path, for the program that fills it.
   const std::string& path() const { return path_; }
+  /// Renames the temporary over the target (once; later calls do nothing).
   void Commit();
 
  private:
