@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
@@ -20,7 +21,6 @@
 #include <map>
 #include <ostream>
 #include <random>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -409,11 +409,25 @@ std::string ReadAll(const fs::path& path, bool* ok = nullptr) {
   return s.str();
 }
 
+// The text between `open` (at `at`) and the next '"' (none of the values
+// written here has an escape); advances `at` past it. False if not there.
+bool TakeQuoted(const std::string& text, size_t& at, const std::string& open, std::string& value) {
+  if (text.compare(at, open.size(), open) != 0) return false;
+  const size_t begin = at + open.size();
+  const size_t end = text.find('"', begin);
+  if (end == std::string::npos) return false;
+  value = text.substr(begin, end - begin);
+  at = end + 1;
+  return true;
+}
+
 // The value of "key": "..." in a JSON text ("" if absent).
 std::string JsonStringValue(const std::string& json, const std::string& key) {
-  std::smatch m;
-  if (std::regex_search(json, m, std::regex("\"" + key + "\": \"([^\"\\\\]*)\""))) return m[1];
-  return "";
+  const std::string open = "\"" + key + "\": \"";
+  size_t at = json.find(open);
+  std::string value;
+  if (at == std::string::npos || !TakeQuoted(json, at, open, value)) return "";
+  return value;
 }
 
 struct MarkerEntry {
@@ -433,24 +447,38 @@ Marker ReadMarker(const fs::path& root) {
   if (!fs::is_regular_file(root / kRunMarker) || !ok) return m;
   m.found = true;
   m.run_id = JsonStringValue(text, "run_id");
-  static const std::regex entry(
-      "\\{\"path\": \"([^\"\\\\]+)\", \"size\": ([0-9]+), \"sha256\": \"([0-9a-f]{64})\"\\}");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), entry); it != std::sregex_iterator(); ++it)
-    m.files.push_back({(*it)[1], (*it)[3], static_cast<uintmax_t>(std::stoull((*it)[2]))});
+  // {"path": "...", "size": N, "sha256": "<64 hex digits>"}, one a line.
+  const std::string open = "{\"path\": \"";
+  for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at)) {
+    MarkerEntry e;
+    std::string size;
+    if (!TakeQuoted(text, at, open, e.path)) break;
+    const std::string size_key = ", \"size\": ";
+    if (text.compare(at, size_key.size(), size_key) != 0) continue;
+    at += size_key.size();
+    while (at < text.size() && std::isdigit(static_cast<unsigned char>(text[at]))) size += text[at++];
+    if (size.empty() || size.size() > 19 || !TakeQuoted(text, at, ", \"sha256\": \"", e.sha256)) continue;
+    if (e.sha256.size() != 64 || text.compare(at, 1, "}") != 0) continue;
+    e.size = static_cast<uintmax_t>(std::stoull(size));
+    m.files.push_back(e);
+  }
   return m;
 }
 
 // The process id in a temporary's name (".<name>.tmp.<pid>.<random>" of the
 // atomic writer, ".tmp.<pid>.<random>" of the figures' folder), or 0.
 long TemporaryPid(const std::string& name) {
-  static const std::regex pattern("^\\.(.*\\.)?tmp\\.([0-9]+)\\.[0-9A-Za-z]+$");
-  std::smatch m;
-  if (!std::regex_match(name, m, pattern)) return 0;
-  try {
-    return std::stol(m[2]);
-  } catch (const std::exception&) {
+  const size_t at = name.rfind(".tmp.");
+  if (name.empty() || name[0] != '.' || at == std::string::npos) return 0;
+  const std::string rest = name.substr(at + 5);  // "<pid>.<random>"
+  const size_t dot = rest.find('.');
+  if (dot == 0 || dot == std::string::npos || dot > 9 || dot + 1 == rest.size()) return 0;
+  const auto alnum = [](unsigned char c) { return std::isalnum(c) != 0; };
+  const auto digit = [](unsigned char c) { return std::isdigit(c) != 0; };
+  if (!std::all_of(rest.begin(), rest.begin() + static_cast<long>(dot), digit) ||
+      !std::all_of(rest.begin() + static_cast<long>(dot) + 1, rest.end(), alnum))
     return 0;
-  }
+  return std::stol(rest.substr(0, dot));
 }
 
 bool IsTemporary(const std::string& name) {
