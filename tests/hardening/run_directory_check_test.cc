@@ -11,9 +11,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <string>
 #include <vector>
@@ -68,8 +68,13 @@ TEST(RunDirectoryCheck, Sha256MatchesTheStandardVectors) {
 TEST(RunDirectoryCheck, RunIdsAreUniqueAndNameTimeAndProcess) {
   const std::string a = NewRunId(), b = NewRunId();
   EXPECT_NE(a, b);
-  EXPECT_TRUE(std::regex_match(a, std::regex("[0-9]{8}T[0-9]{6}Z-" + std::to_string(::getpid()) + "-[0-9a-f]{8}")))
-      << a;
+  // <yyyymmdd>T<hhmmss>Z-<pid>-<8 hex digits>
+  const std::string pid = std::to_string(::getpid());
+  ASSERT_EQ(a.size(), 16 + 1 + pid.size() + 1 + 8) << a;
+  for (size_t i : {0, 1, 2, 3, 4, 5, 6, 7, 9, 10, 11, 12, 13, 14}) EXPECT_TRUE(std::isdigit(a[i])) << a;
+  EXPECT_EQ(a.substr(8, 1) + a.substr(15, 2), "TZ-") << a;
+  EXPECT_EQ(a.substr(17, pid.size() + 1), pid + "-") << a;
+  EXPECT_EQ(a.find_first_not_of("0123456789abcdef", 18 + pid.size()), std::string::npos) << a;
 }
 
 TEST(RunDirectoryCheck, AWholeRunPasses) {

@@ -28,7 +28,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -189,9 +188,30 @@ bool StartsWith(const std::string& s, const std::string& prefix) { return s.rfin
 
 // The value of "key": "..." in a JSON text ("" if absent).
 std::string JsonString(const std::string& json, const std::string& key) {
-  std::smatch m;
-  if (std::regex_search(json, m, std::regex("\"" + key + "\": \"([^\"]*)\""))) return m[1];
-  return "";
+  const std::string open = "\"" + key + "\": \"";
+  const size_t at = json.find(open);
+  if (at == std::string::npos) return "";
+  const size_t begin = at + open.size(), end = json.find('"', begin);
+  return end == std::string::npos ? "" : json.substr(begin, end - begin);
+}
+
+// The marker's entries, one a line: {"path": "P", "size": N, "sha256": "H"}.
+struct Listed {
+  std::string path, size, sha256;
+};
+std::vector<Listed> ListedFiles(const std::string& marker) {
+  std::vector<Listed> out;
+  std::istringstream lines(marker);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("{\"path\": ") == std::string::npos) continue;
+    Listed l;
+    l.path = JsonString(line, "path");
+    l.sha256 = JsonString(line, "sha256");
+    const size_t at = line.find("\"size\": ");
+    if (at != std::string::npos) l.size = line.substr(at + 8, line.find(',', at) - at - 8);
+    out.push_back(l);
+  }
+  return out;
 }
 
 // Runs the program (`args` after --out) into a fresh folder, sends `sig`
@@ -311,17 +331,17 @@ TEST(RunDirectory, CompleteRunHasAMarkerNamingItsIdAndEveryFile) {
   // SHA-256 (checked with sha256sum when it is installed).
   const bool have_sha256sum = std::system("command -v sha256sum > /dev/null 2>&1") == 0;
   std::vector<std::string> listed;
-  const std::regex entry("\\{\"path\": \"([^\"]+)\", \"size\": ([0-9]+), \"sha256\": \"([0-9a-f]{64})\"\\}");
-  for (auto it = std::sregex_iterator(marker.begin(), marker.end(), entry); it != std::sregex_iterator(); ++it) {
-    const std::string path = (*it)[1];
+  for (const Listed& entry : ListedFiles(marker)) {
+    const std::string& path = entry.path;
     listed.push_back(path);
     const fs::path file = w.out / path;
     ASSERT_TRUE(fs::is_regular_file(file)) << path;
-    EXPECT_EQ(std::to_string(fs::file_size(file)), (*it)[2].str()) << path;
+    EXPECT_EQ(std::to_string(fs::file_size(file)), entry.size) << path;
+    EXPECT_EQ(entry.sha256.size(), 64u) << path;
     if (have_sha256sum) {
       const std::string sum = (w.root / "sum.txt").string();
       ASSERT_EQ(std::system(("sha256sum '" + file.string() + "' > '" + sum + "'").c_str()), 0);
-      EXPECT_EQ(Read(sum).substr(0, 64), (*it)[3].str()) << path;
+      EXPECT_EQ(Read(sum).substr(0, 64), entry.sha256) << path;
     }
   }
   std::vector<std::string> present;
