@@ -384,7 +384,17 @@ const std::vector<std::string>& RunFileNames() {
   return names;
 }
 
-bool IsFigure(const fs::path& p) { return p.extension() == ".png" || p.extension() == ".svg"; }
+// A figure of scripts/plot_paper.gp ("fig<NN>_...") or plot_ablations.gp
+// ("ablation_..."), PNG or SVG; other images in figures/ are not a run's
+// (unless a marker lists them).
+bool IsFigure(const fs::path& p) {
+  if (p.extension() != ".png" && p.extension() != ".svg") return false;
+  const std::string name = p.filename().string();
+  if (name.rfind("ablation_", 0) == 0) return true;
+  size_t digits = 0;
+  while (3 + digits < name.size() && std::isdigit(static_cast<unsigned char>(name[3 + digits]))) ++digits;
+  return name.rfind("fig", 0) == 0 && digits > 0 && name[3 + digits] == '_';
+}
 
 // The folders a run may write: `root` and root/<variant> for each built-in variant.
 std::vector<fs::path> RunFolders(const fs::path& root) {

@@ -81,8 +81,10 @@ TEST(RunDirectoryCheck, AWholeRunPasses) {
   const fs::path dir = Fresh("whole");
   MakeRun(dir, "run-1");
   EXPECT_EQ(CheckRunDirectory(dir.string()), "");
-  // A file the program never writes (a user's note) does not matter.
+  // A file the program never writes (a user's note, an image of theirs
+  // beside the figures) does not matter.
   Put(dir / "notes.txt", "mine\n");
+  Put(dir / "nominal" / "figures" / "sketch.png", "mine");
   EXPECT_EQ(CheckRunDirectory(dir.string()), "");
 }
 
@@ -149,15 +151,16 @@ TEST(RunDirectoryCheck, ClearingRemovesThePreviousRunAndNothingElse) {
     Put(dir / f, "old");
   // What must stay: a user's files, and a temporary of a live process (this one).
   const std::string live = ".trace.csv.tmp." + std::to_string(::getpid()) + ".7";
-  for (const std::string& f : std::vector<std::string>{"notes.txt", "nominal/my_analysis.py", "figures/README", live})
+  for (const std::string& f :
+       std::vector<std::string>{"notes.txt", "nominal/my_analysis.py", "figures/README", "figures/logo.png", live})
     Put(dir / f, "keep");
   ClearRunDirectory(dir.string());
   std::vector<std::string> left;
   for (const auto& e : fs::recursive_directory_iterator(dir))
     left.push_back(fs::relative(e.path(), dir).string());
   std::sort(left.begin(), left.end());
-  EXPECT_EQ(left, (std::vector<std::string>{live, "figures", "figures/README", "nominal", "nominal/my_analysis.py",
-                                            "notes.txt"}));
+  EXPECT_EQ(left, (std::vector<std::string>{live, "figures", "figures/README", "figures/logo.png", "nominal",
+                                            "nominal/my_analysis.py", "notes.txt"}));
   // Twice is the same as once.
   ClearRunDirectory(dir.string());
   EXPECT_TRUE(fs::exists(dir / "notes.txt"));
