@@ -105,9 +105,9 @@ std::string Sha256Hex(const std::string& bytes);
 
 /// Prepares `dir` for a new run: removes the previous run's marker first,
 /// then every file it listed and every file a run of paper_reproduction
-/// writes (in `dir` and in `dir`/<variant>/ for each built-in variant:
-/// trace.csv, metrics.*, diagram*.dot/svg, ablations.*, figures/fig<NN>_*
-/// and figures/ablation_* (PNG, SVG)),
+/// writes (in `dir` and in `dir/VARIANT/` for each built-in variant:
+/// trace.csv, metrics.*, diagram*.dot/svg, ablations.*, `figures/figNN_*`
+/// and `figures/ablation_*` (PNG, SVG)),
 /// and temporaries of processes that are gone. Other files are left alone.
 void ClearRunDirectory(const std::string& dir);
 

@@ -36,7 +36,9 @@ void WriteFileAtomically(const std::string& path, const std::string& text,
 /// write beyond either limit still happens, unregistered.
 void RemovePendingTemporaries() noexcept;
 
+/// Temporaries RemovePendingTemporaries can know of at once.
 constexpr int kMaxPendingTemporaries = 64;
+/// Bytes of a temporary's path that it can know of (the terminator included).
 constexpr int kMaxPendingTemporaryPath = 4096;
 
 /// A temporary file made beside `target` for someone else to fill (a child
