@@ -103,6 +103,7 @@ class Simulator::Impl final : public internal::OdeProblem {
   const int nx_;            // continuous states of the system
   int nint_{0};             // size of the integrated vector (nx, or 1 for a dummy state)
   Vector atol_;             // per state: atol, atol_per_state, atol_by_system
+  std::vector<internal::ScannedView> views_;  // views the finite check scans too
 
   std::vector<int> xd_offset_;  // each leaf's discrete state in the whole
   internal::EventSchedule schedule_;
@@ -147,6 +148,7 @@ Simulator::Impl::Impl(const System& system, Context& context, const SimulatorCon
       roots_found_(witnesses_.size(), 0), zeno_(static_cast<int>(witnesses_.size()), config.zeno_relative_interval) {
   internal::ValidateSimulatorConfig(config_, nx_);
   atol_ = internal::ResolveAbsoluteTolerances(config_, system_);
+  views_ = internal::ViewsToScan(system_, context_);
   for (int k = 0; k < static_cast<int>(system_.leaves().size()); ++k)
     xd_offset_.push_back(diagram_ ? DiagramAccess::discrete_state_offset(*diagram_, k) : 0);
   xd_scratch_ = Vector::Zero(system_.num_discrete_states());
@@ -285,13 +287,20 @@ void Simulator::Impl::CheckOutputsFinite(double t, bool evaluated) {
   // RHS skips the outputs no derivative depends on (e.g. read only by a
   // logger); those are evaluated here, at the step's end state.
   if (!evaluated) SystemAccess::CalcOutputsNotNeededByDerivatives(system_, context_);
-  if (!internal::AnyNonFiniteOutput(context_)) return;
+  auto any = [&] {
+    if (internal::AnyNonFiniteOutput(context_)) return true;
+    for (const internal::ScannedView& v : views_)
+      if (!ConstVectorMap(v.data, v.size).allFinite()) return true;
+    return false;
+  };
+  if (!any()) return;
   if (!evaluated) {  // confirm at the step's end state, not a trial state
     SystemAccess::CalcAllOutputs(system_, context_);
-    if (!internal::AnyNonFiniteOutput(context_)) return;
+    if (!any()) return;
   }
-  throw Error("Simulator: non-finite output at t = " + Num(t) + ": " +
-              internal::FirstNonFiniteOutput(system_, context_));
+  std::string culprit = internal::FirstNonFiniteOutput(system_, context_);
+  if (culprit.empty()) culprit = internal::FirstNonFiniteView(views_);
+  throw Error("Simulator: non-finite output at t = " + Num(t) + ": " + culprit);
 }
 
 // ---- events -----------------------------------------------------------------------
@@ -602,6 +611,10 @@ SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
       t = t_stop;
       context_.SetTime(t);
       if (integrator_) need_reinit_ = true;
+      if (config_.check_finite && !integrator_) {  // a stateless system: its outputs at each event time
+        SystemAccess::CalcAllOutputs(system_, context_);
+        CheckOutputsFinite(t, true);
+      }
     }
     // At the final time, a sample that k * period rounds just above it is due (docs/simulator.md).
     if (ProcessEventsAt(t, root_found, t == t_final)) {
@@ -627,6 +640,7 @@ SimulationResult Simulator::Impl::AdvanceTo(double t_final) {
     result.stopped_by = std::move(termination_block_);
   }
   SystemAccess::CalcAllOutputs(system_, context_);
+  if (config_.check_finite) CheckOutputsFinite(t, true);  // the outputs a caller reads now
   RememberReturnState();
   result.t_final = t;
   return result;

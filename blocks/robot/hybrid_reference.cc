@@ -14,11 +14,20 @@ constexpr double kPi = 3.14159265358979323846;
 
 void HybridReferenceParams::Validate(const std::string& name) const {
   using block_checks::FormatDouble;
-  block_checks::CheckFinite(kKind, name, "x0", x0);
-  block_checks::CheckFinite(kKind, name, "A_x", A_x);
-  block_checks::CheckPositive(kKind, name, "T_x", T_x);
-  block_checks::CheckFinite(kKind, name, "a_f", a_f);
-  block_checks::CheckPositive(kKind, name, "T_f", T_f);
+  // The physical ranges of docs/model.md §4: a planar arm's workspace and
+  // forces, with times the simulator resolves; beyond them a value (1e308)
+  // would only overflow the outputs.
+  auto in_range = [&](const char* param, double value, double lo, double hi, const char* unit) {
+    if (!(value >= lo && value <= hi))
+      block_checks::Throw(kKind, name, param, FormatDouble(value),
+                          "a value in [" + FormatDouble(lo) + ", " + FormatDouble(hi) + "] " + unit +
+                              " (docs/model.md §4)");
+  };
+  in_range("x0", x0, -100.0, 100.0, "m");
+  in_range("A_x", A_x, -100.0, 100.0, "m");
+  in_range("T_x", T_x, 1e-6, 1e9, "s");
+  in_range("a_f", a_f, -1e6, 1e6, "N");
+  in_range("T_f", T_f, 1e-6, 1e9, "s");
   block_checks::CheckNonNegative(kKind, name, "t1", t1);
   if (force_repeats < 1)
     block_checks::Throw(kKind, name, "force_repeats", std::to_string(force_repeats), "an integer >= 1");
@@ -27,7 +36,7 @@ void HybridReferenceParams::Validate(const std::string& name) const {
                         "t1 <= t2 <= T_f (t1 = " + FormatDouble(t1) + ", T_f = " +
                             FormatDouble(T_f) + ")");
   }
-  block_checks::CheckFinite(kKind, name, "y_s", y_s);
+  in_range("y_s", y_s, -100.0, 100.0, "m");
   block_checks::CheckPositive(kKind, name, "K_s", K_s);
   // The pieces of docs/model.md §4 join continuously only when the first sine
   // peaks at t1 and the third one reaches zero at T_f; elsewhere F_d (hence

@@ -3,6 +3,7 @@
 #include <blockwork/framework/internal/access.h>
 #include <blockwork/framework/internal/config_checks.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -31,6 +32,52 @@ std::string FirstNonFiniteOutput(const System& system, const Context& root) {
       std::string text = describe(0, p);
       if (!text.empty()) return text;
     }
+  }
+  return {};
+}
+
+std::vector<ScannedView> ViewsToScan(const System& system, const Context& root) {
+  std::vector<ScannedView> views;
+  std::vector<const double*> seen;
+  auto add = [&](const Context& leaf_context, const LeafSystem& leaf, int port, const std::string& how) {
+    if (!PortAccess::is_view(leaf.get_output_port(OutputPortIndex(port)))) return;  // scanned with the storage
+    const ConstVectorMap v = ContextAccess::output_buffer(leaf_context, OutputPortIndex(port));
+    if (std::find(seen.begin(), seen.end(), v.data()) != seen.end()) return;
+    seen.push_back(v.data());
+    views.push_back({v.data(), static_cast<int>(v.size()),
+                     how + "output port '" + leaf.get_output_port(OutputPortIndex(port)).name() + "' of block '" +
+                         leaf.path_name() + "'"});
+  };
+  const auto& leaves = system.leaves();
+  if (!system.is_diagram()) {
+    for (int j = 0; j < system.num_output_ports(); ++j) add(root, *leaves[0], j, "");
+    return views;
+  }
+  const auto& d = static_cast<const Diagram&>(system);
+  for (int j = 0; j < d.num_output_ports(); ++j) {
+    const DiagramAccess::FlatPort& src = DiagramAccess::flat_exported_output_source(d, OutputPortIndex(j));
+    add(ContextAccess::leaf_context(root, src.leaf), *leaves[src.leaf], src.port,
+        "exported as '" + d.get_output_port(OutputPortIndex(j)).name() + "': ");
+  }
+  for (int k = 0; k < static_cast<int>(leaves.size()); ++k) {
+    if (leaves[k]->publish_events().empty()) continue;  // only what publishes (loggers) read
+    for (int i = 0; i < leaves[k]->num_input_ports(); ++i) {
+      const DiagramAccess::FlatPort& src = DiagramAccess::flat_input_source(d, k, i);
+      if (src.leaf < 0) continue;  // a fixed input: the user's value
+      add(ContextAccess::leaf_context(root, src.leaf), *leaves[src.leaf], src.port,
+          "read by '" + leaves[k]->path_name() + "': ");
+    }
+  }
+  return views;
+}
+
+std::string FirstNonFiniteView(const std::vector<ScannedView>& views) {
+  for (const ScannedView& v : views) {
+    const ConstVectorMap x(v.data, v.size);
+    if (x.allFinite()) continue;
+    int i = 0;
+    while (std::isfinite(x[i])) ++i;
+    return v.description + " element " + std::to_string(i) + " = " + Num(x[i]);
   }
   return {};
 }

@@ -7,6 +7,7 @@
 #include <blockwork/framework/system.h>
 
 #include <string>
+#include <vector>
 
 namespace blockwork::internal {
 
@@ -17,6 +18,20 @@ bool AnyNonFiniteOutput(const Context& root);
 /// "block 'a/b', output port 'y' element 1 = nan (the first non-finite
 /// output in evaluation order)", or empty when every computed output is finite.
 std::string FirstNonFiniteOutput(const System& system, const Context& root);
+
+/// A view port (state, cache or parameter view) whose values the finite
+/// check scans besides the computed outputs: the root's outputs and what a
+/// publishing block (a logger) reads. Views are not in the contiguous output
+/// storage, so a NaN in one would otherwise be logged or exported unnoticed.
+struct ScannedView {
+  const double* data;
+  int size;
+  std::string description;  // "output port 'x_d' of block 'ref'"
+};
+/// The views of `root` that the finite check scans (see ScannedView).
+std::vector<ScannedView> ViewsToScan(const System& system, const Context& root);
+/// Describes the first view with a NaN or infinite entry, or empty.
+std::string FirstNonFiniteView(const std::vector<ScannedView>& views);
 
 /// The message for a non-finite time derivative `xdot` at t, with the
 /// context at the failing state: the first non-finite output (all outputs

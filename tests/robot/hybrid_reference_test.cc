@@ -203,6 +203,19 @@ TEST(HybridReferenceTest, ValidationNamesTheParameter) {
   p = HybridReferenceParams();
   p.T_f = 0.0;
   EXPECT_NE(message(p).find("T_f"), std::string::npos);
+  // Finite but absurd: outside the physical ranges of docs/model.md §4 (an
+  // amplitude of 1e308 would only overflow the outputs).
+  p = HybridReferenceParams();
+  p.A_x = 1e308;
+  EXPECT_EQ(message(p), "HybridReference 'ref': parameter 'A_x' is 1e+308; expected a value in [-100, 100] m "
+                        "(docs/model.md §4)");
+  p = HybridReferenceParams();
+  p.a_f = -1e7;
+  EXPECT_NE(message(p).find("parameter 'a_f' is -1e+07; expected a value in [-1e+06, 1e+06] N"), std::string::npos)
+      << message(p);
+  p = HybridReferenceParams();
+  p.T_x = 1e-12;
+  EXPECT_NE(message(p).find("parameter 'T_x'"), std::string::npos);
 }
 
 TEST(HybridReferenceTest, EvaluationDoesNotAllocate) {

@@ -191,5 +191,66 @@ TEST(SimulatorMisuse, AnIntervalBelowTheIntegratorsResolutionNamesTheValue) {
                         "'d/tick' (period 1e-300) is 1e-300 s, below the 1e-150 s"));
 }
 
+// A stateless block whose output is a view (here of a cache entry) that
+// overflows: caught like a non-finite derivative when the block runs alone,
+// when the view is exported, and when a logger reads it. (Views are not in
+// the contiguous output storage the per-step check scans.)
+class Overflowing : public LeafSystem {
+ public:
+  struct Value {
+    double y{0.0};
+  };
+  explicit Overflowing(double amplitude) : LeafSystem("src"), amplitude_(amplitude) {
+    value_ = DeclareCacheEntry<Value>("value", Feedthrough::None(), &Overflowing::CalcValue);
+    DeclareCacheOutputPort("y", value_, &Value::y);
+    DeclareTimeBreakpoints({0.5});
+  }
+
+ private:
+  void CalcValue(const Context& c, Value& v) const { v.y = amplitude_ * (1.0 + c.time()); }
+  double amplitude_;
+  CacheIndex value_;
+};
+
+class Sink : public LeafSystem {  // publishes what it reads, as a logger would
+ public:
+  Sink() : LeafSystem("log") {
+    DeclareInputPort("u", 1);
+    DeclarePerStepPublish([](Context&) {});
+  }
+};
+
+TEST(SimulatorMisuse, ANonFiniteViewAloneExportedOrLoggedIsCaught) {
+  Overflowing alone(1e308);  // 1e308 * (1 + t) is inf for t > 0.8
+  Simulator sim(alone);
+  EXPECT_EQ(sim.AdvanceTo(0.7).t_final, 0.7);
+  EXPECT_EQ(ErrorOf([&] { sim.AdvanceTo(1.0); }),
+            "Simulator: non-finite output at t = 1: block 'src', output port 'y' element 0 = inf (the first "
+            "non-finite output in evaluation order)");
+  {
+    DiagramBuilder b("d");
+    auto* src = b.AddSystem<Overflowing>(1e308);
+    b.ExportOutput(src->get_output_port(), "out");
+    auto d = b.Build();
+    Simulator exported(*d);
+    EXPECT_EQ(ErrorOf([&] { exported.AdvanceTo(1.0); }),
+              "Simulator: non-finite output at t = 1: exported as 'out': output port 'y' of block 'd/src' element 0 "
+              "= inf");
+  }
+  {
+    DiagramBuilder b("d");
+    auto* src = b.AddSystem<Overflowing>(1e308);
+    auto* sink = b.AddSystem<Sink>();
+    b.Connect(src->get_output_port(), sink->get_input_port());
+    auto d = b.Build();
+    Simulator logged(*d);
+    EXPECT_THAT(ErrorOf([&] { logged.AdvanceTo(1.0); }),
+                HasSubstr("read by 'd/log': output port 'y' of block 'd/src' element 0 = inf"));
+  }
+  Overflowing fine(1.0);
+  Simulator ok(fine);
+  EXPECT_EQ(ok.AdvanceTo(1.0).t_final, 1.0);
+}
+
 }  // namespace
 }  // namespace blockwork::simtest
