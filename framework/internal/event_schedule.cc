@@ -124,7 +124,8 @@ void EventSchedule::CheckFirings(double t, double t_final, long max_events) cons
     if (!(next <= t_final)) return;
     const double firings = std::floor((t_final - std::max(next, t)) / timing.period) + 1;
     if (firings > static_cast<double>(max_events))
-      throw Error("Simulator: the " + Describe(kind, leaf, timing) + " would fire " + Num(firings, 3) +
+      throw Error("Simulator: the " + Describe(kind, leaf, timing) + " would fire " +
+                  (std::isfinite(firings) ? Num(firings, 3) : std::string("more than 1.8e+308")) +
                   " times from t = " + Num(t) + " to " + Num(t_final) + ", more than SimulatorConfig.max_events = " +
                   std::to_string(max_events) + " (a period this small would take forever; raise max_events if it "
                   "is meant)");
