@@ -7,6 +7,7 @@
 #include <blockwork/framework/leaf_system.h>
 #include <blockwork/framework/simulator.h>
 
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -25,18 +26,20 @@ class LinearOde : public LeafSystem {
     DeclareContinuousState(x0, std::move(state_names));
     DeclareVectorOutputPort("y", static_cast<int>(x0.size()), Feedthrough::None(), &LinearOde::CalcY);
   }
-  long derivative_calls() const { return calls_; }
+  long derivative_calls() const { return calls_.load(std::memory_order_relaxed); }
 
  private:
   void CalcY(const Context& c, VectorRef y) const { y = c.continuous_state(); }
   void DoCalcTimeDerivatives(const Context& c, VectorRef xdot) const override {
-    ++calls_;
+    calls_.fetch_add(1, std::memory_order_relaxed);
     xdot.noalias() = a_ * c.continuous_state();
     if (u_.is_valid()) xdot += c.input(u_);
   }
   Matrix a_;
   InputPortIndex u_;
-  mutable long calls_{0};  // test instrumentation only
+  // Test instrumentation; atomic because simulators in several threads may
+  // share one LinearOde (a block's own members are shared by its contexts).
+  mutable std::atomic<long> calls_{0};
 };
 
 /// xdot = u; y = x.
