@@ -147,6 +147,11 @@ void CheckVectorSizeOrEmpty(const std::string& kind, const std::string& name, co
   }
 }
 
+Vector Repeated(const std::string& kind, const std::string& name, double value, int size) {
+  CheckSize(kind, name, "size", size);
+  return Vector::Constant(size, value);
+}
+
 void CheckLimits(const std::string& kind, const std::string& name, const Vector& lower, const Vector& upper) {
   if (lower.size() == 0) Throw(kind, name, "lower", "empty", "at least one entry");
   CheckVectorSize(kind, name, "upper", upper, static_cast<int>(lower.size()));

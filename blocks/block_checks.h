@@ -70,6 +70,10 @@ void CheckVectorSize(const std::string& kind, const std::string& name, const std
 /// means "not given").
 void CheckVectorSizeOrEmpty(const std::string& kind, const std::string& name, const std::string& param,
                             const Vector& value, int expected);
+/// `size` copies of `value` (a scalar limit given for every entry), after
+/// CheckSize(kind, name, "size", size).
+Vector Repeated(const std::string& kind, const std::string& name, double value, int size);
+
 /// Limits of a range block (Saturation, RangeStop): `lower` not empty,
 /// `upper` of the same size, no NaN (±inf allowed: a one-sided limit) and
 /// lower_i <= upper_i.

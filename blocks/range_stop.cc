@@ -9,11 +9,6 @@ namespace blockwork {
 using block_checks::FormatDouble;
 
 namespace {
-Vector Limits(const std::string& name, double value, int size) {
-  block_checks::CheckSize("RangeStop", name, "size", size);
-  return Vector::Constant(size, value);
-}
-
 std::string Entry(int i) { return "u[" + std::to_string(i) + "]"; }
 }  // namespace
 
@@ -48,7 +43,8 @@ RangeStop::RangeStop(const Vector& lower, const Vector& upper, std::string name)
 }
 
 RangeStop::RangeStop(double lower, double upper, int size, std::string name)
-    : RangeStop(Limits(name, lower, size), Limits(name, upper, size), name) {}
+    : RangeStop(block_checks::Repeated("RangeStop", name, lower, size),
+                block_checks::Repeated("RangeStop", name, upper, size), name) {}
 
 EventStatus RangeStop::CheckInitial(Context& context) const {
   const ConstVectorMap u = context.input(u_);

@@ -4,13 +4,6 @@
 
 namespace blockwork {
 
-namespace {
-Vector Broadcast(const std::string& name, double value, int size) {
-  block_checks::CheckSize("Saturation", name, "size", size);
-  return Vector::Constant(size, value);
-}
-}  // namespace
-
 Saturation::Saturation(const Vector& lower, const Vector& upper, std::string name)
     : LeafSystem(std::move(name)), lower_(lower), upper_(upper) {
   block_checks::CheckLimits("Saturation", this->name(), lower_, upper_);
@@ -20,7 +13,8 @@ Saturation::Saturation(const Vector& lower, const Vector& upper, std::string nam
 }
 
 Saturation::Saturation(double lower, double upper, int size, std::string name)
-    : Saturation(Broadcast(name, lower, size), Broadcast(name, upper, size), name) {}
+    : Saturation(block_checks::Repeated("Saturation", name, lower, size),
+                 block_checks::Repeated("Saturation", name, upper, size), name) {}
 
 void Saturation::CalcY(const Context& context, VectorRef y) const {
   y = context.input(u_).cwiseMax(lower_).cwiseMin(upper_);

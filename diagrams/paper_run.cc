@@ -283,12 +283,20 @@ Metrics ComputeMetrics(const Trace& trace) {
 
 // ---- run directories ----------------------------------------------------------------
 
-std::string NewRunId() {
+namespace {
+// The current UTC time in strftime's `format`.
+std::string UtcNow(const char* format) {
   const std::time_t now = std::time(nullptr);
   std::tm utc{};
   gmtime_r(&now, &utc);
   char when[32];
-  std::strftime(when, sizeof when, "%Y%m%dT%H%M%SZ", &utc);
+  std::strftime(when, sizeof when, format, &utc);
+  return when;
+}
+}  // namespace
+
+std::string NewRunId() {
+  const std::string when = UtcNow("%Y%m%dT%H%M%SZ");
   std::random_device random;
   char tag[16];
   std::snprintf(tag, sizeof tag, "%08x", static_cast<unsigned>(random()));
@@ -547,11 +555,7 @@ void ClearRunDirectory(const std::string& dir) {
 void WriteRunMarker(const std::string& dir, const std::string& run_id, const std::string& program,
                     const std::vector<std::string>& files) {
   const fs::path root(dir);
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char when[32];
-  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  const std::string when = UtcNow("%Y-%m-%dT%H:%M:%SZ");
   std::ostringstream j;
   j << "{\n  \"run_id\": \"" << run_id << "\",\n  \"program\": \"" << program << "\",\n  \"finished\": \"" << when
     << "\",\n  \"files\": [";
