@@ -169,7 +169,9 @@ class System {
   void CalcTimeDerivatives(const Context& context, VectorRef derivatives) const;
 
  protected:
-  /// Throws if `name` is empty or contains '.', '/' or a space.
+  /// Throws if `name` breaks the name rule of framework/limits.h (`CheckName`:
+  /// no control characters, whitespace, quotes or `/ . [ ] ,` or `->`; at most
+  /// `kMaxNameLength` bytes of valid UTF-8).
   explicit System(std::string name);
 
   /// Throws a clear error if `context` was not created by this system (for a
