@@ -13,7 +13,6 @@
 
 namespace blockwork {
 
-
 using internal::ContextAccess;
 using internal::DiagramAccess;
 using internal::LeafSystemAccess;

@@ -12,7 +12,6 @@
 
 namespace blockwork {
 
-
 using internal::ContextAccess;
 using internal::DiagramAccess;
 using internal::LeafSystemAccess;

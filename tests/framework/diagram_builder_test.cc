@@ -243,16 +243,26 @@ TEST(DiagramBuilder, ListsTheConnectionsOfASystemInBothDirections) {
             "GetSystemByName: diagram 'd' has no system named 'x'; valid systems: 'a', 'k'");
 }
 
+// Gains g1, g2, g3 (2, 3 and 4) of `size`; g1 and g2 exported as one input
+// 'u', g3 as `g3_input` unless empty, and the output of gain k exported as
+// "y<k>" for each k in `outputs`.
+struct ThreeGains {
+  TestGain *g1, *g2, *g3;
+};
+ThreeGains AddThreeGains(DiagramBuilder& b, int size, const std::string& g3_input, std::vector<int> outputs) {
+  ThreeGains g{b.AddSystem<TestGain>("g1", size, 2.0), b.AddSystem<TestGain>("g2", size, 3.0),
+               b.AddSystem<TestGain>("g3", size, 4.0)};
+  b.ExportInput(g.g1->get_input_port(), "u");
+  b.ExportInput(g.g2->get_input_port(), "u");
+  if (!g3_input.empty()) b.ExportInput(g.g3->get_input_port(), g3_input);
+  const TestGain* gains[] = {g.g1, g.g2, g.g3};
+  for (int k : outputs) b.ExportOutput(gains[k - 1]->get_output_port(), "y" + std::to_string(k));
+  return g;
+}
+
 TEST(DiagramBuilder, ListsExportedInputsWithTargetsAndExportedOutputsWithSources) {
   DiagramBuilder b("d");
-  auto* g1 = b.AddSystem<TestGain>("g1", 2, 2.0);
-  auto* g2 = b.AddSystem<TestGain>("g2", 2, 3.0);
-  auto* g3 = b.AddSystem<TestGain>("g3", 2, 4.0);
-  b.ExportInput(g1->get_input_port(), "u");
-  b.ExportInput(g2->get_input_port(), "u");
-  b.ExportInput(g3->get_input_port(), "v");
-  b.ExportOutput(g2->get_output_port(), "y2");
-  b.ExportOutput(g3->get_output_port(), "y3");
+  auto [g1, g2, g3] = AddThreeGains(b, 2, "v", {2, 3});
   const auto& in = b.exported_inputs();
   ASSERT_EQ(in.size(), 2u);
   EXPECT_EQ(in[0].name, "u");
@@ -275,15 +285,7 @@ TEST(DiagramBuilder, ListsExportedInputsWithTargetsAndExportedOutputsWithSources
 
 TEST(DiagramBuilder, UnexportInputLeavesItsTargetsUnconnectedAndRenumbersTheRest) {
   DiagramBuilder b("d");
-  auto* g1 = b.AddSystem<TestGain>("g1", 1, 2.0);
-  auto* g2 = b.AddSystem<TestGain>("g2", 1, 3.0);
-  auto* g3 = b.AddSystem<TestGain>("g3", 1, 4.0);
-  b.ExportInput(g1->get_input_port(), "u");
-  b.ExportInput(g2->get_input_port(), "u");
-  b.ExportInput(g3->get_input_port(), "v");
-  b.ExportOutput(g1->get_output_port(), "y1");
-  b.ExportOutput(g2->get_output_port(), "y2");
-  b.ExportOutput(g3->get_output_port(), "y3");
+  auto [g1, g2, g3] = AddThreeGains(b, 1, "v", {1, 2, 3});
   EXPECT_EQ(ErrorOf([&] { b.UnexportInput("w"); }),
             "UnexportInput: diagram 'd' exports no input named 'w'; exported inputs: 'u', 'v'");
   b.UnexportInput("u");
@@ -308,14 +310,7 @@ TEST(DiagramBuilder, UnexportInputLeavesItsTargetsUnconnectedAndRenumbersTheRest
 
 TEST(DiagramBuilder, DisconnectExportedInputRemovesOneTarget) {
   DiagramBuilder b("d");
-  auto* g1 = b.AddSystem<TestGain>("g1", 1, 2.0);
-  auto* g2 = b.AddSystem<TestGain>("g2", 1, 3.0);
-  auto* g3 = b.AddSystem<TestGain>("g3", 1, 4.0);
-  b.ExportInput(g1->get_input_port(), "u");
-  b.ExportInput(g2->get_input_port(), "u");
-  b.ExportInput(g3->get_input_port(), "w");
-  b.ExportOutput(g1->get_output_port(), "y1");
-  b.ExportOutput(g2->get_output_port(), "y2");
+  auto [g1, g2, g3] = AddThreeGains(b, 1, "w", {1, 2});
   EXPECT_EQ(ErrorOf([&] { b.DisconnectExportedInput("u", "g3.u0"); }),
             "DisconnectExportedInput: diagram input 'u' of diagram 'd' does not feed input port 'u0' of system "
             "'g3'; it feeds 'g1.u0', 'g2.u0'");
