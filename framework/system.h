@@ -169,9 +169,8 @@ class System {
   void CalcTimeDerivatives(const Context& context, VectorRef derivatives) const;
 
  protected:
-  /// Throws if `name` breaks the name rule of framework/limits.h (`CheckName`:
-  /// no control characters, whitespace, quotes or `/ . [ ] ,` or `->`; at most
-  /// `kMaxNameLength` bytes of valid UTF-8).
+  /// Throws if `name` breaks the one name rule of systems, ports and exports
+  /// (CheckName in framework/limits.h; docs/framework.md "Names").
   explicit System(std::string name);
 
   /// Throws a clear error if `context` was not created by this system (for a
