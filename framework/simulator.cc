@@ -61,7 +61,7 @@ int Simulator::Impl::Derivatives(double t, const double* x, double* xdot, bool p
     context_.get_mutable_continuous_state() = ConstVectorMap(x, nx_);
     context_.SetTime(t);
     VectorMap d(xdot, nx_);
-    system_.CalcTimeDerivatives(context_, d);
+    SystemAccess::CalcAllTimeDerivatives(system_, context_, d);  // the root context, checked at construction
     if (!probe && !d.allFinite()) {
       if (!config_.check_finite) {
         saw_non_finite_ = true;  // for the max_steps message

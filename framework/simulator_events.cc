@@ -122,7 +122,7 @@ bool Simulator::Impl::GuardChangeAtRoot(std::size_t j, double t, double interval
   bool ok = true;
   try {
     if (nx_ > 0) {
-      system_.CalcTimeDerivatives(context_, zeno_xdot_);  // the context is at the root
+      SystemAccess::CalcAllTimeDerivatives(system_, context_, zeno_xdot_);  // the context is at the root
       ++own_rhs_evals_;
     }
     auto guard_at = [&](double s) {
