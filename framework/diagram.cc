@@ -118,9 +118,7 @@ std::unique_ptr<Context> Diagram::CreateDefaultContext() const {
 void Diagram::Flatten() {
   // Leaves of every child, in child order; remember each child's first leaf.
   std::vector<const LeafSystem*>& leaves_ = SystemAccess::mutable_leaves(*this);
-  std::map<const System*, int> child_offset;
   for (const auto& child : children_) {
-    child_offset[child.get()] = static_cast<int>(leaves_.size());
     first_leaf_[child.get()] = static_cast<int>(leaves_.size());
     if (child->is_diagram())
       for (const auto& [system, k] : static_cast<const Diagram&>(*child).first_leaf_)
@@ -136,13 +134,13 @@ void Diagram::Flatten() {
   input_sources_.assign(n_inputs, FlatPort{-2, -1});
 
   auto resolve_output = [&](const OutputPort& port) {
-    const int off = child_offset.at(&port.system());
+    const int off = first_leaf_.at(&port.system());
     if (!port.system().is_diagram()) return FlatPort{off, int(port.index())};
     const FlatPort s = static_cast<const Diagram&>(port.system()).flat_exported_outputs_.at(port.index());
     return FlatPort{s.leaf + off, s.port};
   };
   auto resolve_input = [&](const InputPort& port) {
-    const int off = child_offset.at(&port.system());
+    const int off = first_leaf_.at(&port.system());
     if (!port.system().is_diagram()) return std::vector<FlatPort>{{off, int(port.index())}};
     std::vector<FlatPort> targets;
     for (const FlatPort& t : static_cast<const Diagram&>(port.system()).flat_exported_inputs_.at(port.index()))
@@ -154,7 +152,7 @@ void Diagram::Flatten() {
   for (const auto& child : children_) {
     if (!child->is_diagram()) continue;
     const auto& d = static_cast<const Diagram&>(*child);
-    const int off = child_offset.at(child.get());
+    const int off = first_leaf_.at(child.get());
     for (int l = 0; l < static_cast<int>(d.leaves().size()); ++l)
       for (int i = 0; i < d.leaves()[l]->num_input_ports(); ++i) {
         const FlatPort& s = d.flat_input_source(l, i);

@@ -313,10 +313,7 @@ int DiagramBuilder::FindExportedOutput(const std::string& name, const char* what
 
 void DiagramBuilder::RemoveExportedInput(int k) {
   exported_inputs_.erase(exported_inputs_.begin() + k);
-  // The indexes of the later diagram inputs change.
-  exported_input_of_.clear();
-  for (size_t j = 0; j < exported_inputs_.size(); ++j)
-    for (const InputPort* t : exported_inputs_[j].targets) exported_input_of_[t] = static_cast<int>(j);
+  RebuildPortIndexes();  // the indexes of the later diagram inputs change
 }
 
 void DiagramBuilder::UnexportInput(const std::string& name) {
