@@ -209,8 +209,8 @@ ParameterIndex LeafSystem::GetParameterIndex(const std::string& name) const {
 }
 
 namespace {
-void CheckTiming(const std::string& who, const char* what, double period, double offset, bool allow_zero_period) {
-  if (!std::isfinite(period) || period < 0.0 || (!allow_zero_period && period == 0.0))
+void CheckTiming(const std::string& who, const char* what, double period, double offset) {
+  if (!std::isfinite(period) || period <= 0.0)
     throw Error(std::string(what) + ": system '" + who + "' needs a finite period > 0, got " +
                 std::to_string(period));
   if (!std::isfinite(offset) || offset < 0.0)
@@ -230,7 +230,7 @@ std::string LeafSystem::WitnessWhat(const std::string& witness) const {
 }
 
 void LeafSystem::AddPeriodicDiscreteUpdate(double period, double offset, DiscreteUpdateFn update) {
-  CheckTiming(name(), "DeclarePeriodicDiscreteUpdate", period, offset, false);
+  CheckTiming(name(), "DeclarePeriodicDiscreteUpdate", period, offset);
   if (num_discrete_states() == 0)
     throw Error("DeclarePeriodicDiscreteUpdate: system '" + name() +
                 "' has no discrete state; call DeclareDiscreteState first");
@@ -239,7 +239,7 @@ void LeafSystem::AddPeriodicDiscreteUpdate(double period, double offset, Discret
 }
 
 void LeafSystem::AddPublish(double period, double offset, bool per_step, ContextHandler publish) {
-  if (!per_step) CheckTiming(name(), "DeclarePeriodicPublish", period, offset, false);
+  if (!per_step) CheckTiming(name(), "DeclarePeriodicPublish", period, offset);
   publish_timings_.push_back({period, offset});
   publishes_.push_back(std::move(publish));
 }
@@ -310,29 +310,29 @@ void LeafSystem::DoCalcAllTimeDerivatives(const Context& context, VectorRef deri
 }
 
 namespace {
-// On a subsystem context inside a diagram, the upstream outputs (the block's
-// inputs) first; on the block's own root context they are fixed values.
-void PrepareInputs(const Context& context) {
-  if (context.is_root()) return;
-  const Context& root = internal::ContextAccess::root(context);
-  SystemAccess::CalcAllOutputs(root.system(), root);
-}
-}  // namespace
-
-namespace {
 // The most severe of `worst` and `status` (the earlier one on a tie).
 void KeepMoreSevere(EventStatus* worst, EventStatus status) {
   if (status.severity() > worst->severity()) *worst = std::move(status);
 }
 }  // namespace
 
+void LeafSystem::PrepareForEvent(const Context& context) const {
+  if (context.is_root()) {  // the inputs are fixed values: only the caches to compute
+    CalcAllCaches(context);
+    return;
+  }
+  // A subsystem context inside a diagram: everything upstream (the block's
+  // inputs and its caches) is computed with the diagram's outputs.
+  const Context& root = internal::ContextAccess::root(context);
+  SystemAccess::CalcAllOutputs(root.system(), root);
+}
+
 EventStatus LeafSystem::CalcDiscreteUpdate(const Context& context, VectorRef next) const {
   ValidateContext(context, "CalcDiscreteUpdate");
   if (next.size() != num_discrete_states())
     throw Error("CalcDiscreteUpdate: system '" + path_name() + "' has " + std::to_string(num_discrete_states()) +
                 " discrete states, but the vector for the next state has size " + std::to_string(next.size()));
-  PrepareInputs(context);
-  if (context.is_root()) CalcAllCaches(context);
+  PrepareForEvent(context);
   next = context.discrete_state();
   EventStatus worst = EventStatus::DidNothing();
   for (const auto& u : updates_) {
@@ -354,16 +354,14 @@ void CheckWitnessIndex(const LeafSystem& leaf, int witness, const char* caller) 
 double LeafSystem::CalcWitnessValue(const Context& context, int witness) const {
   ValidateContext(context, "CalcWitnessValue");
   CheckWitnessIndex(*this, witness, "CalcWitnessValue");
-  PrepareInputs(context);
-  if (context.is_root()) CalcAllCaches(context);
+  PrepareForEvent(context);
   return witnesses_[witness].guard(context);
 }
 
 EventStatus LeafSystem::HandleWitness(Context& context, int witness) const {
   ValidateContext(context, "HandleWitness");
   CheckWitnessIndex(*this, witness, "HandleWitness");
-  PrepareInputs(context);
-  if (context.is_root()) CalcAllCaches(context);
+  PrepareForEvent(context);
   return witnesses_[witness].handler(context);
 }
 
@@ -380,15 +378,13 @@ EventStatus RunAll(const std::vector<ContextHandler>& handlers, Context& context
 
 EventStatus LeafSystem::Publish(Context& context) const {
   ValidateContext(context, "Publish");
-  PrepareInputs(context);
-  if (context.is_root()) CalcAllCaches(context);
+  PrepareForEvent(context);
   return RunAll(publishes_, context);
 }
 
 EventStatus LeafSystem::RunInitializationEvents(Context& context) const {
   ValidateContext(context, "RunInitializationEvents");
-  PrepareInputs(context);
-  if (context.is_root()) CalcAllCaches(context);
+  PrepareForEvent(context);
   return RunAll(init_events_, context);
 }
 

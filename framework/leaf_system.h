@@ -357,6 +357,9 @@ class LeafSystem : public System {
   /// the block's own context (unit tests, a lone leaf in the simulator).
   void CalcCaches(const Context& context, const std::vector<CacheIndex>& which) const;
   void CalcAllCaches(const Context& context) const;
+  /// Before a handler runs on `context` (CalcDiscreteUpdate, ...): the
+  /// block's inputs and cache entries computed.
+  void PrepareForEvent(const Context& context) const;
 
   void DoCalcAllOutputs(const Context& context) const final;
   void DoCalcOutputsNotNeededByDerivatives(const Context& context) const final { DoCalcAllOutputs(context); }

@@ -35,19 +35,12 @@ EventSchedule::EventSchedule(const System& system) : leaves_(system.leaves()) {
     const auto& ups = leaf.periodic_discrete_updates();
     for (int i = 0; i < static_cast<int>(ups.size()); ++i) {
       const LeafSystem::EventTiming& u = ups[i];
-      if (!(std::isfinite(u.period) && u.period > 0 && std::isfinite(u.offset) && u.offset >= 0))
-        throw Error("Simulator: block '" + leaf.path_name() + "' has a periodic discrete update with period " +
-                    Num(u.period) + " and offset " + Num(u.offset) + "; expected period > 0 and offset >= 0");
       updates_.push_back({k, &LeafSystemAccess::discrete_update(leaf, i), u, 0, u.offset});
     }
     const auto& pubs = leaf.publish_events();
     for (int i = 0; i < static_cast<int>(pubs.size()); ++i) {
       const LeafSystem::EventTiming& p = pubs[i];
       const bool per_step = p.period == 0;
-      if (!per_step && !(std::isfinite(p.period) && p.period > 0 && std::isfinite(p.offset) && p.offset >= 0))
-        throw Error("Simulator: block '" + leaf.path_name() + "' has a periodic publish with period " +
-                    Num(p.period) + " and offset " + Num(p.offset) +
-                    "; expected period > 0 (or 0: every step) and offset >= 0");
       publishes_.push_back({k, &LeafSystemAccess::publish(leaf, i), p, per_step, 0, per_step ? kInf : p.offset});
       if (!per_step) has_periodic_publishes_ = true;
     }
@@ -59,11 +52,7 @@ EventSchedule::EventSchedule(const System& system) : leaves_(system.leaves()) {
       witnesses_.push_back({k, &wits[i], &LeafSystemAccess::witness_guard(leaf, i),
                             &LeafSystemAccess::witness_handler(leaf, i), direction});
     }
-    for (double tb : leaf.time_breakpoints()) {
-      if (!std::isfinite(tb))
-        throw Error("Simulator: block '" + leaf.path_name() + "' declares a non-finite time breakpoint " + Num(tb));
-      breakpoints_.push_back(tb);
-    }
+    breakpoints_.insert(breakpoints_.end(), leaf.time_breakpoints().begin(), leaf.time_breakpoints().end());
   }
   std::sort(breakpoints_.begin(), breakpoints_.end());
   breakpoints_.erase(std::unique(breakpoints_.begin(), breakpoints_.end()), breakpoints_.end());

@@ -39,8 +39,8 @@ class EventSchedule {
     int direction;  // 1 rising, -1 falling, 0 both (SUNDIALS' root direction)
   };
 
-  /// Throws a blockwork::Error naming the block for an invalid period,
-  /// offset or breakpoint.
+  /// The events of `system`'s leaves (their periods, offsets and
+  /// breakpoints were checked when the leaves declared them).
   explicit EventSchedule(const System& system);
 
   /// Every sample counter at its first sample at or after t0; the next
