@@ -39,13 +39,8 @@ Totals Count(const std::vector<const LeafSystem*>& leaves) {
 }
 }  // namespace
 
-void internal::ContextAccess::CheckSize(const System& root, const char* caller) {
-  CheckSize(root.leaves(), root.path_name(), caller);
-}
-
-void internal::ContextAccess::CheckSize(const std::vector<const LeafSystem*>& leaves, const std::string& who,
-                                        const char* caller) {
-  const Totals t = Count(leaves);
+namespace {
+void CheckTotals(const Totals& t, const std::string& who, const char* caller) {
   if (t.entries() > limits::kMaxContextEntries)
     throw Error(std::string(caller) + ": system '" + who + "' needs " + std::to_string(t.entries()) +
                 " numbers in a context (" + std::to_string(t.xc) + " continuous states, " + std::to_string(t.xd) +
@@ -53,11 +48,17 @@ void internal::ContextAccess::CheckSize(const std::vector<const LeafSystem*>& le
                 " outputs), more than the limit of " + std::to_string(limits::kMaxContextEntries) +
                 " (limits::kMaxContextEntries)");
 }
+}  // namespace
+
+void internal::ContextAccess::CheckSize(const std::vector<const LeafSystem*>& leaves, const std::string& who,
+                                        const char* caller) {
+  CheckTotals(Count(leaves), who, caller);
+}
 
 std::unique_ptr<Context> internal::ContextAccess::CreateFor(const System& root) {
-  CheckSize(root, "CreateDefaultContext");
   const auto& leaves = root.leaves();
   const Totals totals = Count(leaves);
+  CheckTotals(totals, root.path_name(), "CreateDefaultContext");
   std::unique_ptr<Context> ctx(new Context(&root));
   ctx->root_ = ctx.get();
   ctx->owned_storage_ = std::make_unique<Storage>();

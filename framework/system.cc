@@ -51,6 +51,15 @@ ConstVectorMap OutputPort::Eval(const Context& context) const {
   return ConstVectorMap(buffer.data(), buffer.size());
 }
 
+namespace {
+// `existing` ports of one kind ("input ports") already declared: one more must stay within limits::kMaxPorts.
+void CheckPortCount(int existing, const char* caller, const std::string& system, const char* kind) {
+  if (existing >= limits::kMaxPorts)
+    throw Error(std::string(caller) + ": system '" + system + "' would have more than " +
+                std::to_string(limits::kMaxPorts) + " " + kind + " (limits::kMaxPorts)");
+}
+}  // namespace
+
 System::System(std::string name) : name_(std::move(name)) { CheckName(name_, "System: the system"); }
 
 System::~System() = default;
@@ -125,9 +134,7 @@ const OutputPort& System::get_output_port() const {
 InputPortIndex System::AddInputPort(std::string name, int size) {
   CheckName(name, "DeclareInputPort: system '" + name_ + "': the input port");
   CheckVectorSize(size, "DeclareInputPort: input port '" + name + "' of system '" + name_ + "'");
-  if (num_input_ports() >= limits::kMaxPorts)
-    throw Error("DeclareInputPort: system '" + name_ + "' would have more than " +
-                std::to_string(limits::kMaxPorts) + " input ports (limits::kMaxPorts)");
+  CheckPortCount(num_input_ports(), "DeclareInputPort", name_, "input ports");
   if (HasInputPort(name))
     throw Error("DeclareInputPort: system '" + name_ + "' already has an input port named '" + name + "'");
   InputPortIndex index(num_input_ports());
@@ -139,9 +146,7 @@ OutputPortIndex System::AddOutputPort(std::string name, int size, std::vector<In
                                       OutputCalc calc) {
   CheckName(name, "DeclareVectorOutputPort: system '" + name_ + "': the output port");
   CheckVectorSize(size, "DeclareVectorOutputPort: output port '" + name + "' of system '" + name_ + "'");
-  if (num_output_ports() >= limits::kMaxPorts)
-    throw Error("DeclareVectorOutputPort: system '" + name_ + "' would have more than " +
-                std::to_string(limits::kMaxPorts) + " output ports (limits::kMaxPorts)");
+  CheckPortCount(num_output_ports(), "DeclareVectorOutputPort", name_, "output ports");
   if (HasOutputPort(name))
     throw Error("DeclareVectorOutputPort: system '" + name_ + "' already has an output port named '" + name +
                 "'");

@@ -197,12 +197,10 @@ class ContextAccess {
  public:
   using Storage = Context::Storage;
   /// A root context for `root` with default values (no plans yet); throws
-  /// as CheckSize first.
+  /// as CheckSize if it would be too large.
   static std::unique_ptr<Context> CreateFor(const System& root);
-  /// Throws, naming `caller` and the system, if a context of `root` would
-  /// hold more than limits::kMaxContextEntries numbers.
-  static void CheckSize(const System& root, const char* caller);
-  /// The same for the leaves of a diagram `who` not yet built.
+  /// Throws, naming `caller` and the diagram `who` (not yet built), if a
+  /// context of these leaves would hold more than limits::kMaxContextEntries numbers.
   static void CheckSize(const std::vector<const LeafSystem*>& leaves, const std::string& who, const char* caller);
   static Storage& storage(const Context& c) { return *c.storage_; }
   /// The root context of `c` (c itself for a root).

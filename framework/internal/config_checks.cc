@@ -69,8 +69,8 @@ void ValidateSimulatorConfig(const SimulatorConfig& c, int nx) {
           "must be empty or have one entry per continuous state (" + std::to_string(nx) + ")");
     for (int i = 0; i < nx; ++i)
       CheckAbsoluteTolerance("atol_per_state[" + std::to_string(i) + "]", c.atol_per_state[i], c.rtol);
-  } else if (c.rtol == 0 && c.atol == 0) {
-    bad("atol", Num(c.atol), "must be > 0 when rtol = 0 (the error weight would be infinite)");
+  } else {
+    CheckAbsoluteTolerance("atol", c.atol, c.rtol);  // finite and >= 0 already: > 0 when rtol = 0
   }
   if (!(c.max_step >= 0)) bad("max_step", Num(c.max_step), "must be >= 0 (0: no limit)");
   if (!(std::isfinite(c.initial_step) && c.initial_step >= 0))

@@ -9,18 +9,27 @@
 
 namespace blockwork::internal {
 
+namespace {
+// "element 2 = nan" for the first NaN or infinite entry of `v`, or empty.
+std::string FirstNonFiniteElement(ConstVectorMap v) {
+  if (v.allFinite()) return {};
+  int i = 0;
+  while (std::isfinite(v[i])) ++i;
+  return "element " + std::to_string(i) + " = " + Num(v[i]);
+}
+}  // namespace
+
 bool AnyNonFiniteOutput(const Context& root) { return !ContextAccess::all_output_values(root).allFinite(); }
 
 std::string FirstNonFiniteOutput(const System& system, const Context& root) {
   const auto& leaves = system.leaves();
   auto describe = [&](int leaf, int port) -> std::string {
-    ConstVectorMap v = ContextAccess::output_buffer(ContextAccess::leaf_context(root, leaf), OutputPortIndex(port));
-    if (v.allFinite()) return {};
-    int i = 0;
-    while (std::isfinite(v[i])) ++i;
+    const std::string element = FirstNonFiniteElement(
+        ContextAccess::output_buffer(ContextAccess::leaf_context(root, leaf), OutputPortIndex(port)));
+    if (element.empty()) return {};
     const LeafSystem& l = *leaves[leaf];
-    return "block '" + l.path_name() + "', output port '" + l.get_output_port(OutputPortIndex(port)).name() +
-           "' element " + std::to_string(i) + " = " + Num(v[i]) + " (the first non-finite output in evaluation order)";
+    return "block '" + l.path_name() + "', output port '" + l.get_output_port(OutputPortIndex(port)).name() + "' " +
+           element + " (the first non-finite output in evaluation order)";
   };
   if (system.is_diagram()) {
     for (const DiagramAccess::FlatPort& p : DiagramAccess::schedule(static_cast<const Diagram&>(system))) {
@@ -73,11 +82,8 @@ std::vector<ScannedView> ViewsToScan(const System& system, const Context& root) 
 
 std::string FirstNonFiniteView(const std::vector<ScannedView>& views) {
   for (const ScannedView& v : views) {
-    const ConstVectorMap x(v.data, v.size);
-    if (x.allFinite()) continue;
-    int i = 0;
-    while (std::isfinite(x[i])) ++i;
-    return v.description + " element " + std::to_string(i) + " = " + Num(x[i]);
+    const std::string element = FirstNonFiniteElement(ConstVectorMap(v.data, v.size));
+    if (!element.empty()) return v.description + " " + element;
   }
   return {};
 }
