@@ -25,7 +25,7 @@ FirstOrderLag::FirstOrderLag(const Vector& tau, std::string name, Options option
   tau_ = DeclareNumericParameter("tau", tau);
   DeclareContinuousState(x0);
   u_ = DeclareInputPort("u", size_);
-  y_ = DeclareVectorOutputPort("y", size_, Feedthrough::None(), &FirstOrderLag::CalcY);
+  y_ = DeclareStateOutputPort("y", 0, size_);  // a view of the state: nothing computes or copies y
   if (start_at_rest_) {
     const InputPortIndex u = u_;
     DeclareInitializationEvent([u](Context& c) { c.get_mutable_continuous_state() = c.input(u); });
@@ -34,8 +34,6 @@ FirstOrderLag::FirstOrderLag(const Vector& tau, std::string name, Options option
 
 FirstOrderLag::FirstOrderLag(double tau, int size, std::string name, Options options)
     : FirstOrderLag(BroadcastTau(name, tau, size), name, std::move(options)) {}
-
-void FirstOrderLag::CalcY(const Context& context, VectorRef y) const { y = context.continuous_state(); }
 
 void FirstOrderLag::DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const {
   derivatives = (context.input(u_) - context.continuous_state())

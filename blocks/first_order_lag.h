@@ -1,7 +1,8 @@
 // FirstOrderLag: a vector of first-order low-pass filters, 1/(tau s + 1).
 //
 //   input ports:  u (size n)
-//   output ports: y (size n), Feedthrough::None (the output is the state)
+//   output ports: y (size n), a view of the state (no computation, no
+//                 feedthrough)
 //   state:        continuous x (size n), default initial_value (zeros)
 //   parameters:   "tau" (numeric, size n, > 0; a sweep may change it),
 //                 start_at_rest (fixed): if set, an initialization event
@@ -49,7 +50,6 @@ class FirstOrderLag final : public LeafSystem {
   bool start_at_rest() const { return start_at_rest_; }
 
  private:
-  void CalcY(const Context& context, VectorRef y) const;
   void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;
 
   int size_;
