@@ -16,7 +16,7 @@ std::string FormatDouble(double x) {
   return std::string(buffer, r.ptr);
 }
 
-std::string FormatVector(const Vector& v) {
+std::string FormatVector(const Eigen::Ref<const Vector>& v) {
   std::string out = "[";
   const int shown = v.size() > 8 ? 8 : static_cast<int>(v.size());
   for (int i = 0; i < shown; ++i) {
@@ -69,13 +69,11 @@ void CheckPositive(const std::string& kind, const std::string& name, const std::
 
 void CheckNonNegative(const std::string& kind, const std::string& name, const std::string& param,
                       double value) {
-  if (!(value >= 0.0) || !std::isfinite(value)) {
-    Throw(kind, name, param, FormatDouble(value), "a finite value >= 0");
-  }
+  CheckAtLeast(kind, name, param, value, 0.0);
 }
 
 void CheckPositive(const std::string& kind, const std::string& name, const std::string& param,
-                   const Vector& value) {
+                   const Eigen::Ref<const Vector>& value) {
   for (int i = 0; i < value.size(); ++i) {
     if (!(value[i] > 0.0) || !std::isfinite(value[i])) {
       Throw(kind, name, param, FormatVector(value),
@@ -85,7 +83,7 @@ void CheckPositive(const std::string& kind, const std::string& name, const std::
 }
 
 void CheckNonNegative(const std::string& kind, const std::string& name, const std::string& param,
-                      const Vector& value) {
+                      const Eigen::Ref<const Vector>& value) {
   for (int i = 0; i < value.size(); ++i) {
     if (!(value[i] >= 0.0) || !std::isfinite(value[i])) {
       Throw(kind, name, param, FormatVector(value),
@@ -95,7 +93,7 @@ void CheckNonNegative(const std::string& kind, const std::string& name, const st
 }
 
 void CheckFinite(const std::string& kind, const std::string& name, const std::string& param,
-                 const Vector& value) {
+                 const Eigen::Ref<const Vector>& value) {
   for (int i = 0; i < value.size(); ++i) {
     if (!std::isfinite(value[i])) {
       Throw(kind, name, param, FormatVector(value),
@@ -122,7 +120,7 @@ void CheckNonNegativeOrInf(const std::string& kind, const std::string& name, con
 }
 
 void CheckZeroOrOne(const std::string& kind, const std::string& name, const std::string& param,
-                    const Vector& value) {
+                    const Eigen::Ref<const Vector>& value) {
   for (int i = 0; i < value.size(); ++i) {
     if (!(value[i] == 0.0 || value[i] == 1.0)) {
       Throw(kind, name, param, FormatVector(value),

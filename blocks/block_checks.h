@@ -16,8 +16,9 @@ namespace blockwork {
 /// throws blockwork::Error in the one message form given above.
 namespace block_checks {
 
-/// "[1, 2, 3]" (at most 8 entries, then "...").
-std::string FormatVector(const Vector& v);
+/// "[1, 2, 3]" (at most 8 entries, then "..."). The vector checks below take any
+/// column vector (a Vector, a fixed-size Eigen vector, a segment) without a copy.
+std::string FormatVector(const Eigen::Ref<const Vector>& v);
 /// "[1, 2, 3]", every entry.
 std::string FormatInts(const std::vector<int>& v);
 /// Shortest round-trip text of a double ("0.1", "-2", "inf").
@@ -44,13 +45,13 @@ void CheckNonNegative(const std::string& kind, const std::string& name, const st
                       double value);
 /// Every entry finite and > 0 (an empty vector passes).
 void CheckPositive(const std::string& kind, const std::string& name, const std::string& param,
-                   const Vector& value);
+                   const Eigen::Ref<const Vector>& value);
 /// Every entry finite and >= 0 (an empty vector passes).
 void CheckNonNegative(const std::string& kind, const std::string& name, const std::string& param,
-                      const Vector& value);
+                      const Eigen::Ref<const Vector>& value);
 /// Every entry finite (no NaN, no Inf).
 void CheckFinite(const std::string& kind, const std::string& name, const std::string& param,
-                 const Vector& value);
+                 const Eigen::Ref<const Vector>& value);
 /// Finite (no NaN, no Inf).
 void CheckFinite(const std::string& kind, const std::string& name, const std::string& param,
                  double value);
@@ -62,7 +63,7 @@ void CheckNonNegativeOrInf(const std::string& kind, const std::string& name, con
                            double value);
 /// Every entry exactly 0 or 1 (the diagonal of a selection matrix, a mask).
 void CheckZeroOrOne(const std::string& kind, const std::string& name, const std::string& param,
-                    const Vector& value);
+                    const Eigen::Ref<const Vector>& value);
 /// value.size() == expected.
 void CheckVectorSize(const std::string& kind, const std::string& name, const std::string& param,
                      const Vector& value, int expected);

@@ -20,12 +20,12 @@ Vec2 Thetad(const Context& c) { return c.continuous_state().segment<2>(6); }
 
 void FlexibleJointArmParams::Validate(const std::string& name) const {
   geometry.Validate(kKind, name);
-  block_checks::CheckPositive(kKind, name, "Hm", Vector(Hm));
-  block_checks::CheckPositive(kKind, name, "Kj", Vector(Kj));
-  block_checks::CheckFinite(kKind, name, "q0", Vector(q0));
-  block_checks::CheckFinite(kKind, name, "qd0", Vector(qd0));
-  block_checks::CheckFinite(kKind, name, "theta0", Vector(theta0));
-  block_checks::CheckFinite(kKind, name, "thetad0", Vector(thetad0));
+  block_checks::CheckPositive(kKind, name, "Hm", Hm);
+  block_checks::CheckPositive(kKind, name, "Kj", Kj);
+  block_checks::CheckFinite(kKind, name, "q0", q0);
+  block_checks::CheckFinite(kKind, name, "qd0", qd0);
+  block_checks::CheckFinite(kKind, name, "theta0", theta0);
+  block_checks::CheckFinite(kKind, name, "thetad0", thetad0);
 }
 
 FlexibleJointArmParams FlexibleJointArm::SpecInitialCondition(FlexibleJointArmParams base,

@@ -15,14 +15,14 @@ constexpr const char* kKind = "JointTorqueController";
 void JointTorqueControllerParams::Validate(const std::string& who) const {
   using block_checks::CheckNonNegative;
   using block_checks::CheckPositive;
-  CheckPositive(kKind, who, "h_m_hat", Vector(h_m_hat));
-  CheckPositive(kKind, who, "a_hat", Vector(a_hat));
-  CheckNonNegative(kKind, who, "d_h", Vector(d_h));
-  CheckNonNegative(kKind, who, "d_a", Vector(d_a));
-  CheckNonNegative(kKind, who, "p_j", Vector(p_j));
-  CheckPositive(kKind, who, "lambda_j", Vector(lambda_j));
-  CheckNonNegative(kKind, who, "n_j", Vector(n_j));
-  CheckNonNegative(kKind, who, "t_m", Vector(t_m));
+  CheckPositive(kKind, who, "h_m_hat", h_m_hat);
+  CheckPositive(kKind, who, "a_hat", a_hat);
+  CheckNonNegative(kKind, who, "d_h", d_h);
+  CheckNonNegative(kKind, who, "d_a", d_a);
+  CheckNonNegative(kKind, who, "p_j", p_j);
+  CheckPositive(kKind, who, "lambda_j", lambda_j);
+  CheckNonNegative(kKind, who, "n_j", n_j);
+  CheckNonNegative(kKind, who, "t_m", t_m);
   CheckNonNegative(kKind, who, "phi_j", phi_j);  // 0: the exact sign
 }
 

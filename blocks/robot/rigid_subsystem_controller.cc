@@ -17,11 +17,11 @@ void RigidSubsystemControllerParams::Validate(const std::string& who) const {
   using block_checks::CheckNonNegative;
   using block_checks::CheckPositive;
   geometry.Validate(kKind, who);
-  block_checks::CheckZeroOrOne(kKind, who, "sigma", Vector(sigma));  // a selection matrix
+  block_checks::CheckZeroOrOne(kKind, who, "sigma", sigma);  // a selection matrix
   CheckPositive(kKind, who, "k_s", k_s);
-  CheckPositive(kKind, who, "lambda_r", Vector(lambda_r));
-  CheckNonNegative(kKind, who, "r", Vector(r));
-  CheckNonNegative(kKind, who, "gamma_r", Vector(gamma_r));
+  CheckPositive(kKind, who, "lambda_r", lambda_r);
+  CheckNonNegative(kKind, who, "r", r);
+  CheckNonNegative(kKind, who, "gamma_r", gamma_r);
   block_checks::CheckVectorSizeOrEmpty(kKind, who, "p_hat0", p_hat0, 5);
   if (p_hat0.size() != 0) {
     block_checks::CheckFinite(kKind, who, "p_hat0", p_hat0);

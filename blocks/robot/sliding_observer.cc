@@ -19,31 +19,30 @@ constexpr const char* kKind = "SlidingObserver";
 void SlidingObserverParams::Validate(const std::string& who) const {
   using block_checks::CheckNonNegative;
   using block_checks::CheckPositive;
-  CheckPositive(kKind, who, "gamma_1", Vector(gamma_1));
-  CheckNonNegative(kKind, who, "lambda_0", Vector(lambda_0));
-  CheckPositive(kKind, who, "delta_gain", Vector(delta_gain));
+  CheckPositive(kKind, who, "gamma_1", gamma_1);
+  CheckNonNegative(kKind, who, "lambda_0", lambda_0);
+  CheckPositive(kKind, who, "delta_gain", delta_gain);
   CheckNonNegative(kKind, who, "k1", k1);
   CheckPositive(kKind, who, "k2", k2);
   CheckPositive(kKind, who, "delta", delta);
   block_checks::CheckAtLeast(kKind, who, "phi", phi, 1.0);
   CheckNonNegative(kKind, who, "eps_o", eps_o);                // 0: the exact sign
   block_checks::CheckNonNegativeOrInf(kKind, who, "c_u", c_u);  // inf: no cap
-  CheckPositive(kKind, who, "h_m_hat", Vector(h_m_hat));
-  CheckPositive(kKind, who, "a_hat", Vector(a_hat));
-  CheckNonNegative(kKind, who, "d_h", Vector(d_h));
-  CheckNonNegative(kKind, who, "d_a", Vector(d_a));
+  CheckPositive(kKind, who, "h_m_hat", h_m_hat);
+  CheckPositive(kKind, who, "a_hat", a_hat);
+  CheckNonNegative(kKind, who, "d_h", d_h);
+  CheckNonNegative(kKind, who, "d_a", d_a);
+  // The box must hold only positive inertias and compliances, or A⁻¹ is unbounded.
+  auto check_box = [&](int i, const char* d_name, const Vec2& d, const char* estimate_name, const Vec2& estimate,
+                       const char* what) {
+    if (!(d(i) < estimate(i)))
+      block_checks::Throw(kKind, who, d_name, block_checks::FormatVector(d),
+                          std::string("every entry < ") + estimate_name + " = " + block_checks::FormatVector(estimate) +
+                              " (entry " + std::to_string(i) + " is not; " + what + " must stay positive)");
+  };
   for (int i = 0; i < 2; ++i) {
-    // The box must hold only positive inertias and compliances, or A⁻¹ is unbounded.
-    if (!(d_a(i) < a_hat(i))) {
-      block_checks::Throw(kKind, who, "d_a", block_checks::FormatVector(Vector(d_a)),
-                          "every entry < a_hat = " + block_checks::FormatVector(Vector(a_hat)) +
-                              " (entry " + std::to_string(i) + " is not; A must stay positive)");
-    }
-    if (!(d_h(i) < h_m_hat(i))) {
-      block_checks::Throw(kKind, who, "d_h", block_checks::FormatVector(Vector(d_h)),
-                          "every entry < h_m_hat = " + block_checks::FormatVector(Vector(h_m_hat)) +
-                              " (entry " + std::to_string(i) + " is not; H_m must stay positive)");
-    }
+    check_box(i, "d_a", d_a, "a_hat", a_hat, "A");
+    check_box(i, "d_h", d_h, "h_m_hat", h_m_hat, "H_m");
   }
 }
 
