@@ -3,13 +3,14 @@
 #include <blockwork/blocks/block_checks.h>
 #include <blockwork/framework/limits.h>
 
+#include <numeric>
+
 namespace blockwork {
 
 Mux::Mux(std::vector<int> input_sizes, std::string name)
     : LeafSystem(std::move(name)), sizes_(std::move(input_sizes)) {
   block_checks::CheckSizes("Mux", this->name(), "input_sizes", sizes_);
-  long long total = 0;  // 64 bits: the sum of int sizes can overflow int
-  for (int s : sizes_) total += s;
+  const long long total = std::accumulate(sizes_.begin(), sizes_.end(), 0LL);  // 64 bits: no overflow
   if (total > limits::kMaxVectorSize)
     block_checks::Throw("Mux", this->name(), "input_sizes", block_checks::FormatInts(sizes_) + " (sum " +
                         std::to_string(total) + ")", "sizes summing to at most " +

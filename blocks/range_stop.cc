@@ -18,26 +18,21 @@ RangeStop::RangeStop(const Vector& lower, const Vector& upper, std::string name)
   const int n = static_cast<int>(lower_.size());
   u_ = DeclareInputPort("u", n);
   const InputPortIndex u = u_;
+  // One witness per finite limit: g = sign * (u_i - limit) falls through zero
+  // when u_i leaves the range (sign +1 below the lower limit, -1 above the upper).
+  auto declare = [&](int i, const char* suffix, double limit, double sign, const char* what) {
+    if (!std::isfinite(limit)) return;
+    DeclareWitnessFunction(
+        "u" + std::to_string(i) + suffix, CrossingDirection::kFalling, Feedthrough::On({u}),
+        [u, i, limit, sign](const Context& c) { return sign * (c.input(u)(i) - limit); },
+        [u, i, limit, what](Context& c) {
+          return EventStatus::ReachedTermination(Entry(i) + " = " + FormatDouble(c.input(u)(i)) + what +
+                                                 FormatDouble(limit));
+        });
+  };
   for (int i = 0; i < n; ++i) {
-    const double lo = lower_[i], hi = upper_[i];
-    if (std::isfinite(lo)) {
-      DeclareWitnessFunction(
-          "u" + std::to_string(i) + "_below", CrossingDirection::kFalling, Feedthrough::On({u}),
-          [u, i, lo](const Context& c) { return c.input(u)(i) - lo; },
-          [u, i, lo](Context& c) {
-            return EventStatus::ReachedTermination(Entry(i) + " = " + FormatDouble(c.input(u)(i)) +
-                                                   " fell below the lower limit " + FormatDouble(lo));
-          });
-    }
-    if (std::isfinite(hi)) {
-      DeclareWitnessFunction(
-          "u" + std::to_string(i) + "_above", CrossingDirection::kFalling, Feedthrough::On({u}),
-          [u, i, hi](const Context& c) { return hi - c.input(u)(i); },
-          [u, i, hi](Context& c) {
-            return EventStatus::ReachedTermination(Entry(i) + " = " + FormatDouble(c.input(u)(i)) +
-                                                   " rose above the upper limit " + FormatDouble(hi));
-          });
-    }
+    declare(i, "_below", lower_[i], 1.0, " fell below the lower limit ");
+    declare(i, "_above", upper_[i], -1.0, " rose above the upper limit ");
   }
   DeclareInitializationEvent([this](Context& c) { return CheckInitial(c); });
 }
