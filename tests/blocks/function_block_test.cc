@@ -164,9 +164,7 @@ TEST(FunctionBlock, AWrongSizeWriteStopsASimulationWithTheError) {
       EXPECT_THAT(msg, HasSubstr("FunctionBlock 'f': the function wrote an output of size " +
                                  std::to_string(wrong) + "; expected 2 (at t = "))
           << msg;
-      const std::size_t at = msg.find("(at t = ");
-      ASSERT_NE(at, std::string::npos) << msg;
-      const double t = std::strtod(msg.c_str() + at + 8, nullptr);
+      const double t = test::TimeIn(msg);
       EXPECT_GE(t, 0.5) << msg;
       EXPECT_LE(t, 0.5 + 0.011) << msg;  // within one (limited) step
     }

@@ -5,6 +5,8 @@
 //   2. a ±40 N m saturation on τ_md, between the rigid controller and its readers;
 //   3. the MRAC replaced by a constant F̂_t = 0;
 //   and a top-level edit (rewire_top) between the controller and the plant.
+#include "support/error_of.h"
+#include "support/port_names.h"
 #include <blockwork/blocks/constant.h>
 #include <blockwork/blocks/gain.h>
 #include <blockwork/blocks/saturation.h>
@@ -12,6 +14,7 @@
 #include <blockwork/diagrams/paper_run.h>
 #include <blockwork/framework/simulator.h>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -24,21 +27,14 @@
 namespace blockwork::diagrams {
 namespace {
 
-std::vector<std::string> Names(const std::vector<Diagram::Connection>& cs) {
-  std::vector<std::string> out;
-  for (const auto& c : cs) out.push_back(c.from->qualified_name() + " -> " + c.to->qualified_name());
-  return out;
-}
+using ::testing::HasSubstr;
+using test::Names;
 bool Contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
 std::vector<std::string> TargetsOf(const std::vector<Diagram::ExportedInput>& inputs, const std::string& name) {
   for (const auto& e : inputs)
-    if (e.name == name) {
-      std::vector<std::string> out;
-      for (const InputPort* t : e.targets) out.push_back(t->qualified_name());
-      return out;
-    }
+    if (e.name == name) return Names(e.targets);
   return {};
 }
 
@@ -230,13 +226,8 @@ TEST(RewiringFromOutside, MracReplacedByAConstantFrictionEstimate) {
                      }});
   const ClosedLoop gone = BuildClosedLoop(Options("no_mrac_block"), registry);
   EXPECT_EQ(gone.mrac, nullptr);
-  try {
-    gone.diagram->GetSystemByPath("controller/friction_mrac");
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("diagram 'controller' has no subsystem 'friction_mrac'"), std::string::npos)
-        << e.what();
-  }
+  EXPECT_THAT(test::ErrorOf([&] { gone.diagram->GetSystemByPath("controller/friction_mrac"); }),
+              HasSubstr("diagram 'controller' has no subsystem 'friction_mrac'"));
 }
 
 // ---- the top-level builder ------------------------------------------------------------
@@ -283,15 +274,8 @@ TEST(RewiringFromOutside, TopLevelHookSeesTheWiredSubDiagrams) {
                        t.top.RemoveSystem("controller");
                        saw_null = t.controller() == nullptr && t.plant() != nullptr;
                      }});
-  try {
-    BuildClosedLoop(Options("no_controller"), registry);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("Build: diagram 'paper_closed_loop' has 1 unconnected input port(s): "
-                                         "'robot_environment.u'"),
-              std::string::npos)
-        << e.what();
-  }
+  EXPECT_THAT(test::ErrorOf([&] { BuildClosedLoop(Options("no_controller"), registry); }),
+              HasSubstr("Build: diagram 'paper_closed_loop' has 1 unconnected input port(s): 'robot_environment.u'"));
   EXPECT_TRUE(saw_null);
 }
 

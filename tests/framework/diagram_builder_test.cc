@@ -1,6 +1,7 @@
 // Builder and Build errors, each with its message checked; structure of a
 // built diagram.
 #include "support/error_of.h"
+#include "support/port_names.h"
 #include <blockwork/framework/diagram_builder.h>
 #include "test_blocks.h"
 
@@ -195,16 +196,7 @@ TEST(DiagramBuilder, OneOutputFeedsManyInputsAndOneExportFeedsMany) {
 
 // ---- listings and edits for ablations of a diagram built elsewhere --------------
 
-std::vector<std::string> Names(const std::vector<Diagram::Connection>& cs) {
-  std::vector<std::string> out;
-  for (const auto& c : cs) out.push_back(c.from->qualified_name() + " -> " + c.to->qualified_name());
-  return out;
-}
-std::vector<std::string> Names(const std::vector<const InputPort*>& ports) {
-  std::vector<std::string> out;
-  for (const InputPort* p : ports) out.push_back(p->qualified_name());
-  return out;
-}
+using test::Names;
 
 TEST(DiagramBuilder, ListsTheConnectionsOfASystemInBothDirections) {
   DiagramBuilder b("d");

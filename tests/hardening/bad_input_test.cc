@@ -43,16 +43,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 using test::ErrorOf;
-
-// The number after "t = " in a message (NaN when there is none).
-double TimeIn(const std::string& msg) {
-  const auto p = msg.find("t = ");
-  if (p == std::string::npos) return kNaN;
-  const char* start = msg.c_str() + p + 4;
-  char* end = nullptr;
-  const double t = std::strtod(start, &end);
-  return end == start ? kNaN : t;
-}
+using test::TimeIn;  // the number after "t = " in a message (NaN when there is none)
 
 // ---- periods and steps ---------------------------------------------------
 

@@ -1,6 +1,8 @@
 // Output paths that would write where nobody asked: an empty or all-blank
 // path (an unset shell variable, a stray quote) is an error of the atomic
 // writer, and nothing is created in the working directory.
+#include "test_folders.h"
+#include "support/error_of.h"
 #include <blockwork/framework/atomic_file.h>
 #include <blockwork/framework/types.h>
 
@@ -10,7 +12,6 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@ namespace blockwork {
 namespace {
 
 using ::testing::HasSubstr;
+using test::ErrorOf;
 
 namespace fs = std::filesystem;
 
@@ -25,10 +27,8 @@ namespace fs = std::filesystem;
 class InEmptyFolder {
  public:
   InEmptyFolder() {
-    folder_ = fs::path(BLOCKWORK_BINARY_DIR) / "hardening_output_paths" /
-              ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
+    folder_ = test::FreshFolder("hardening_output_paths",
+                                ::testing::UnitTest::GetInstance()->current_test_info()->name());
     old_ = fs::current_path();
     fs::current_path(folder_);
   }
@@ -46,15 +46,6 @@ class InEmptyFolder {
  private:
   fs::path folder_, old_;
 };
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 TEST(OutputPaths, EmptyOrBlankPathIsAnErrorAndWritesNothing) {
   InEmptyFolder here;

@@ -1,6 +1,8 @@
 // The registry of temporaries in progress (framework/atomic_file.h): what a
 // program's signal handler calls to leave no temporary file behind, and the
 // library's promise to install no signal handler itself.
+#include "test_folders.h"
+#include "support/error_of.h"
 #include <blockwork/framework/atomic_file.h>
 #include <blockwork/framework/types.h>
 
@@ -22,19 +24,8 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-fs::path Fresh(const std::string& name) {
-  const fs::path dir = fs::path(BLOCKWORK_BINARY_DIR) / "hardening_pending_temporaries" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::vector<std::string> Names(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
+fs::path Fresh(const std::string& name) { return test::FreshFolder("hardening_pending_temporaries", name); }
+std::vector<std::string> Names(const fs::path& dir) { return test::SortedEntries(dir); }
 
 TEST(PendingTemporaries, RemovePendingTemporariesUnlinksWhatIsInProgressOnly) {
   const fs::path dir = Fresh("in_progress");
@@ -50,12 +41,8 @@ TEST(PendingTemporaries, RemovePendingTemporariesUnlinksWhatIsInProgressOnly) {
   RemovePendingTemporaries();
   EXPECT_EQ(Names(dir), (std::vector<std::string>{"b.svg", "done.txt"}));
   // A commit after the removal fails, naming the target.
-  try {
-    a.Commit();
-    FAIL() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("test: cannot write '" + (dir / "a.svg").string() + "': rename from '"));
-  }
+  EXPECT_THAT(test::ErrorOf([&] { a.Commit(); }),
+              HasSubstr("test: cannot write '" + (dir / "a.svg").string() + "': rename from '"));
 }
 
 TEST(PendingTemporaries, SlotsAreReusedAndAFullRegistryStillWrites) {

@@ -2,6 +2,7 @@
 // completion marker lists every file (size, SHA-256) under the run's id, the
 // check refuses any folder that does not hold exactly one run, and a new
 // run's clearing removes the previous run's files and nothing else.
+#include "test_folders.h"
 #include <blockwork/diagrams/paper_run.h>
 #include <blockwork/framework/atomic_file.h>
 
@@ -25,12 +26,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-fs::path Fresh(const std::string& name) {
-  const fs::path dir = fs::path(BLOCKWORK_BINARY_DIR) / "hardening_run_directory_check" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path Fresh(const std::string& name) { return test::FreshFolder("hardening_run_directory_check", name); }
 
 void Put(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
@@ -155,11 +151,7 @@ TEST(RunDirectoryCheck, ClearingRemovesThePreviousRunAndNothingElse) {
        std::vector<std::string>{"notes.txt", "nominal/my_analysis.py", "figures/README", "figures/logo.png", live})
     Put(dir / f, "keep");
   ClearRunDirectory(dir.string());
-  std::vector<std::string> left;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    left.push_back(fs::relative(e.path(), dir).string());
-  std::sort(left.begin(), left.end());
-  EXPECT_EQ(left, (std::vector<std::string>{live, "figures", "figures/README", "figures/logo.png", "nominal",
+  EXPECT_EQ(test::SortedEntries(dir, true), (std::vector<std::string>{live, "figures", "figures/README", "figures/logo.png", "nominal",
                                             "nominal/my_analysis.py", "notes.txt"}));
   // Twice is the same as once.
   ClearRunDirectory(dir.string());

@@ -10,6 +10,7 @@
 // The program is $BLOCKWORK_PAPER_REPRODUCTION, else
 // <build>/examples/paper_reproduction; the tests are skipped without it
 // (builds with examples off).
+#include "test_folders.h"
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -63,8 +64,7 @@ std::string Read(const fs::path& path) {
 struct Workspace {
   fs::path root, out, log;
   explicit Workspace(const std::string& name) {
-    root = fs::path(BLOCKWORK_BINARY_DIR) / "hardening_run_directory" / name;
-    fs::remove_all(root);
+    root = blockwork::test::FreshFolder("hardening_run_directory", name);
     out = root / "out";
     log = root / "log.txt";
     fs::create_directories(out);

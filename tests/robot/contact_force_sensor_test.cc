@@ -102,15 +102,10 @@ TEST_F(ContactForceSensorTest, ParametersAreUsed) {
 
 TEST(ContactForceSensorValidation, NonPositiveStiffnessThrowsNamingIt) {
   for (double K : {0.0, -100.0}) {
-    try {
-      ContactForceSensor s({-0.4, K}, "sensor");
-      FAIL() << "expected Error for K_s = " << K;
-    } catch (const Error& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find("ContactForceSensor"), std::string::npos) << m;
-      EXPECT_NE(m.find("sensor"), std::string::npos) << m;
-      EXPECT_NE(m.find("K_s"), std::string::npos) << m;
-    }
+    const std::string m = test::ErrorOf([&] { ContactForceSensor s({-0.4, K}, "sensor"); });
+    EXPECT_NE(m.find("ContactForceSensor"), std::string::npos) << m;
+    EXPECT_NE(m.find("sensor"), std::string::npos) << m;
+    EXPECT_NE(m.find("K_s"), std::string::npos) << m;
   }
   EXPECT_EQ(test::ErrorOf([] { ContactForceSensor s({std::nan(""), 100.0}, "sensor"); }),
             "ContactForceSensor 'sensor': parameter 'y_s' is nan; expected a finite value");

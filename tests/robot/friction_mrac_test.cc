@@ -25,14 +25,9 @@ namespace {
 TEST(FrictionMRAC, ValidatesParameters) {
   FrictionMracParams p;
   p.rho_f = 0.0;
-  try {
-    FrictionMRAC m(p, "mrac");
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("FrictionMRAC 'mrac'"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("rho_f"), std::string::npos) << msg;
-  }
+  const std::string msg = test::ErrorOf([&] { FrictionMRAC m(p, "mrac"); });
+  EXPECT_NE(msg.find("FrictionMRAC 'mrac'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("rho_f"), std::string::npos) << msg;
   p = {};
   p.v_min = 2e-3;  // < 3 ε_v with the tanh sign: μ_m would read low
   EXPECT_THROW(FrictionMRAC(p, "mrac"), Error);

@@ -6,6 +6,7 @@
 #include <blockwork/framework/context.h>
 
 #include "support/allocation_counter.h"
+#include "support/error_of.h"
 
 #include <gtest/gtest.h>
 
@@ -171,15 +172,8 @@ TEST(HybridReferenceTest, ScaledProfileIsAlsoContinuous) {
 }
 
 TEST(HybridReferenceTest, ValidationNamesTheParameter) {
-  auto message = [](HybridReferenceParams p) {
-    try {
-      HybridReference r(p, "ref");
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
-  EXPECT_EQ(message(HybridReferenceParams()), "");
+  auto message = [](const HybridReferenceParams& p) { return test::ErrorOf([&] { HybridReference r(p, "ref"); }); };
+  EXPECT_EQ(message(HybridReferenceParams()), "(no error)");
   HybridReferenceParams p;
   p.t1 = -2.5;  // the paper's typo
   std::string m = message(p);

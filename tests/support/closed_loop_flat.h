@@ -219,7 +219,6 @@ class FlatClosedLoopSystem final : public LeafSystem {
           [](Context&) {});
     }
   }
-  const FlatClosedLoop& function() const { return f_; }
 
  private:
   robot::Vec2 ToolPosition(const Context& c) const {
