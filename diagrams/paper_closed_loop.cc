@@ -346,19 +346,7 @@ namespace {
 // dynamic_cast is fine here.
 template <class S>
 const S* FindByPath(const Diagram& root, const std::string& path) {
-  const System* s = &root;
-  for (std::size_t begin = 0; begin <= path.size();) {
-    if (!s->is_diagram()) return nullptr;
-    const auto& d = static_cast<const Diagram&>(*s);
-    const std::size_t slash = std::min(path.find('/', begin), path.size());
-    const std::string name = path.substr(begin, slash - begin);
-    s = nullptr;
-    for (int i = 0; i < d.num_subsystems() && s == nullptr; ++i)
-      if (d.subsystem(i).name() == name) s = &d.subsystem(i);
-    if (s == nullptr) return nullptr;
-    begin = slash + 1;
-  }
-  return dynamic_cast<const S*>(s);
+  return dynamic_cast<const S*>(root.FindSystemByPath(path));
 }
 
 constexpr const char* kObserverPath = "controller/observer";

@@ -422,6 +422,21 @@ const System& Diagram::GetSubsystemByName(const std::string& name) const {
               "'; valid subsystems: " + QuoteList(names));
 }
 
+const System* Diagram::FindSystemByPath(const std::string& path) const {
+  const Diagram* d = this;
+  for (std::size_t begin = 0;;) {
+    const std::size_t slash = std::min(path.find('/', begin), path.size());
+    const std::string name = path.substr(begin, slash - begin);
+    const System* child = nullptr;
+    for (const auto& c : d->children_)
+      if (c->name() == name) child = c.get();
+    if (child == nullptr || slash == path.size()) return child;
+    if (!child->is_diagram()) return nullptr;
+    d = static_cast<const Diagram*>(child);
+    begin = slash + 1;
+  }
+}
+
 const System& Diagram::GetSystemByPath(const std::string& path) const {
   const auto slash = path.find('/');
   const System& head = GetSubsystemByName(path.substr(0, slash));

@@ -53,6 +53,9 @@ class Diagram final : public System {
   const System& GetSubsystemByName(const std::string& name) const;
   /// A system at any depth by its path relative to this diagram ("ctrl/observer").
   const System& GetSystemByPath(const std::string& path) const;
+  /// The same, or nullptr when nothing is at `path` (a lookup that may fail,
+  /// e.g. of a block an ablation removed).
+  const System* FindSystemByPath(const std::string& path) const;
   /// Connections between direct children, in the order they were made.
   const std::vector<Connection>& connections() const { return connections_; }
   /// This diagram's inputs, in port order.

@@ -173,6 +173,13 @@ TEST(Context, NestedDiagramEvaluatesLikeItsFlatTwin) {
   // Stage 1's lag reads stage 0's gain: x1' = -(2) x1 + 0.5 x0.
   EXPECT_NEAR(dn(2), -2.0 * (0.1 * 2 - 0.3) + 0.5 * (0.1 * 0 - 0.3), 1e-15);
   EXPECT_EQ(nested->GetSystemByPath("stage2/lag").path_name(), "nested/stage2/lag");
+  // FindSystemByPath: the same system, or nullptr where GetSystemByPath throws.
+  EXPECT_EQ(nested->FindSystemByPath("stage2/lag"), &nested->GetSystemByPath("stage2/lag"));
+  EXPECT_EQ(nested->FindSystemByPath("stage2"), &nested->GetSystemByPath("stage2"));
+  for (const char* missing : {"stage9", "stage2/none", "stage2/lag/deeper", "", "stage2/", "/stage2"}) {
+    EXPECT_EQ(nested->FindSystemByPath(missing), nullptr) << missing;
+    EXPECT_THROW(nested->GetSystemByPath(missing), Error) << missing;
+  }
 }
 
 TEST(Context, EvaluationDoesNotAllocate) {
