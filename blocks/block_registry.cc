@@ -2,6 +2,7 @@
 
 #include <blockwork/blocks/adder.h>
 #include <blockwork/blocks/block_checks.h>
+#include <blockwork/blocks/block_library.h>
 #include <blockwork/blocks/constant.h>
 #include <blockwork/blocks/demux.h>
 #include <blockwork/blocks/first_order_lag.h>
@@ -107,6 +108,33 @@ bool BlockArguments::flag(const std::string& key, bool default_value) const {
   return x == 1.0;
 }
 
+Matrix BlockArguments::matrix(const std::string& key) const {
+  const std::vector<double>& v = numbers(key);
+  const double cap = limits::kMaxVectorSize;
+  auto dimension = [&](std::size_t i, const char* what) {
+    if (v.size() <= i || !IsIntegral(v[i], cap) || v[i] < 1.0)
+      Fail(key, std::string("needs ") + what + " (an integer in 1.." + std::to_string(limits::kMaxVectorSize) +
+                    ") as its " + (i == 0 ? "first" : "second") +
+                    " number; a matrix is {rows, cols, then rows*cols entries row by row}");
+    return static_cast<int>(v[i]);
+  };
+  const int rows = dimension(0, "rows"), cols = dimension(1, "cols");
+  const std::size_t entries = v.size() - 2;
+  const std::size_t expected = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
+  if (entries != expected)
+    Fail(key, "is " + std::to_string(rows) + "x" + std::to_string(cols) + " with " + std::to_string(entries) +
+                  " entries; expected rows*cols = " + std::to_string(expected));
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(v.data() + 2, rows,
+                                                                                                   cols);
+}
+
+std::vector<double> MatrixParameter(const Matrix& m) {
+  std::vector<double> v = {static_cast<double>(m.rows()), static_cast<double>(m.cols())};
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index j = 0; j < m.cols(); ++j) v.push_back(m(i, j));
+  return v;
+}
+
 const std::string& BlockArguments::string(const std::string& key) const {
   auto it = strings_.find(key);
   if (it == strings_.end()) Fail(key, "is missing");
@@ -137,6 +165,15 @@ const BlockType& BlockRegistry::Get(const std::string& type) const {
 }
 
 namespace {
+
+const char* KindName(Kind kind) {
+  switch (kind) {
+    case Kind::kString: return "string";
+    case Kind::kMatrix: return "matrix";
+    case Kind::kNumbers: break;
+  }
+  return "numbers";
+}
 
 // "k = 1, signs = \"+-\"" in the order the type declares its parameters.
 std::string ExampleText(const BlockType& spec) {
@@ -182,7 +219,7 @@ std::string BlockRegistry::Describe(const std::string& type) const {
   const BlockType& spec = Get(type);
   std::string out = type + ": " + spec.description + "\n";
   for (const BlockParameterSpec& p : spec.parameters) {
-    out += "  " + p.key + " (" + (p.kind == Kind::kString ? "string" : "numbers") + ", " +
+    out += "  " + p.key + " (" + KindName(p.kind) + ", " +
            (p.required ? "required" : "optional") + "): " + p.description + "\n";
   }
   // Port counts and sizes depend on the parameters: build the example.
@@ -215,7 +252,7 @@ std::unique_ptr<System> BlockRegistry::Make(const std::string& type, const std::
     if (p == nullptr) {
       throw Error(where + "unknown parameter '" + key + "'; valid parameters: " + QuoteList(valid));
     }
-    if (p->kind != kind) {
+    if ((p->kind == Kind::kString) != (kind == Kind::kString)) {
       throw Error(where + "parameter '" + key + "' must be " +
                   (p->kind == Kind::kString ? "a string" : "a list of numbers"));
     }
@@ -232,19 +269,36 @@ std::unique_ptr<System> BlockRegistry::Make(const std::string& type, const std::
   return spec.factory(args);
 }
 
+// ---- BlockParameterSpec -------------------------------------------------------
+
+BlockParameterSpec BlockParameterSpec::Required(std::string key, std::string description) {
+  return {std::move(key), Kind::kNumbers, true, std::move(description)};
+}
+BlockParameterSpec BlockParameterSpec::Optional(std::string key, std::string description) {
+  return {std::move(key), Kind::kNumbers, false, std::move(description)};
+}
+BlockParameterSpec BlockParameterSpec::RequiredMatrix(std::string key, std::string description) {
+  return {std::move(key), Kind::kMatrix, true, std::move(description)};
+}
+BlockParameterSpec BlockParameterSpec::OptionalMatrix(std::string key, std::string description) {
+  return {std::move(key), Kind::kMatrix, false, std::move(description)};
+}
+BlockParameterSpec BlockParameterSpec::RequiredString(std::string key, std::string description) {
+  return {std::move(key), Kind::kString, true, std::move(description)};
+}
+BlockParameterSpec BlockParameterSpec::OptionalString(std::string key, std::string description) {
+  return {std::move(key), Kind::kString, false, std::move(description)};
+}
+
 // ---- the primitive blocks ------------------------------------------------------
 
 namespace {
 
-BlockParameterSpec Req(std::string key, std::string description) {
-  return {std::move(key), Kind::kNumbers, true, std::move(description)};
-}
-BlockParameterSpec Opt(std::string key, std::string description) {
-  return {std::move(key), Kind::kNumbers, false, std::move(description)};
-}
-BlockParameterSpec OptString(std::string key, std::string description) {
-  return {std::move(key), Kind::kString, false, std::move(description)};
-}
+using Spec = BlockParameterSpec;
+constexpr auto Req = &Spec::Required;
+constexpr auto Opt = &Spec::Optional;
+constexpr auto OptMatrix = &Spec::OptionalMatrix;
+constexpr auto OptString = &Spec::OptionalString;
 
 // "size" when given, else the size of `key`.
 int SizeOr(const BlockArguments& a, const std::string& key) {
@@ -253,25 +307,10 @@ int SizeOr(const BlockArguments& a, const std::string& key) {
 
 std::unique_ptr<System> MakeGain(const BlockArguments& a) {
   if (a.has("k") && a.has("matrix")) a.Fail("matrix", "cannot be given together with 'k'");
-  if (!a.has("k") && !a.has("matrix")) {
-    a.Fail("k", "is missing (give 'k' with 'size', or 'matrix' with 'rows')");
-  }
-  if (a.has("k")) {
-    if (a.has("rows")) a.Fail("rows", "goes with 'matrix', not 'k'");
-    return std::make_unique<Gain>(a.scalar("k"), a.integer("size", 1), a.name());
-  }
-  if (a.has("size")) a.Fail("size", "goes with 'k', not 'matrix' (use 'rows')");
-  const std::vector<double>& m = a.numbers("matrix");
-  const int rows = a.integer("rows", 1);
-  if (rows <= 0 || m.empty() || m.size() % static_cast<size_t>(rows) != 0) {
-    a.Fail("matrix", "has " + std::to_string(m.size()) + " numbers, not a positive multiple of rows = " +
-                         std::to_string(rows));
-  }
-  const int cols = static_cast<int>(m.size()) / rows;
-  // Row-major in the parameter list: reads like the matrix written out.
-  const Matrix K = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      m.data(), rows, cols);
-  return std::make_unique<Gain>(K, a.name());
+  if (!a.has("k") && !a.has("matrix")) a.Fail("k", "is missing (give 'k' with 'size', or 'matrix')");
+  if (a.has("k")) return std::make_unique<Gain>(a.scalar("k"), a.integer("size", 1), a.name());
+  if (a.has("size")) a.Fail("size", "goes with 'k', not 'matrix' (its shape is the matrix's)");
+  return std::make_unique<Gain>(a.matrix("matrix"), a.name());
 }
 
 std::unique_ptr<System> MakeAdder(const BlockArguments& a) {
@@ -350,12 +389,14 @@ BlockRegistry BlockRegistry::WithPrimitiveBlocks() {
                             return std::make_unique<Constant>(a.vector("value"), a.name());
                           },
                           {{"value", {1}}}});
-  r.Register("gain", {"y = K u (matrix) or y = k u (scalar)",
-                      {Opt("k", "scalar gain"), Opt("size", "vector size for 'k' (default 1)"),
-                       Opt("matrix", "matrix gain K, row by row"),
-                       Opt("rows", "number of rows of 'matrix' (default 1)")},
-                      MakeGain,
-                      {{"k", {1}}}});
+  const BlockType gain = {"y = K u (matrix) or y = k u (scalar)",
+                          {Opt("k", "scalar gain"), Opt("size", "vector size for 'k' (default 1)"),
+                           OptMatrix("matrix", "matrix gain K")},
+                          MakeGain,
+                          {{"k", {1}}}};
+  r.Register("gain", gain);
+  // Drake's name for the same block: an alias, not a second class.
+  r.Register("matrix_gain", gain);
   r.Register("adder", {"y = sum of signed inputs u0, u1, ...",
                        {Req("size", "size of each input and of the output"),
                         OptString("signs", "one '+' or '-' per input, e.g. \"+-\""),
@@ -416,6 +457,7 @@ BlockRegistry BlockRegistry::WithPrimitiveBlocks() {
                                 Opt("offset", "first log time (default 0)")},
                                MakeLogger,
                                {{"size", {1}}}});
+  internal::RegisterLibraryBlocks(r);
   return r;
 }
 

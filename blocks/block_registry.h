@@ -9,7 +9,10 @@
 // factory runs, so an unknown type lists the valid types, and a missing,
 // unknown or wrongly-typed parameter is an error naming it and listing the
 // valid ones. Numeric parameters are lists of doubles; integers (sizes,
-// seeds) must be integral values.
+// seeds) must be integral values. A matrix parameter (Kind::kMatrix, such
+// as a gain's "matrix" or a linear system's A) is one list too: rows, cols,
+// then the rows*cols entries row by row ("row-major"), the {rows, cols,
+// data} of a diagram file; MatrixParameter(M) writes that list for M.
 //
 // Primitive types: constant, gain, adder, integrator, mux, demux,
 // saturation, range_stop, zero_order_hold, gaussian_noise, first_order_lag,
@@ -79,6 +82,10 @@ class BlockArguments {
   /// `key`'s one number, 0 (false) or 1 (true), or `default_value` when not
   /// given; throws for any other value.
   bool flag(const std::string& key, bool default_value) const;
+  /// `key` as a matrix, from {rows, cols, then rows*cols entries row by row};
+  /// throws if it is missing, the shape is not two integers in
+  /// 1..limits::kMaxVectorSize, or the entry count is not rows*cols.
+  Matrix matrix(const std::string& key) const;
   /// The string given for `key`; throws if it is missing.
   const std::string& string(const std::string& key) const;
 
@@ -91,6 +98,9 @@ class BlockArguments {
   const StringParameterMap& strings_;
 };
 
+/// The ParameterMap value of a matrix parameter: {rows, cols, M row by row}.
+std::vector<double> MatrixParameter(const Matrix& m);
+
 /// Makes a block from checked arguments; may throw blockwork::Error (through
 /// BlockArguments' accessors or the block's own constructor).
 using BlockFactory = std::function<std::unique_ptr<System>(const BlockArguments&)>;
@@ -100,12 +110,26 @@ struct BlockParameterSpec {
   /// How the parameter is given.
   enum class Kind {
     kNumbers,  ///< a list of doubles, in the ParameterMap
-    kString    ///< a string, in the StringParameterMap
+    kString,   ///< a string, in the StringParameterMap
+    kMatrix    ///< a matrix in the ParameterMap: {rows, cols, row-major data} (MatrixParameter)
   };
   std::string key;                ///< the parameter's name, such as "k"
   Kind kind{Kind::kNumbers};      ///< numbers or string; giving the other kind is an error
   bool required{false};           ///< MakeBlock throws when a required parameter is missing
   std::string description;        ///< one line for Describe and for the missing-parameter error
+
+  /// A required list of numbers.
+  static BlockParameterSpec Required(std::string key, std::string description);
+  /// An optional list of numbers.
+  static BlockParameterSpec Optional(std::string key, std::string description);
+  /// A required matrix ({rows, cols, row-major data}).
+  static BlockParameterSpec RequiredMatrix(std::string key, std::string description);
+  /// An optional matrix ({rows, cols, row-major data}).
+  static BlockParameterSpec OptionalMatrix(std::string key, std::string description);
+  /// A required string.
+  static BlockParameterSpec RequiredString(std::string key, std::string description);
+  /// An optional string.
+  static BlockParameterSpec OptionalString(std::string key, std::string description);
 };
 
 /// A registered block type: its description, declared parameters and factory.

@@ -16,7 +16,11 @@ install(TARGETS ${_bw_targets} EXPORT blockworkTargets
 # framework/ or blocks/. Sub-folders of framework/ hold its private parts
 # (the SUNDIALS back-ends; SUNDIALS is a private dependency) and are not
 # installed.
-foreach(dir framework blocks blocks/robot diagrams)
+set(_bw_header_dirs framework blocks blocks/robot diagrams)
+foreach(group IN LISTS BLOCKWORK_LIBRARY_GROUPS)
+  list(APPEND _bw_header_dirs blocks/${group})
+endforeach()
+foreach(dir IN LISTS _bw_header_dirs)
   file(GLOB _headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.h)
   if(_headers)
     install(FILES ${_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/blockwork/${dir})

@@ -22,8 +22,12 @@ foreach(area IN LISTS areas)
   endif()
   set(name ${area}_tests)
   add_executable(${name} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cc)
-  # Framework-level tests depend on the framework alone.
-  if(area STREQUAL "framework" OR area STREQUAL "simulator" OR area STREQUAL "randomized" OR area STREQUAL "graphviz")
+  # Framework-level tests depend on the framework alone, the block
+  # library's (tests/blocks_<group>/) on the blocks.
+  if(area MATCHES "^blocks_")
+    target_link_libraries(${name} PRIVATE blockwork::framework blockwork::blocks GTest::gmock GTest::gtest
+                                          GTest::gtest_main Threads::Threads)
+  elseif(area STREQUAL "framework" OR area STREQUAL "simulator" OR area STREQUAL "randomized" OR area STREQUAL "graphviz")
     target_link_libraries(${name} PRIVATE blockwork::framework GTest::gmock GTest::gtest GTest::gtest_main
                                           Threads::Threads)
   else()

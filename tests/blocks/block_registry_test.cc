@@ -23,7 +23,7 @@ using ::testing::HasSubstr;
 
 TEST(BlockRegistry, ListsThePrimitiveTypes) {
   const std::vector<std::string> expected = {"adder",      "constant",      "demux",      "first_order_lag",
-                                             "gain",       "gaussian_noise", "integrator", "mux",
+                                             "gain",       "gaussian_noise", "integrator", "matrix_gain", "mux",
                                              "product",    "range_stop",    "saturation", "signal_logger",
                                              "zero_order_hold"};
   EXPECT_EQ(BlockRegistry::WithPrimitiveBlocks().type_names(), expected);
@@ -70,7 +70,8 @@ TEST(BlockRegistry, BuildsEachPrimitiveWithItsPorts) {
   const std::vector<Case> cases = {
       {"constant", {{"value", {1, 2, 3}}}, {}, 0, 1, 3, 0, 0},
       {"gain", {{"k", {2}}, {"size", {4}}}, {}, 1, 1, 4, 0, 0},
-      {"gain", {{"matrix", {1, 2, 3, 4, 5, 6}}, {"rows", {2}}}, {}, 1, 1, 2, 0, 0},
+      {"gain", {{"matrix", {2, 3, 1, 2, 3, 4, 5, 6}}}, {}, 1, 1, 2, 0, 0},
+      {"matrix_gain", {{"matrix", MatrixParameter((Matrix(3, 2) << 1, 2, 3, 4, 5, 6).finished())}}, {}, 1, 1, 3, 0, 0},
       {"adder", {{"size", {2}}}, {{"signs", "+-+"}}, 3, 1, 2, 0, 0},
       {"adder", {{"size", {1}}, {"num_inputs", {2}}}, {}, 2, 1, 1, 0, 0},
       {"integrator", {{"size", {3}}}, {}, 1, 1, 3, 3, 0},
@@ -99,7 +100,7 @@ TEST(BlockRegistry, BuildsEachPrimitiveWithItsPorts) {
 }
 
 TEST(BlockRegistry, ParametersReachTheBlock) {
-  auto gain = MakeBlock("gain", "g", {{"matrix", {1, 2, 3, 4, 5, 6}}, {"rows", {2}}});
+  auto gain = MakeBlock("gain", "g", {{"matrix", {2, 3, 1, 2, 3, 4, 5, 6}}});
   auto ctx = gain->CreateDefaultContext();
   ctx->FixInputPortValue(InputPortIndex(0), Vec({1.0, 0.0, 0.0}));
   EXPECT_EQ(gain->get_output_port().Eval(*ctx), Vec({1.0, 4.0}));  // row-major: first column is [1, 4]
@@ -135,8 +136,14 @@ TEST(BlockRegistry, ErrorsNameTheProblem) {
               HasSubstr("MakeBlock('adder', 'a'): parameter 'signs' is missing (give 'signs'"));
   EXPECT_THAT(ErrorOf([] { MakeBlock("gain", "g", {{"k", {1}}, {"matrix", {1}}}); }),
               HasSubstr("parameter 'matrix' cannot be given together with 'k'"));
-  EXPECT_THAT(ErrorOf([] { MakeBlock("gain", "g", {{"matrix", {1, 2, 3}}, {"rows", {2}}}); }),
-              HasSubstr("parameter 'matrix' has 3 numbers, not a positive multiple of rows = 2"));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("gain", "g", {{"matrix", {2, 2, 1, 2, 3}}}); }),
+              HasSubstr("MakeBlock('gain', 'g'): parameter 'matrix' is 2x2 with 3 entries; expected rows*cols = 4"));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("gain", "g", {{"matrix", {2.5, 1, 1}}}); }),
+              HasSubstr("parameter 'matrix' needs rows (an integer in 1.."));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("gain", "g", {{"matrix", {1}}}); }),
+              HasSubstr("parameter 'matrix' needs cols (an integer in 1.."));
+  EXPECT_THAT(ErrorOf([] { MakeBlock("gain", "g", {{"matrix", {1, 1, 2}}, {"size", {1}}}); }),
+              HasSubstr("parameter 'size' goes with 'k', not 'matrix'"));
   EXPECT_THAT(ErrorOf([] { MakeBlock("saturation", "s", {{"lower", {0, 0}}, {"upper", {1, 1, 1}}}); }),
               HasSubstr("parameter 'lower' has 2 numbers; expected 1 or 3"));
   EXPECT_THAT(ErrorOf([] { MakeBlock("gaussian_noise", "n", {{"std", {1}}, {"period", {1}}, {"seed", {-1}}}); }),
