@@ -4,6 +4,8 @@
 #include <blockwork/framework/atomic_file.h>
 
 #include <charconv>
+#include <cmath>
+#include <memory>
 
 namespace blockwork {
 
@@ -104,6 +106,24 @@ const SignalLog& SignalLogger::GetLog(const Context& context) const {
 
 SignalLog& SignalLogger::GetMutableLog(Context& context) const {
   return block_checks::OwnContext(*this, context).get_mutable_abstract_state<SignalLog>(log_);
+}
+
+SignalLogger* LogVectorOutput(const OutputPort& port, DiagramBuilder& builder, double period) {
+  const System& source = port.system();
+  if (!builder.HasSystem(source.name()) || &builder.GetSystemByName(source.name()) != &source)
+    throw Error("LogVectorOutput: output port '" + port.name() + "' of system '" + source.path_name() +
+                "' is not in builder '" + builder.name() + "'; add its system to the builder first");
+  const std::string base = source.name() + "_" + port.name() + "_log";
+  std::string name = base;
+  for (int k = 2; builder.HasSystem(name); ++k) name = base + std::to_string(k);
+  if (!(period >= 0.0) || !std::isfinite(period))
+    block_checks::Throw("LogVectorOutput", name, "period", block_checks::FormatDouble(period),
+                        "0 (every step) or a finite period > 0");
+  std::unique_ptr<SignalLogger> logger = period == 0.0 ? std::make_unique<SignalLogger>(port.size(), name)
+                                                       : std::make_unique<SignalLogger>(port.size(), period, 0.0, name);
+  SignalLogger* added = builder.AddSystem(std::move(logger));
+  builder.Connect(port, added->get_input_port(added->u()));
+  return added;
 }
 
 }  // namespace blockwork

@@ -17,12 +17,14 @@
 //   throws:       size <= 0, period <= 0, offset < 0
 //
 // SignalLog stores times as a std::vector<double> and values as one column
-// per sample: values() is an n x num_samples() matrix (a view, valid until
-// the log grows). WriteCsv writes "time,<names>" then one row per sample,
+// per sample: values() is an n x num_samples() matrix and sample_times() a
+// vector (views, valid until the log grows). LogVectorOutput(port, builder,
+// period) adds and wires a logger in one line. WriteCsv writes "time,<names>" then one row per sample,
 // atomically (a temporary file in the same folder, then rename), and throws
 // blockwork::Error naming the path if the folder cannot be written.
 #pragma once
 
+#include <blockwork/framework/diagram_builder.h>
 #include <blockwork/framework/leaf_system.h>
 
 #include <string>
@@ -44,6 +46,10 @@ class SignalLog {
   bool empty() const { return times_.empty(); }
   /// The sample times, in the order appended.
   const std::vector<double>& times() const { return times_; }
+  /// times() as an Eigen vector (a view, valid until the log grows).
+  Eigen::Map<const Vector> sample_times() const {
+    return Eigen::Map<const Vector>(times_.data(), num_samples());
+  }
   /// size() x num_samples(), column k is the value at times()[k].
   Eigen::Map<const Matrix> values() const {
     return Eigen::Map<const Matrix>(data_.data(), size_, num_samples());
@@ -107,5 +113,15 @@ class SignalLogger final : public LeafSystem {
   InputPortIndex u_;
   AbstractStateIndex log_;
 };
+
+/// Adds a SignalLogger of `port`'s size to `builder` and connects `port` to
+/// it (Drake's LogVectorOutput): per step for period 0, else at t = k *
+/// period. The logger is named "<system>_<port>_log" ("_log2", "_log3", ...
+/// when that name is taken). Returns the logger, owned by the builder; read
+/// its data with GetLog(root_context).values() / sample_times(). Throws
+/// blockwork::Error, before adding anything, if `port`'s system is not in
+/// `builder` or the period is negative or not finite; a built builder throws
+/// as in AddSystem.
+SignalLogger* LogVectorOutput(const OutputPort& port, DiagramBuilder& builder, double period = 0.0);
 
 }  // namespace blockwork

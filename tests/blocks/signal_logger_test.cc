@@ -186,5 +186,50 @@ TEST(SignalLogger, PerStepLogsEveryStepInOrder) {
   EXPECT_EQ(log.num_samples(), sim.stats().steps + 1);  // t0, then one record per step
 }
 
+TEST(LogVectorOutput, AddsAndWiresALoggerInOneLine) {
+  DiagramBuilder b("d");
+  auto* one = b.AddSystem<TimeFunctionSource>(1, [](double, VectorRef y) { y[0] = 1.0; }, "one");
+  auto* x = b.AddSystem<Integrator>(Vec({2.0, -1.0}).head(1), "x");
+  b.Connect(one->get_output_port(), x->get_input_port());
+  SignalLogger* every_step = LogVectorOutput(x->get_output_port(), b);
+  SignalLogger* sampled = LogVectorOutput(x->get_output_port(), b, 0.25);
+  EXPECT_EQ(every_step->name(), "x_y_log");
+  EXPECT_EQ(sampled->name(), "x_y_log2");  // the first name is taken
+  EXPECT_TRUE(every_step->per_step());
+  EXPECT_EQ(sampled->period(), 0.25);
+  ASSERT_NE(b.GetConnectedSource(sampled->get_input_port()), nullptr);
+  EXPECT_EQ(b.GetConnectedSource(sampled->get_input_port()), &x->get_output_port());
+  auto diagram = b.Build();
+  Simulator sim(*diagram);
+  sim.AdvanceTo(1.0);
+  // x = 2 + t, sampled at 0, 0.25, ..., 1: the data as Eigen matrices.
+  const SignalLog& log = sampled->GetLog(sim.get_context());
+  ASSERT_EQ(log.num_samples(), 5);
+  const Vector t = log.sample_times();
+  const Matrix values = log.values();
+  ASSERT_EQ(values.rows(), 1);
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_DOUBLE_EQ(t[k], 0.25 * k);
+    EXPECT_NEAR(values(0, k), 2.0 + 0.25 * k, 1e-9);
+  }
+  EXPECT_EQ(every_step->GetLog(sim.get_context()).num_samples(), sim.stats().steps + 1);
+}
+
+TEST(LogVectorOutput, ErrorsLeaveTheBuilderAsItWas) {
+  DiagramBuilder b("d");
+  DiagramBuilder other("other");
+  auto* x = other.AddSystem<Integrator>(1, "x");
+  EXPECT_THAT(ErrorOf([&] { LogVectorOutput(x->get_output_port(), b); }),
+              HasSubstr("LogVectorOutput: output port 'y' of system 'x' is not in builder 'd'"));
+  EXPECT_FALSE(b.HasSystem("x_y_log"));
+  auto* own = b.AddSystem<Integrator>(1, "x");
+  // Another system of the same name is not the port's system.
+  EXPECT_THAT(ErrorOf([&] { LogVectorOutput(x->get_output_port(), b); }), HasSubstr("is not in builder 'd'"));
+  EXPECT_THAT(ErrorOf([&] { LogVectorOutput(own->get_output_port(), b, -1.0); }),
+              HasSubstr("LogVectorOutput 'x_y_log': parameter 'period' is -1; expected 0 (every step) or a finite "
+                        "period > 0"));
+  EXPECT_EQ(b.GetSystemNames(), std::vector<std::string>{"x"});
+}
+
 }  // namespace
 }  // namespace blockwork
