@@ -55,7 +55,8 @@ foreach(dir framework blocks diagrams)
 endforeach()
 
 # ---- libraries -------------------------------------------------------------
-file(GLOB BLOCKWORK_FRAMEWORK_SOURCES CONFIGURE_DEPENDS framework/*.cc framework/internal/*.cc framework/sundials/*.cc)
+file(GLOB BLOCKWORK_FRAMEWORK_SOURCES CONFIGURE_DEPENDS framework/*.cc framework/internal/*.cc framework/sundials/*.cc
+     framework/analysis/*.cc)
 add_library(blockwork_framework ${BLOCKWORK_FRAMEWORK_SOURCES})
 add_library(blockwork::framework ALIAS blockwork_framework)
 # Bit-identical to SUNDIALS' own vector operations: no a * x + y fused into an FMA.

@@ -15,8 +15,8 @@ install(TARGETS ${_bw_targets} EXPORT blockworkTargets
 # <blockwork/framework/system.h> and never collide with another library's
 # framework/ or blocks/. Sub-folders of framework/ hold its private parts
 # (the SUNDIALS back-ends; SUNDIALS is a private dependency) and are not
-# installed.
-set(_bw_header_dirs framework blocks blocks/robot diagrams)
+# installed, except analysis/ (Linearize), which is public.
+set(_bw_header_dirs framework framework/analysis blocks blocks/robot diagrams)
 foreach(group IN LISTS BLOCKWORK_LIBRARY_GROUPS)
   list(APPEND _bw_header_dirs blocks/${group})
 endforeach()
