@@ -77,3 +77,8 @@ if(BLOCKWORK_BUILD_TESTS)
   target_compile_options(block_unit_test PRIVATE ${BLOCKWORK_WARNINGS})
   gtest_discover_tests(block_unit_test TEST_PREFIX example_block_unit_test. DISCOVERY_TIMEOUT 120)
 endif()
+
+# The paper loop's closed-loop eigenvalues (docs/results.md).
+add_executable(paper_linearization paper_linearization.cc)
+target_link_libraries(paper_linearization PRIVATE blockwork::diagrams)
+target_compile_options(paper_linearization PRIVATE ${BLOCKWORK_WARNINGS})

@@ -162,6 +162,12 @@ Linearization Linearize(const System& system, const Context& context, const std:
     throw Error("Linearize: the context is not a root context of system '" + system.path_name() + "'");
   if (!(options.relative_step > 0.0) || !std::isfinite(options.relative_step))
     throw Error("Linearize: relative_step is " + Text(options.relative_step) + "; expected a finite number > 0");
+  if (options.max_step_reductions < -1 || options.max_step_reductions > 20)
+    throw Error("Linearize: max_step_reductions is " + std::to_string(options.max_step_reductions) +
+                "; expected -1 (no check) to 20");
+  if (!(options.step_check_tolerance > 0.0) || !std::isfinite(options.step_check_tolerance))
+    throw Error("Linearize: step_check_tolerance is " + Text(options.step_check_tolerance) +
+                "; expected a finite number > 0");
   std::set<int> seen_in, seen_out;
   for (InputPortIndex u : inputs) {
     if (u < 0 || u >= system.num_input_ports())
@@ -212,26 +218,76 @@ Linearization Linearize(const System& system, const Context& context, const std:
   std::vector<bool> flagged(static_cast<std::size_t>(g0.size()), false);
   for (Eigen::Index w = 0; w < g0.size(); ++w) flagged[static_cast<std::size_t>(w)] = g0[w] == 0.0;
 
-  Matrix J(n + p, n + m);
+  // Column j by central differences with step h (rounded so z_j +- h is
+  // exact); witnesses that change sign on either side are flagged.
   Vector f_plus, y_plus, g_plus, f_minus, y_minus, g_minus;
-  for (int j = 0; j < n + m; ++j) {
+  auto column = [&](int j, double h) {
     const double zj = z[j];
-    const double h = options.relative_step * std::max(1.0, std::abs(zj));
     Vector z_step = z;
     z_step[j] = zj + h;
-    const double h_plus = z_step[j] - zj;  // exact: the step the evaluation sees
+    const double h_plus = z_step[j] - zj;
     eval.Eval(z_step, &f_plus, &y_plus, &g_plus);
     z_step[j] = zj - h;
     const double h_minus = zj - z_step[j];
     eval.Eval(z_step, &f_minus, &y_minus, &g_minus);
-    const double width = h_plus + h_minus;
-    J.col(j).head(n) = (f_plus - f_minus) / width;
-    J.col(j).tail(p) = (y_plus - y_minus) / width;
     for (Eigen::Index w = 0; w < g0.size(); ++w) {
       const bool sign0 = g0[w] > 0.0;
       if ((g_plus[w] > 0.0) != sign0 || (g_minus[w] > 0.0) != sign0 || g_plus[w] == 0.0 || g_minus[w] == 0.0)
         flagged[static_cast<std::size_t>(w)] = true;
     }
+    Vector col(n + p);
+    col.head(n) = (f_plus - f_minus) / (h_plus + h_minus);
+    col.tail(p) = (y_plus - y_minus) / (h_plus + h_minus);
+    return col;
+  };
+  Vector v0(n + p);
+  v0 << f0, y0;
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  // The worst row where steps h and h/8 disagree beyond rounding, or -1.
+  auto disagreement = [&](const Vector& a, const Vector& b, double small_h) {
+    Eigen::Index worst = -1;
+    double worst_ratio = 1.0;
+    for (Eigen::Index i = 0; i < a.size(); ++i) {
+      const double tol = options.step_check_tolerance * std::max(std::abs(a[i]), std::abs(b[i])) +
+                         1e3 * kEps * (1.0 + std::abs(v0[i])) / small_h;
+      const double ratio = std::abs(a[i] - b[i]) / tol;
+      if (!(ratio <= worst_ratio)) worst = i, worst_ratio = ratio;
+    }
+    return worst;
+  };
+
+  Matrix J(n + p, n + m);
+  struct StepNote {
+    int column, reductions;
+    bool consistent;
+    Eigen::Index row;
+    double coarse, fine, h;
+  };
+  std::vector<StepNote> step_notes;
+  for (int j = 0; j < n + m; ++j) {
+    double h = options.relative_step * std::max(1.0, std::abs(z[j]));
+    Vector coarse = column(j, h);
+    if (options.max_step_reductions >= 0) {
+      int reductions = 0;
+      Eigen::Index first_row = -1;
+      double first_coarse = 0.0, first_fine = 0.0;
+      for (;;) {
+        const Vector fine = column(j, h / 8.0);
+        const Eigen::Index row = disagreement(coarse, fine, h / 8.0);
+        if (row < 0) break;
+        if (first_row < 0) first_row = row, first_coarse = coarse[row], first_fine = fine[row];
+        if (reductions == options.max_step_reductions) {
+          step_notes.push_back({j, reductions, false, first_row, first_coarse, first_fine, h});
+          first_row = -2;
+          break;
+        }
+        coarse = fine;
+        h /= 8.0;
+        ++reductions;
+      }
+      if (first_row >= 0) step_notes.push_back({j, reductions, true, first_row, first_coarse, first_fine, h});
+    }
+    J.col(j) = coarse;
   }
 
   Linearization lin;
@@ -243,6 +299,25 @@ Linearization Linearize(const System& system, const Context& context, const std:
   lin.state_names = state_names;
   CheckFiniteEntries(J, "the Jacobian [A B; C D] entry ", rows, columns, system);
 
+  for (const StepNote& note : step_notes) {
+    const std::string& col = columns[static_cast<std::size_t>(note.column)];
+    const bool is_input = note.column >= n;
+    std::string block = system.path_name(), port;
+    if (is_input) {
+      port = col.substr(col.find('\'') + 1);
+      port = port.substr(0, port.find('\''));
+    } else {
+      block = col.substr(0, col.rfind('.'));
+    }
+    std::string reason = "the slopes by " + col + " change when the difference step is cut to an eighth (" +
+                         rows[static_cast<std::size_t>(note.row)] + ": " + Text(note.coarse) + ", then " +
+                         Text(note.fine) + "): a boundary layer or kink downstream of it is narrower than the step; ";
+    reason += note.consistent ? "after " + std::to_string(note.reductions) + " cut(s) the steps " + Text(note.h) +
+                                    " and " + Text(note.h / 8.0) + " agree, and the column uses " + Text(note.h)
+                              : "no step down to " + Text(note.h / 8.0) +
+                                    " agrees with the next: the system is not differentiable there";
+    lin.warnings.push_back({block, port, reason});
+  }
   for (std::size_t w = 0; w < flagged.size(); ++w) {
     if (!flagged[w]) continue;
     const auto& witness = eval.witnesses()[w];

@@ -21,7 +21,9 @@
 // The result carries warnings and nothing is printed: a leaf is flagged when
 // one of its witness functions changes sign (or is zero) within the
 // difference step about the operating point, i.e. the point sits on a switch
-// (a sign, a saturation at its corner) and the slopes mix both sides.
+// (a sign, a saturation at its corner) and the slopes mix both sides; and a
+// state or input is flagged when its slopes change as the step is cut (a
+// boundary layer narrower than the step, see LinearizeOptions).
 #pragma once
 
 #include <blockwork/framework/context.h>
@@ -43,6 +45,15 @@ struct LinearizeOptions {
   /// default, the cube root of the machine epsilon (6.1e-6), balances the
   /// O(h^2) truncation against rounding (docs/analysis.md). Must be finite and > 0.
   double relative_step = std::cbrt(std::numeric_limits<double>::epsilon());
+  /// Each column is also differenced with h/8; where the two disagree (by
+  /// more than step_check_tolerance relative, beyond rounding) the step is
+  /// cut to h/8 and checked again, at most this many times, and a warning
+  /// says so: a boundary layer narrower than the step (a sliding-mode
+  /// controller's sat(s/phi)) would otherwise give a secant across its
+  /// corner. -1: no check (one central difference per column).
+  int max_step_reductions = 6;
+  /// Relative agreement of the h and h/8 slopes that accepts a column.
+  double step_check_tolerance = 1e-3;
 };
 
 /// One thing Linearize noticed about the operating point.
@@ -71,9 +82,9 @@ struct Linearization {
 /// Linearizes `system` about `context` (see the file comment) for the input
 /// ports `inputs` and output ports `outputs` of `system`. Throws
 /// blockwork::Error for a context of another system, a bad or repeated port
-/// index, a listed input without a value, discrete updates of different
-/// periods in a purely discrete system, a bad relative_step, or a
-/// non-finite derivative or output (naming the row and column).
+/// index, a listed input without a value, a non-finite operating point,
+/// discrete updates of different periods in a purely discrete system, bad
+/// options, or a non-finite derivative or output (naming the row and column).
 Linearization Linearize(const System& system, const Context& context, const std::vector<InputPortIndex>& inputs,
                         const std::vector<OutputPortIndex>& outputs, const LinearizeOptions& options = {});
 /// Linearize for every input port and every output port of `system`.

@@ -13,6 +13,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 
@@ -206,6 +207,45 @@ TEST(Linearize, WarnsOfAWitnessAtTheOperatingPoint) {
   EXPECT_TRUE(Linearize(*diagram, *context).warnings.empty());
 }
 
+// dx/dt = -k sat(x / phi): inside the layer |x| < phi the slope is -k / phi.
+class BoundaryLayer final : public LeafSystem {
+ public:
+  BoundaryLayer(double k, double phi) : LeafSystem("layer"), k_(k), phi_(phi) { DeclareContinuousState(1); }
+
+ private:
+  void DoCalcTimeDerivatives(const Context& c, VectorRef dx) const override {
+    dx[0] = -k_ * std::clamp(c.continuous_state()[0] / phi_, -1.0, 1.0);
+  }
+  double k_, phi_;
+};
+
+TEST(Linearize, CutsTheStepInsideABoundaryLayerNarrowerThanIt) {
+  const double k = 5.0, phi = 1e-8;  // the default step is 6e-6
+  BoundaryLayer layer(k, phi);
+  auto context = layer.CreateDefaultContext();
+  const Linearization lin = Linearize(layer, *context);
+  EXPECT_NEAR(lin.A(0, 0), -k / phi, 1e-6 * k / phi);
+  ASSERT_EQ(lin.warnings.size(), 1u);
+  EXPECT_EQ(lin.warnings[0].block_path, "layer");
+  EXPECT_EQ(lin.warnings[0].port, "");
+  EXPECT_THAT(lin.warnings[0].reason,
+              HasSubstr("the slopes by layer.x0 change when the difference step is cut to an eighth"));
+  EXPECT_THAT(lin.warnings[0].reason, HasSubstr("after 4 cut(s) the steps "));
+  // Without the check: the secant across both corners, -k / h.
+  LinearizeOptions once;
+  once.max_step_reductions = -1;
+  const Linearization secant = Linearize(layer, *context, once);
+  EXPECT_NEAR(secant.A(0, 0), -k / once.relative_step, 1e-6 * k / once.relative_step);
+  EXPECT_TRUE(secant.warnings.empty());
+  // Too few cuts allowed: the column is reported as not differentiable.
+  LinearizeOptions two;
+  two.max_step_reductions = 2;
+  const Linearization stuck = Linearize(layer, *context, two);
+  ASSERT_EQ(stuck.warnings.size(), 1u);
+  EXPECT_THAT(stuck.warnings[0].reason, HasSubstr("agrees with the next: the system is not differentiable there"));
+  // A smooth system is not flagged (the pendulum above has no warning).
+}
+
 TEST(Linearize, ErrorsNameThePortAndTheProblem) {
   Pendulum pendulum;
   auto context = pendulum.CreateDefaultContext();
@@ -223,6 +263,14 @@ TEST(Linearize, ErrorsNameThePortAndTheProblem) {
   bad.relative_step = 0.0;
   EXPECT_THAT(ErrorOf([&] { Linearize(pendulum, *context, bad); }),
               HasSubstr("Linearize: relative_step is 0; expected a finite number > 0"));
+  LinearizeOptions cuts;
+  cuts.max_step_reductions = 21;
+  EXPECT_THAT(ErrorOf([&] { Linearize(pendulum, *context, cuts); }),
+              HasSubstr("Linearize: max_step_reductions is 21; expected -1 (no check) to 20"));
+  LinearizeOptions tolerance;
+  tolerance.step_check_tolerance = -1.0;
+  EXPECT_THAT(ErrorOf([&] { Linearize(pendulum, *context, tolerance); }),
+              HasSubstr("Linearize: step_check_tolerance is -1; expected a finite number > 0"));
   Pendulum other;
   EXPECT_THAT(ErrorOf([&] { Linearize(other, *context); }),
               HasSubstr("Linearize: the context is not a root context of system 'pendulum'"));
