@@ -128,6 +128,32 @@ TEST(LookupTable1D, ZeroCrossingsLandAStepOnEachBreakpoint) {
   for (double t : crossings) EXPECT_GT(Distance(without, t), 1e-6) << "crossing at t = " << t;
 }
 
+TEST(LookupTable1D, InputStartingOrStayingOnABreakpointSimulates) {
+  // A guard that starts at zero (u = t from breakpoint 0) or stays zero (u
+  // = 1 on breakpoint 1) is no crossing to chase: the run goes through.
+  DiagramBuilder b("d");
+  auto* one = b.AddSystem<Constant>(1.0, "one");
+  auto* ramp = b.AddSystem<Integrator>(Vec({0.0}), "ramp");
+  auto* moving = b.AddSystem<LookupTable1D>(Vec({0.0, 1.0, 2.0}), Vec({0.0, 1.0, 0.0}), "moving");
+  auto* resting = b.AddSystem<LookupTable1D>(Vec({0.0, 1.0, 2.0}), Vec({0.0, 1.0, 0.0}), "resting");
+  auto* x = b.AddSystem<Integrator>(Vec({0.0}), "x");
+  b.Connect(one->get_output_port(), ramp->get_input_port());
+  b.Connect(ramp->get_output_port(), moving->get_input_port());
+  b.Connect(one->get_output_port(), resting->get_input_port());
+  b.Connect(moving->get_output_port(), x->get_input_port());
+  b.ExportOutput(x->get_output_port(), "x");
+  b.ExportOutput(resting->get_output_port(), "r");
+  auto d = b.Build();
+  SimulatorConfig config;
+  config.rtol = 1e-10;
+  config.atol = 1e-12;
+  Simulator sim(*d, config);
+  sim.AdvanceTo(1.5);
+  // x = integral of the hat function of t: 0.5 up to t = 1, then 0.5 + (t - 1) - (t - 1)^2 / 2.
+  EXPECT_NEAR(d->get_output_port("x").Eval(sim.get_context())[0], 0.5 + 0.5 - 0.125, 1e-8);
+  EXPECT_EQ(d->get_output_port("r").Eval(sim.get_context())[0], 1.0);
+}
+
 TEST(LookupTable1D, RejectsBadParameters) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THAT(ErrorOf([] { LookupTable1D(Vec({1.0}), Vec({1.0}), "t"); }),
