@@ -14,10 +14,11 @@
 // then the rows*cols entries row by row ("row-major"), the {rows, cols,
 // data} of a diagram file; MatrixParameter(M) writes that list for M.
 //
-// Primitive types: constant, gain, adder, integrator, mux, demux,
-// saturation, range_stop, zero_order_hold, gaussian_noise, first_order_lag,
-// product, signal_logger (BlockRegistry::Describe lists a type's parameters
-// and ports). Other libraries add theirs with RegisterBlock (or
+// Primitive types: constant, gain (also as matrix_gain), adder, integrator,
+// mux, demux, saturation, range_stop, zero_order_hold, gaussian_noise,
+// first_order_lag, product, signal_logger; and the block library of
+// blocks/<group>/ (docs/blocks.md lists every type; BlockRegistry::Describe
+// lists a type's parameters and ports). Other libraries add theirs with RegisterBlock (or
 // BlockRegistry::Register); the robot blocks with RegisterRobotBlockTypes
 // (blocks/robot/robot_block_types.h).
 //
@@ -150,7 +151,8 @@ class BlockRegistry {
  public:
   /// An empty registry.
   BlockRegistry() = default;
-  /// A registry holding the primitive blocks of blocks/.
+  /// A registry holding the primitive blocks of blocks/ and the block library
+  /// of its group folders (blocks/block_library.h).
   static BlockRegistry WithPrimitiveBlocks();
 
   /// Adds a type; throws if `type` is empty, already registered, or has no factory.
