@@ -421,8 +421,15 @@ BlockRegistry BlockRegistry::WithPrimitiveBlocks() {
                        {{"output_sizes", {1, 2}}}});
   r.Register("saturation", {"y = min(max(u, lower), upper)",
                             {Req("lower", "lower limits"), Req("upper", "upper limits"),
-                             Opt("size", "size, when the limits are single numbers")},
-                            MakeWithLimits<Saturation>,
+                             Opt("size", "size, when the limits are single numbers"),
+                             Opt("zero_crossings", "1 (default): witnesses where u reaches a finite limit")},
+                            [](const BlockArguments& a) -> std::unique_ptr<System> {
+                              const int size = a.has("size") ? a.integer("size")
+                                                             : static_cast<int>(std::max(a.vector("lower").size(),
+                                                                                         a.vector("upper").size()));
+                              return std::make_unique<Saturation>(a.vector("lower", size), a.vector("upper", size),
+                                                                  a.name(), a.flag("zero_crossings", true));
+                            },
                             {{"lower", {-1}}, {"upper", {1}}}});
   r.Register("range_stop", {"ends the run when an entry of u leaves [lower, upper] (the crossing is located)",
                             {Req("lower", "lower limits (-inf: none)"), Req("upper", "upper limits (inf: none)"),
