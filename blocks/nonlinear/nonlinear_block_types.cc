@@ -1,8 +1,47 @@
 // Registry entries of the blocks in blocks/nonlinear/.
 #include <blockwork/blocks/block_library.h>
+#include <blockwork/blocks/nonlinear/dead_zone.h>
+
+#include <algorithm>
+#include <initializer_list>
+#include <memory>
+#include <string>
 
 namespace blockwork::internal {
 
-void RegisterNonlinearBlocks(BlockRegistry& /*registry*/) {}
+namespace {
+
+using Spec = BlockParameterSpec;
+
+Spec ZeroCrossings(const std::string& where) {
+  return Spec::Optional("zero_crossings", "1 (default): witnesses " + where + "; 0: none");
+}
+
+// 'size' if given, else the longest of the vector parameters `keys` that are given.
+int SizeOf(const BlockArguments& a, std::initializer_list<const char*> keys) {
+  if (a.has("size")) return a.integer("size");
+  std::size_t n = 1;
+  for (const char* key : keys)
+    if (a.has(key)) n = std::max(n, static_cast<std::size_t>(a.vector(key).size()));
+  return static_cast<int>(n);
+}
+
+std::unique_ptr<System> MakeDeadZone(const BlockArguments& a) {
+  const int n = SizeOf(a, {"lower", "upper"});
+  return std::make_unique<DeadZone>(a.vector("lower", n), a.vector("upper", n), a.name(),
+                                    a.flag("zero_crossings", true));
+}
+
+}  // namespace
+
+void RegisterNonlinearBlocks(BlockRegistry& registry) {
+  const Spec size = Spec::Optional("size", "size, when the vector parameters are single numbers");
+  registry.Register("dead_zone", {"y = u - upper above the zone, u - lower below it, 0 inside [lower, upper]",
+                                  {Spec::Required("lower", "lower edges of the zone (-inf: none)"),
+                                   Spec::Required("upper", "upper edges of the zone (inf: none), >= lower"), size,
+                                   ZeroCrossings("at the finite edges")},
+                                  MakeDeadZone,
+                                  {{"lower", {-1}}, {"upper", {1}}}});
+}
 
 }  // namespace blockwork::internal
