@@ -1,6 +1,7 @@
 // Registry entries of the blocks in blocks/nonlinear/.
 #include <blockwork/blocks/block_library.h>
 #include <blockwork/blocks/nonlinear/dead_zone.h>
+#include <blockwork/blocks/nonlinear/rate_limiter.h>
 
 #include <algorithm>
 #include <initializer_list>
@@ -32,6 +33,15 @@ std::unique_ptr<System> MakeDeadZone(const BlockArguments& a) {
                                     a.flag("zero_crossings", true));
 }
 
+std::unique_ptr<System> MakeRateLimiter(const BlockArguments& a) {
+  const int n = SizeOf(a, {"rising_rate", "falling_rate", "tau", "initial_value"});
+  RateLimiter::Options options;
+  if (a.has("initial_value")) options.initial_value = a.vector("initial_value", n);
+  options.zero_crossings = a.flag("zero_crossings", true);
+  return std::make_unique<RateLimiter>(a.vector("rising_rate", n), a.vector("falling_rate", n), a.vector("tau", n),
+                                       a.name(), options);
+}
+
 }  // namespace
 
 void RegisterNonlinearBlocks(BlockRegistry& registry) {
@@ -42,6 +52,15 @@ void RegisterNonlinearBlocks(BlockRegistry& registry) {
                                    ZeroCrossings("at the finite edges")},
                                   MakeDeadZone,
                                   {{"lower", {-1}}, {"upper", {1}}}});
+  registry.Register("rate_limiter",
+                    {"dy/dt = clamp((u - y)/tau, -falling_rate, rising_rate), y the state",
+                     {Spec::Required("rising_rate", "largest rate of rise > 0"),
+                      Spec::Required("falling_rate", "largest rate of fall > 0 (a positive number)"),
+                      Spec::Required("tau", "time constant > 0 of the approach once the rate does not bind"), size,
+                      Spec::Optional("initial_value", "y(t0) (default zeros)"),
+                      ZeroCrossings("where the rate limits start or stop binding")},
+                     MakeRateLimiter,
+                     {{"rising_rate", {1}}, {"falling_rate", {1}}, {"tau", {0.01}}}});
 }
 
 }  // namespace blockwork::internal
