@@ -2,6 +2,7 @@
 #include <blockwork/blocks/block_library.h>
 #include <blockwork/blocks/nonlinear/dead_zone.h>
 #include <blockwork/blocks/nonlinear/rate_limiter.h>
+#include <blockwork/blocks/nonlinear/relay.h>
 
 #include <algorithm>
 #include <initializer_list>
@@ -42,6 +43,15 @@ std::unique_ptr<System> MakeRateLimiter(const BlockArguments& a) {
                                        a.name(), options);
 }
 
+std::unique_ptr<System> MakeRelay(const BlockArguments& a) {
+  const int n = SizeOf(a, {"switch_on_point", "switch_off_point", "on_value", "off_value"});
+  Relay::Options options;
+  options.initial_on = a.flag("initial_on", false);
+  options.zero_crossings = a.flag("zero_crossings", true);
+  return std::make_unique<Relay>(a.vector("switch_on_point", n), a.vector("switch_off_point", n),
+                                 a.vector("on_value", n), a.vector("off_value", n), a.name(), options);
+}
+
 }  // namespace
 
 void RegisterNonlinearBlocks(BlockRegistry& registry) {
@@ -61,6 +71,17 @@ void RegisterNonlinearBlocks(BlockRegistry& registry) {
                       ZeroCrossings("where the rate limits start or stop binding")},
                      MakeRateLimiter,
                      {{"rising_rate", {1}}, {"falling_rate", {1}}, {"tau", {0.01}}}});
+  registry.Register("relay", {"on_value once u rises above switch_on_point, off_value once it falls below "
+                              "switch_off_point, the mode held in between",
+                              {Spec::Required("switch_on_point", "where the relay turns on"),
+                               Spec::Required("switch_off_point", "where it turns off, <= switch_on_point"),
+                               Spec::Required("on_value", "output when on"),
+                               Spec::Required("off_value", "output when off"), size,
+                               Spec::Optional("initial_on", "1: on at t0 when u(t0) is inside the band (default 0)"),
+                               ZeroCrossings("at the switching points")},
+                              MakeRelay,
+                              {{"switch_on_point", {1}}, {"switch_off_point", {-1}}, {"on_value", {1}},
+                               {"off_value", {0}}}});
 }
 
 }  // namespace blockwork::internal
