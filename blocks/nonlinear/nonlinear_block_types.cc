@@ -1,6 +1,7 @@
 // Registry entries of the blocks in blocks/nonlinear/.
 #include <blockwork/blocks/block_library.h>
 #include <blockwork/blocks/nonlinear/dead_zone.h>
+#include <blockwork/blocks/nonlinear/quantizer.h>
 #include <blockwork/blocks/nonlinear/rate_limiter.h>
 #include <blockwork/blocks/nonlinear/relay.h>
 
@@ -52,6 +53,11 @@ std::unique_ptr<System> MakeRelay(const BlockArguments& a) {
                                  a.vector("on_value", n), a.vector("off_value", n), a.name(), options);
 }
 
+std::unique_ptr<System> MakeQuantizer(const BlockArguments& a) {
+  const int n = SizeOf(a, {"interval"});
+  return std::make_unique<Quantizer>(a.vector("interval", n), a.name(), a.flag("zero_crossings", true));
+}
+
 }  // namespace
 
 void RegisterNonlinearBlocks(BlockRegistry& registry) {
@@ -82,6 +88,11 @@ void RegisterNonlinearBlocks(BlockRegistry& registry) {
                               MakeRelay,
                               {{"switch_on_point", {1}}, {"switch_off_point", {-1}}, {"on_value", {1}},
                                {"off_value", {0}}}});
+  registry.Register("quantizer", {"y = interval * round(u / interval), halves away from zero",
+                                  {Spec::Required("interval", "quantization interval > 0"), size,
+                                   ZeroCrossings("at the mid-points where y jumps")},
+                                  MakeQuantizer,
+                                  {{"interval", {0.5}}}});
 }
 
 }  // namespace blockwork::internal

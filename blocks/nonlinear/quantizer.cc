@@ -1,0 +1,38 @@
+#include <blockwork/blocks/nonlinear/quantizer.h>
+
+#include <blockwork/blocks/block_checks.h>
+
+#include <cmath>
+#include <string>
+
+namespace blockwork {
+
+Quantizer::Quantizer(const Vector& interval, std::string name, bool zero_crossings)
+    : LeafSystem(std::move(name)), q_(interval), zero_crossings_(zero_crossings) {
+  const std::string kind = "Quantizer";
+  const int n = static_cast<int>(q_.size());
+  if (n == 0) block_checks::Throw(kind, this->name(), "interval", "empty", "at least one entry");
+  block_checks::CheckSize(kind, this->name(), "size", n);
+  block_checks::CheckPositive(kind, this->name(), "interval", q_);
+  u_ = DeclareInputPort("u", n);
+  y_ = DeclareVectorOutputPort("y", n, Feedthrough::On({u_}), &Quantizer::CalcY);
+  if (!zero_crossings_) return;
+  const InputPortIndex u = u_;
+  for (int i = 0; i < n; ++i) {
+    const double q = q_[i];
+    DeclareWitnessFunction(
+        "u" + std::to_string(i) + "_step", CrossingDirection::kBoth, Feedthrough::On({u}),
+        [u, i, q](const Context& c) { return std::sin(M_PI * (c.input(u)(i) / q - 0.5)); },
+        [](Context&) { return EventStatus::DidNothing(); });
+  }
+}
+
+Quantizer::Quantizer(double interval, int size, std::string name, bool zero_crossings)
+    : Quantizer(block_checks::Repeated("Quantizer", name, interval, size), name, zero_crossings) {}
+
+void Quantizer::CalcY(const Context& context, VectorRef y) const {
+  const ConstVectorMap u = context.input(u_);
+  for (int i = 0; i < u.size(); ++i) y(i) = q_[i] * std::round(u(i) / q_[i]);
+}
+
+}  // namespace blockwork

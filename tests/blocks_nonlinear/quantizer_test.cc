@@ -1,0 +1,84 @@
+#include <blockwork/blocks/nonlinear/quantizer.h>
+
+#include "nonlinear_test_util.h"
+#include "support/allocation_counter.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace blockwork {
+namespace {
+
+using nonlinear_test::ErrorOf;
+using nonlinear_test::Nearest;
+using nonlinear_test::Vec;
+using ::testing::HasSubstr;
+
+TEST(Quantizer, RoundsToMultiplesOfTheIntervalHalvesAwayFromZero) {
+  Quantizer q(Vec({0.5, 2.0}), "q");
+  EXPECT_TRUE(q.get_output_port().HasDirectFeedthrough(q.u()));
+  auto ctx = q.CreateDefaultContext();
+  auto y_at = [&](double u0, double u1) {
+    ctx->FixInputPortValue(q.u(), Vec({u0, u1}));
+    return Vector(q.get_output_port().Eval(*ctx));
+  };
+  EXPECT_EQ(y_at(0.2, 2.9), Vec({0.0, 2.0}));
+  EXPECT_EQ(y_at(0.3, 3.1), Vec({0.5, 4.0}));
+  EXPECT_EQ(y_at(-0.7, -4.9), Vec({-0.5, -4.0}));
+  EXPECT_EQ(y_at(0.0, -5.0), Vec({0.0, -6.0}));  // -2.5 intervals: away from zero
+  EXPECT_EQ(y_at(0.25, 1.0), Vec({0.5, 2.0}));    // halves: away from zero
+  EXPECT_EQ(y_at(-0.25, -1.0), Vec({-0.5, -2.0}));
+  // The guard: zero at the mid-points (where y jumps), continuous in u.
+  ctx->FixInputPortValue(q.u(), Vec({0.75, 0.0}));
+  EXPECT_NEAR(q.CalcWitnessValue(*ctx, 0), 0.0, 1e-15);
+  ctx->FixInputPortValue(q.u(), Vec({0.5, 0.0}));
+  EXPECT_NEAR(std::abs(q.CalcWitnessValue(*ctx, 0)), 1.0, 1e-15);  // mid-interval: far from a jump
+  Vector y(2);
+  EXPECT_EQ(test::CountAllocations([&] { q.CalcOutput(*ctx, q.y(), y); }), 0);
+}
+
+TEST(Quantizer, TheSolverLandsOnEveryJumpOfARamp) {
+  // u = 0.7 t - 1.3, q = 0.5: y jumps where u = ±0.25, ±0.75, ±1.25.
+  auto ramp = [](double t, VectorRef u) { u(0) = 0.7 * t - 1.3; };
+  std::vector<double> jumps;
+  for (double u : {-1.25, -0.75, -0.25, 0.25, 0.75, 1.25}) jumps.push_back((u + 1.3) / 0.7);
+  const auto on = nonlinear_test::Drive(std::make_unique<Quantizer>(0.5, 1, "q"), 1, ramp, 4.0);
+  for (double t : jumps) EXPECT_LT(Nearest(on.t, t), 1e-8) << t;
+  EXPECT_EQ(on.stats.witness_events, 6);  // exactly one per jump: no false crossing
+  for (std::size_t k = 0; k < on.t.size(); ++k) {
+    const double u = 0.7 * on.t[k] - 1.3;
+    EXPECT_EQ(on.y[k](0), 0.5 * std::round(u / 0.5)) << on.t[k];
+  }
+  const auto off = nonlinear_test::Drive(std::make_unique<Quantizer>(0.5, 1, "q", false), 1, ramp, 4.0);
+  for (double t : jumps) EXPECT_GT(Nearest(off.t, t), 1e-4) << t;
+  EXPECT_EQ(off.stats.witness_events, 0);
+}
+
+TEST(Quantizer, BadParametersAreNamed) {
+  EXPECT_THAT(ErrorOf([] { Quantizer(0.0, 1, "q"); }),
+              HasSubstr("Quantizer 'q': parameter 'interval' is [0]; expected"));
+  EXPECT_THAT(ErrorOf([] { Quantizer(Vec({1.0, -0.5}), "q"); }),
+              HasSubstr("Quantizer 'q': parameter 'interval' is [1, -0.5]; expected"));
+  EXPECT_THAT(ErrorOf([] { Quantizer(Vec({INFINITY}), "q"); }), HasSubstr("parameter 'interval' is [inf]"));
+  EXPECT_THAT(ErrorOf([] { Quantizer(Vector(), "q"); }), HasSubstr("parameter 'interval' is empty"));
+  EXPECT_THAT(ErrorOf([] { Quantizer(1.0, -2, "q"); }), HasSubstr("parameter 'size' is -2"));
+}
+
+TEST(Quantizer, ByName) {
+  const BlockRegistry reg = nonlinear_test::NonlinearRegistry();
+  auto made = reg.Make("quantizer", "q", {{"interval", {0.25}}, {"size", {3}}, {"zero_crossings", {0}}});
+  const auto& q = dynamic_cast<const Quantizer&>(*made);
+  EXPECT_EQ(q.get_input_port("u").size(), 3);
+  EXPECT_EQ(q.get_output_port("y").size(), 3);
+  EXPECT_EQ(q.interval(), Vec({0.25, 0.25, 0.25}));
+  EXPECT_FALSE(q.zero_crossings());
+  EXPECT_TRUE(q.witness_functions().empty());
+  auto with = reg.Make("quantizer", "q", {{"interval", {0.25, 1}}});
+  EXPECT_EQ(dynamic_cast<const Quantizer&>(*with).witness_functions().size(), 2u);
+  EXPECT_THAT(reg.Describe("quantizer"), HasSubstr("output y (size 1) reads u"));
+}
+
+}  // namespace
+}  // namespace blockwork
