@@ -1,5 +1,6 @@
 // Registry entries of the blocks in blocks/nonlinear/.
 #include <blockwork/blocks/block_library.h>
+#include <blockwork/blocks/nonlinear/backlash.h>
 #include <blockwork/blocks/nonlinear/dead_zone.h>
 #include <blockwork/blocks/nonlinear/quantizer.h>
 #include <blockwork/blocks/nonlinear/rate_limiter.h>
@@ -58,6 +59,12 @@ std::unique_ptr<System> MakeQuantizer(const BlockArguments& a) {
   return std::make_unique<Quantizer>(a.vector("interval", n), a.name(), a.flag("zero_crossings", true));
 }
 
+std::unique_ptr<System> MakeBacklash(const BlockArguments& a) {
+  const int n = SizeOf(a, {"width", "initial_output"});
+  const Vector y0 = a.has("initial_output") ? a.vector("initial_output", n) : Vector::Zero(n);
+  return std::make_unique<Backlash>(a.vector("width", n), y0, a.name(), a.flag("zero_crossings", true));
+}
+
 }  // namespace
 
 void RegisterNonlinearBlocks(BlockRegistry& registry) {
@@ -93,6 +100,12 @@ void RegisterNonlinearBlocks(BlockRegistry& registry) {
                                    ZeroCrossings("at the mid-points where y jumps")},
                                   MakeQuantizer,
                                   {{"interval", {0.5}}}});
+  registry.Register("backlash", {"play operator: y follows u -/+ width/2 when pushed, holds in between",
+                                 {Spec::Required("width", "deadband width >= 0"),
+                                  Spec::Optional("initial_output", "y(t0) before u pushes it (default zeros)"), size,
+                                  ZeroCrossings("where the input engages")},
+                                 MakeBacklash,
+                                 {{"width", {1}}}});
 }
 
 }  // namespace blockwork::internal
