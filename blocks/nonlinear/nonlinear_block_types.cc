@@ -5,6 +5,7 @@
 #include <blockwork/blocks/nonlinear/quantizer.h>
 #include <blockwork/blocks/nonlinear/rate_limiter.h>
 #include <blockwork/blocks/nonlinear/relay.h>
+#include <blockwork/blocks/nonlinear/switch.h>
 
 #include <algorithm>
 #include <initializer_list>
@@ -65,6 +66,15 @@ std::unique_ptr<System> MakeBacklash(const BlockArguments& a) {
   return std::make_unique<Backlash>(a.vector("width", n), y0, a.name(), a.flag("zero_crossings", true));
 }
 
+std::unique_ptr<System> MakeSwitch(const BlockArguments& a) {
+  Switch::Options options;
+  if (a.has("criterion")) options.criterion = SwitchCriterionFromString(a.string("criterion"), a.name());
+  options.threshold = a.scalar("threshold", 0.0);
+  options.control_size = a.integer("control_size", 1);
+  options.zero_crossings = a.flag("zero_crossings", true);
+  return std::make_unique<Switch>(a.integer("size"), a.name(), options);
+}
+
 }  // namespace
 
 void RegisterNonlinearBlocks(BlockRegistry& registry) {
@@ -106,6 +116,15 @@ void RegisterNonlinearBlocks(BlockRegistry& registry) {
                                   ZeroCrossings("where the input engages")},
                                  MakeBacklash,
                                  {{"width", {1}}}});
+  registry.Register("switch", {"y = u0 where the control meets the criterion, else u1",
+                               {Spec::Required("size", "size of u0, u1 and y"),
+                                Spec::OptionalString("criterion", "'u2 >= threshold' (default), 'u2 > threshold' or "
+                                                                  "'u2 != 0' (u2: the control)"),
+                                Spec::Optional("threshold", "threshold of the criterion (default 0)"),
+                                Spec::Optional("control_size", "1 (default) or size: one choice per entry"),
+                                ZeroCrossings("where the control crosses the threshold")},
+                               MakeSwitch,
+                               {{"size", {1}}}});
 }
 
 }  // namespace blockwork::internal
