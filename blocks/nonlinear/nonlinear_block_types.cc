@@ -2,6 +2,7 @@
 #include <blockwork/blocks/block_library.h>
 #include <blockwork/blocks/nonlinear/backlash.h>
 #include <blockwork/blocks/nonlinear/dead_zone.h>
+#include <blockwork/blocks/nonlinear/min_max.h>
 #include <blockwork/blocks/nonlinear/quantizer.h>
 #include <blockwork/blocks/nonlinear/rate_limiter.h>
 #include <blockwork/blocks/nonlinear/relay.h>
@@ -75,6 +76,11 @@ std::unique_ptr<System> MakeSwitch(const BlockArguments& a) {
   return std::make_unique<Switch>(a.integer("size"), a.name(), options);
 }
 
+std::unique_ptr<System> MakeMinMax(const BlockArguments& a) {
+  return std::make_unique<MinMax>(MinMaxFunctionFromString(a.string("function"), a.name()), a.integer("size"),
+                                  a.integer("num_inputs", 2), a.name(), a.flag("zero_crossings", true));
+}
+
 }  // namespace
 
 void RegisterNonlinearBlocks(BlockRegistry& registry) {
@@ -125,6 +131,14 @@ void RegisterNonlinearBlocks(BlockRegistry& registry) {
                                 ZeroCrossings("where the control crosses the threshold")},
                                MakeSwitch,
                                {{"size", {1}}}});
+  registry.Register("min_max", {"y = entrywise min or max of the inputs (of one input's entries: a scalar)",
+                                {Spec::RequiredString("function", "'min' or 'max'"),
+                                 Spec::Required("size", "size of each input"),
+                                 Spec::Optional("num_inputs", "number of inputs >= 1 (default 2)"),
+                                 ZeroCrossings("where another candidate takes the lead")},
+                                MakeMinMax,
+                                {{"size", {1}}},
+                                {{"function", "max"}}});
 }
 
 }  // namespace blockwork::internal
