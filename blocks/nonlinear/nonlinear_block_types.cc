@@ -1,5 +1,6 @@
 // Registry entries of the blocks in blocks/nonlinear/.
 #include <blockwork/blocks/block_library.h>
+#include <blockwork/blocks/nonlinear/abs.h>
 #include <blockwork/blocks/nonlinear/backlash.h>
 #include <blockwork/blocks/nonlinear/dead_zone.h>
 #include <blockwork/blocks/nonlinear/min_max.h>
@@ -139,6 +140,13 @@ void RegisterNonlinearBlocks(BlockRegistry& registry) {
                                 MakeMinMax,
                                 {{"size", {1}}},
                                 {{"function", "max"}}});
+  registry.Register("abs", {"y = |u|",
+                            {Spec::Required("size", "size"), ZeroCrossings("at u = 0")},
+                            [](const BlockArguments& a) -> std::unique_ptr<System> {
+                              return std::make_unique<Abs>(a.integer("size"), a.name(),
+                                                           a.flag("zero_crossings", true));
+                            },
+                            {{"size", {1}}}});
 }
 
 }  // namespace blockwork::internal
