@@ -7,6 +7,7 @@
 #include <blockwork/blocks/nonlinear/quantizer.h>
 #include <blockwork/blocks/nonlinear/rate_limiter.h>
 #include <blockwork/blocks/nonlinear/relay.h>
+#include <blockwork/blocks/nonlinear/sign.h>
 #include <blockwork/blocks/nonlinear/switch.h>
 
 #include <algorithm>
@@ -147,6 +148,13 @@ void RegisterNonlinearBlocks(BlockRegistry& registry) {
                                                            a.flag("zero_crossings", true));
                             },
                             {{"size", {1}}}});
+  registry.Register("sign", {"y = sign(u) in {-1, 0, 1}",
+                             {Spec::Required("size", "size"), ZeroCrossings("at u = 0")},
+                             [](const BlockArguments& a) -> std::unique_ptr<System> {
+                               return std::make_unique<Sign>(a.integer("size"), a.name(),
+                                                             a.flag("zero_crossings", true));
+                             },
+                             {{"size", {1}}}});
 }
 
 }  // namespace blockwork::internal
