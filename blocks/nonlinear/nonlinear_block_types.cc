@@ -9,6 +9,7 @@
 #include <blockwork/blocks/nonlinear/relay.h>
 #include <blockwork/blocks/nonlinear/sign.h>
 #include <blockwork/blocks/nonlinear/switch.h>
+#include <blockwork/blocks/nonlinear/wrap_to_range.h>
 
 #include <algorithm>
 #include <initializer_list>
@@ -83,6 +84,12 @@ std::unique_ptr<System> MakeMinMax(const BlockArguments& a) {
                                   a.integer("num_inputs", 2), a.name(), a.flag("zero_crossings", true));
 }
 
+std::unique_ptr<System> MakeWrap(const BlockArguments& a) {
+  const int n = SizeOf(a, {"low", "high"});
+  return std::make_unique<WrapToRange>(a.vector("low", n), a.vector("high", n), a.name(),
+                                       a.flag("zero_crossings", true));
+}
+
 }  // namespace
 
 void RegisterNonlinearBlocks(BlockRegistry& registry) {
@@ -155,6 +162,12 @@ void RegisterNonlinearBlocks(BlockRegistry& registry) {
                                                              a.flag("zero_crossings", true));
                              },
                              {{"size", {1}}}});
+  registry.Register("wrap_to_range", {"y = u wrapped into [low, high)",
+                                      {Spec::Required("low", "lower ends of the ranges (included)"),
+                                       Spec::Required("high", "upper ends (excluded), > low"), size,
+                                       ZeroCrossings("where y jumps")},
+                                      MakeWrap,
+                                      {{"low", {-M_PI}}, {"high", {M_PI}}}});
 }
 
 }  // namespace blockwork::internal
