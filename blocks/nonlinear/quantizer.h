@@ -3,15 +3,26 @@
 //
 //   input ports:  u (size n)
 //   output ports: y (size n), Feedthrough::On({u})
-//   state:        none
+//   state:        with zero_crossings: discrete level k (size n), the
+//                 interval u is in, plus the time of the block's last
+//                 witness event (one entry, last)
 //   parameters:   interval q (size n, > 0, finite);
 //                 zero_crossings (fixed, default true): witnesses
-//                 "u<i>_step" with g = sin(π (u_i/q_i − 1/2)), kBoth,
-//                 handlers that do nothing. g is zero exactly at the
-//                 mid-points u_i = (k + 1/2) q_i where y_i jumps, and
-//                 continuous in u (a guard such as u − (y + q/2) would jump
-//                 with y and be seen as a false crossing), so the solver
-//                 lands on every jump, whichever interval u is in.
+//                 "u<i>_up" (g = u_i − (k_i + 1/2) q_i, kRising, handler
+//                 k_i := k_i + 1) and "u<i>_down" (g = u_i − (k_i − 1/2) q_i,
+//                 kFalling, handler k_i := k_i − 1), so the solver lands on
+//                 every jump of y. The guards are relative to the current
+//                 interval, which changes only at their own events: they are
+//                 continuous along a step, and a step that spans several
+//                 jumps still sees the first one (a periodic guard such as
+//                 sin(π (u/q − 1/2)) changes sign at every jump and misses
+//                 them in pairs on a long step; a guard on y jumps with y and
+//                 is seen as a false crossing). A per-step publish (also at
+//                 t0) re-anchors a level u has left without a crossing (the
+//                 initial level, an input that jumped at an event): the
+//                 guards then jump in the direction their crossing ignores,
+//                 so no false event; it skips the instant of the block's own
+//                 event. y never depends on k.
 //   equation:     y_i = q_i round(u_i / q_i), halves rounded away from zero
 //                 (std::round, like MATLAB's round): u = q/2 gives q,
 //                 u = −q/2 gives −q
@@ -44,6 +55,7 @@ class Quantizer final : public LeafSystem {
 
  private:
   void CalcY(const Context& context, VectorRef y) const;
+  EventStatus Reanchor(Context& context) const;
 
   Vector q_;
   bool zero_crossings_;

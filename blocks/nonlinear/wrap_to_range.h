@@ -3,14 +3,24 @@
 //
 //   input ports:  u (size n)
 //   output ports: y (size n), Feedthrough::On({u})
-//   state:        none
+//   state:        with zero_crossings: discrete wrap count m (size n), the
+//                 range period u is in, plus the time of the block's last
+//                 witness event (one entry, last)
 //   parameters:   low, high (size n each, finite, high_i > low_i);
 //                 zero_crossings (fixed, default true): witnesses
-//                 "u<i>_wrap" with g = sin(π (u_i − low_i)/(high_i − low_i)),
-//                 kBoth, handlers that do nothing. g is zero exactly where
-//                 y_i jumps (u_i = low_i + k (high_i − low_i)) and continuous
-//                 in u (a guard on y would jump with it and be seen as a
-//                 false crossing).
+//                 "u<i>_up" (g = u_i − low_i − (m_i + 1) r_i, kRising,
+//                 handler m_i := m_i + 1) and "u<i>_down"
+//                 (g = u_i − low_i − m_i r_i, kFalling, handler
+//                 m_i := m_i − 1), r_i = high_i − low_i: the solver lands on
+//                 every jump of y. As for Quantizer, the guards are relative
+//                 to the current period, which changes only at their own
+//                 events (continuous along a step; a step spanning several
+//                 wraps still sees the first; a periodic guard would miss
+//                 them in pairs, a guard on y would jump with it). A per-step
+//                 publish (also at t0) re-anchors a count u has left without
+//                 a crossing (the guards then jump in the direction their
+//                 crossing ignores), except at the instant of the block's own
+//                 event. y never depends on m.
 //   equation:     y_i = u_i − (high_i − low_i) floor((u_i − low_i)/(high_i − low_i)),
 //                 in [low_i, high_i) (a result that rounds to high_i gives low_i)
 //   throws:       empty or mismatched limits, non-finite entries, high_i <= low_i
@@ -44,6 +54,7 @@ class WrapToRange final : public LeafSystem {
 
  private:
   void CalcY(const Context& context, VectorRef y) const;
+  EventStatus Reanchor(Context& context) const;
 
   Vector low_, high_;
   bool zero_crossings_;

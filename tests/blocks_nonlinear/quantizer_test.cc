@@ -30,11 +30,31 @@ TEST(Quantizer, RoundsToMultiplesOfTheIntervalHalvesAwayFromZero) {
   EXPECT_EQ(y_at(0.0, -5.0), Vec({0.0, -6.0}));  // -2.5 intervals: away from zero
   EXPECT_EQ(y_at(0.25, 1.0), Vec({0.5, 2.0}));    // halves: away from zero
   EXPECT_EQ(y_at(-0.25, -1.0), Vec({-0.5, -2.0}));
-  // The guard: zero at the mid-points (where y jumps), continuous in u.
-  ctx->FixInputPortValue(q.u(), Vec({0.75, 0.0}));
-  EXPECT_NEAR(q.CalcWitnessValue(*ctx, 0), 0.0, 1e-15);
-  ctx->FixInputPortValue(q.u(), Vec({0.5, 0.0}));
-  EXPECT_NEAR(std::abs(q.CalcWitnessValue(*ctx, 0)), 1.0, 1e-15);  // mid-interval: far from a jump
+  // The guards: the mid-points either side of the level k (state 0 and 1;
+  // state 2 is the time of the last event).
+  ASSERT_EQ(q.witness_functions().size(), 4u);
+  EXPECT_EQ(q.witness_functions()[0].name, "u0_up");
+  EXPECT_EQ(q.witness_functions()[0].direction, CrossingDirection::kRising);
+  EXPECT_EQ(q.witness_functions()[1].name, "u0_down");
+  EXPECT_EQ(q.witness_functions()[1].direction, CrossingDirection::kFalling);
+  EXPECT_EQ(q.num_discrete_states(), 3);
+  ctx->FixInputPortValue(q.u(), Vec({0.7, 3.0}));
+  EXPECT_TRUE(q.Publish(*ctx).succeeded());  // level from u: 0.7 -> 1, 3 -> 2 (halves away from zero)
+  EXPECT_EQ(ctx->discrete_state().head(2), Vec({1.0, 2.0}));
+  EXPECT_DOUBLE_EQ(q.CalcWitnessValue(*ctx, 0), 0.7 - 0.75);
+  EXPECT_DOUBLE_EQ(q.CalcWitnessValue(*ctx, 1), 0.7 - 0.25);
+  EXPECT_TRUE(q.Publish(*ctx).did_nothing());
+  // The handler moves the level; the publish at the same instant leaves it.
+  ctx->FixInputPortValue(q.u(), Vec({0.75 - 1e-12, 3.0}));
+  ctx->SetTime(2.0);
+  EXPECT_TRUE(q.HandleWitness(*ctx, 0).succeeded());
+  EXPECT_EQ(ctx->discrete_state(), Vec({2.0, 2.0, 2.0}));
+  EXPECT_TRUE(q.Publish(*ctx).did_nothing());
+  ctx->SetTime(2.5);  // later, u still below 0.75: re-anchored
+  EXPECT_TRUE(q.Publish(*ctx).succeeded());
+  EXPECT_EQ(ctx->discrete_state().head(2), Vec({1.0, 2.0}));
+  EXPECT_TRUE(q.HandleWitness(*ctx, 3).succeeded());  // entry 1 down
+  EXPECT_EQ(ctx->discrete_state(), Vec({1.0, 1.0, 2.5}));
   Vector y(2);
   EXPECT_EQ(test::CountAllocations([&] { q.CalcOutput(*ctx, q.y(), y); }), 0);
 }
@@ -56,6 +76,27 @@ TEST(Quantizer, TheSolverLandsOnEveryJumpOfARamp) {
   EXPECT_EQ(off.stats.witness_events, 0);
 }
 
+TEST(Quantizer, LongStepsMissNoJump) {
+  // No largest step: the diagram has only the dummy state, so a step may
+  // span many jumps; the guards relative to the current level see the first.
+  auto ramp = [](double t, VectorRef u) { u(0) = 0.7 * t - 1.3; };
+  const auto on = nonlinear_test::Drive(std::make_unique<Quantizer>(0.5, 1, "q"), 1, ramp, 4.0, {},
+                                        nonlinear_test::Tight(0.0));
+  std::vector<double> jumps;
+  for (double u : {-1.25, -0.75, -0.25, 0.25, 0.75, 1.25}) jumps.push_back((u + 1.3) / 0.7);
+  for (double t : jumps) EXPECT_LT(Nearest(on.t, t), 1e-8) << t;
+  EXPECT_EQ(on.stats.witness_events, 6);
+  EXPECT_LT(on.stats.steps, 40);  // long steps indeed
+  for (std::size_t k = 0; k < on.t.size(); ++k)
+    EXPECT_EQ(on.y[k](0), 0.5 * std::round((0.7 * on.t[k] - 1.3) / 0.5)) << on.t[k];
+  // Down again: u = 1.3 - 0.7 t.
+  const auto down = nonlinear_test::Drive(std::make_unique<Quantizer>(0.5, 1, "q"), 1,
+                                          [](double t, VectorRef u) { u(0) = 1.3 - 0.7 * t; }, 4.0, {},
+                                          nonlinear_test::Tight(0.0));
+  for (double t : jumps) EXPECT_LT(Nearest(down.t, t), 1e-8) << t;
+  EXPECT_EQ(down.stats.witness_events, 6);
+}
+
 TEST(Quantizer, BadParametersAreNamed) {
   EXPECT_THAT(ErrorOf([] { Quantizer(0.0, 1, "q"); }),
               HasSubstr("Quantizer 'q': parameter 'interval' is [0]; expected"));
@@ -75,8 +116,9 @@ TEST(Quantizer, ByName) {
   EXPECT_EQ(q.interval(), Vec({0.25, 0.25, 0.25}));
   EXPECT_FALSE(q.zero_crossings());
   EXPECT_TRUE(q.witness_functions().empty());
+  EXPECT_EQ(q.num_discrete_states(), 0);
   auto with = reg.Make("quantizer", "q", {{"interval", {0.25, 1}}});
-  EXPECT_EQ(dynamic_cast<const Quantizer&>(*with).witness_functions().size(), 2u);
+  EXPECT_EQ(dynamic_cast<const Quantizer&>(*with).witness_functions().size(), 4u);
   EXPECT_THAT(reg.Describe("quantizer"), HasSubstr("output y (size 1) reads u"));
 }
 
