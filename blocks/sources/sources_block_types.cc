@@ -1,8 +1,95 @@
 // Registry entries of the blocks in blocks/sources/.
 #include <blockwork/blocks/block_library.h>
 
+#include <blockwork/blocks/sources/clock.h>
+#include <blockwork/blocks/sources/pulse_generator.h>
+#include <blockwork/blocks/sources/ramp.h>
+#include <blockwork/blocks/sources/sine.h>
+#include <blockwork/blocks/sources/step.h>
+
+#include <algorithm>
+#include <initializer_list>
+
 namespace blockwork::internal {
 
-void RegisterSourceBlocks(BlockRegistry& /*registry*/) {}
+namespace {
+using Spec = BlockParameterSpec;
+// 'size' if given, else the longest of the vector parameters `keys` that are given (at least 1).
+int SizeOf(const BlockArguments& a, std::initializer_list<const char*> keys) {
+  if (a.has("size")) return a.integer("size");
+  std::size_t size = 1;
+  for (const char* key : keys)
+    if (a.has(key)) size = std::max(size, a.numbers(key).size());
+  return static_cast<int>(size);
+}
+
+// `key` as `size` entries (a single number repeated), or `default_value` repeated when not given.
+Vector VectorOr(const BlockArguments& a, const char* key, int size, double default_value) {
+  return a.has(key) ? a.vector(key, size) : Vector::Constant(size, default_value);
+}
+
+Spec SizeSpec(const char* of) {
+  return Spec::Optional("size", std::string("output size, when ") + of + " are single numbers (default: theirs)");
+}
+
+std::unique_ptr<System> MakeStep(const BlockArguments& a) {
+  const int n = SizeOf(a, {"initial_value", "final_value"});
+  return std::make_unique<Step>(a.scalar("step_time", 1.0), VectorOr(a, "initial_value", n, 0.0),
+                                VectorOr(a, "final_value", n, 1.0), a.name());
+}
+
+std::unique_ptr<System> MakeRamp(const BlockArguments& a) {
+  const int n = SizeOf(a, {"slope", "initial_output"});
+  return std::make_unique<Ramp>(VectorOr(a, "slope", n, 1.0), a.scalar("start_time", 0.0),
+                                VectorOr(a, "initial_output", n, 0.0), a.name());
+}
+
+std::unique_ptr<System> MakePulse(const BlockArguments& a) {
+  const int n = SizeOf(a, {"amplitude", "period", "pulse_width", "phase_delay"});
+  return std::make_unique<PulseGenerator>(VectorOr(a, "amplitude", n, 1.0), VectorOr(a, "period", n, 1.0),
+                                          VectorOr(a, "pulse_width", n, 0.5), VectorOr(a, "phase_delay", n, 0.0),
+                                          a.name());
+}
+
+std::unique_ptr<System> MakeSine(const BlockArguments& a) {
+  const int n = SizeOf(a, {"amplitude", "frequency", "phase", "bias"});
+  return std::make_unique<Sine>(VectorOr(a, "amplitude", n, 1.0), VectorOr(a, "frequency", n, 1.0),
+                                VectorOr(a, "phase", n, 0.0), VectorOr(a, "bias", n, 0.0), a.name());
+}
+
+}  // namespace
+
+void RegisterSourceBlocks(BlockRegistry& registry) {
+  registry.Register("step", {"y = initial_value for t < step_time, final_value from step_time on",
+                             {Spec::Optional("step_time", "switching time, a time breakpoint (default 1)"),
+                              Spec::Optional("initial_value", "output before step_time (default 0)"),
+                              Spec::Optional("final_value", "output from step_time on (default 1)"),
+                              SizeSpec("the values")},
+                             MakeStep});
+  registry.Register("ramp", {"y = initial_output + slope * max(0, t - start_time)",
+                             {Spec::Optional("slope", "dy/dt after start_time (default 1)"),
+                              Spec::Optional("start_time", "time the ramp starts, a time breakpoint (default 0)"),
+                              Spec::Optional("initial_output", "output up to start_time (default 0)"),
+                              SizeSpec("slope and initial_output")},
+                             MakeRamp});
+  registry.Register(
+      "pulse_generator",
+      {"y = amplitude during the first pulse_width of each period from phase_delay on, else 0",
+       {Spec::Optional("amplitude", "level of the pulse (default 1)"),
+        Spec::Optional("period", "period > 0 [s] (default 1)"),
+        Spec::Optional("pulse_width", "fraction of the period the pulse is high, in (0, 1) (default 0.5)"),
+        Spec::Optional("phase_delay", "first rising edge >= 0 [s] (default 0)"),
+        SizeSpec("the parameters")},
+       MakePulse});
+  registry.Register("sine", {"y = amplitude sin(frequency t + phase) + bias, with ydot and yddot",
+                             {Spec::Optional("amplitude", "amplitude (default 1)"),
+                              Spec::Optional("frequency", "angular frequency [rad/s] (default 1)"),
+                              Spec::Optional("phase", "phase [rad] (default 0)"),
+                              Spec::Optional("bias", "offset added (default 0)"), SizeSpec("the parameters")},
+                             MakeSine});
+  registry.Register("clock", {"y = t (a time function source)",
+                              {},
+                              [](const BlockArguments& a) -> std::unique_ptr<System> { return MakeClock(a.name()); }});
+}
 
 }  // namespace blockwork::internal
