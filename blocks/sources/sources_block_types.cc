@@ -6,6 +6,7 @@
 #include <blockwork/blocks/sources/ramp.h>
 #include <blockwork/blocks/sources/sine.h>
 #include <blockwork/blocks/sources/step.h>
+#include <blockwork/blocks/sources/trajectory_source.h>
 
 #include <algorithm>
 #include <initializer_list>
@@ -14,6 +15,9 @@ namespace blockwork::internal {
 
 namespace {
 using Spec = BlockParameterSpec;
+using Interpolation = TrajectorySource::Interpolation;
+using EndCondition = TrajectorySource::EndCondition;
+
 // 'size' if given, else the longest of the vector parameters `keys` that are given (at least 1).
 int SizeOf(const BlockArguments& a, std::initializer_list<const char*> keys) {
   if (a.has("size")) return a.integer("size");
@@ -57,6 +61,31 @@ std::unique_ptr<System> MakeSine(const BlockArguments& a) {
                                 VectorOr(a, "phase", n, 0.0), VectorOr(a, "bias", n, 0.0), a.name());
 }
 
+// The value of the string parameter `key` among `valid` (all the enum's values), or `fallback` when not given.
+template <class E>
+E EnumOr(const BlockArguments& a, const char* key, std::initializer_list<E> valid, E fallback) {
+  if (!a.has(key)) return fallback;
+  const std::string& text = a.string(key);
+  std::string names;
+  for (E e : valid) {
+    if (text == TrajectorySource::to_string(e)) return e;
+    names += std::string(names.empty() ? "" : ", ") + "'" + TrajectorySource::to_string(e) + "'";
+  }
+  a.Fail(key, "is '" + text + "'; expected one of " + names);
+}
+
+std::unique_ptr<System> MakeTrajectory(const BlockArguments& a) {
+  TrajectorySource::Options options;
+  options.interpolation = EnumOr(a, "interpolation", {Interpolation::kLinear, Interpolation::kCubic,
+                                                      Interpolation::kPchip}, Interpolation::kLinear);
+  options.end_condition = EnumOr(a, "end_condition", {EndCondition::kNotAKnot, EndCondition::kClamped,
+                                                      EndCondition::kNatural}, EndCondition::kNotAKnot);
+  const Matrix values = a.matrix("values");
+  const int n = static_cast<int>(values.rows());
+  if (a.has("start_slope")) options.start_slope = a.vector("start_slope", n);
+  if (a.has("end_slope")) options.end_slope = a.vector("end_slope", n);
+  return std::make_unique<TrajectorySource>(a.vector("knots"), values, std::move(options), a.name());
+}
 }  // namespace
 
 void RegisterSourceBlocks(BlockRegistry& registry) {
@@ -90,6 +119,17 @@ void RegisterSourceBlocks(BlockRegistry& registry) {
   registry.Register("clock", {"y = t (a time function source)",
                               {},
                               [](const BlockArguments& a) -> std::unique_ptr<System> { return MakeClock(a.name()); }});
+  registry.Register(
+      "trajectory_source",
+      {"y(t) interpolating values at knots (linear, cubic or pchip), with ydot and yddot",
+       {Spec::Required("knots", "knot times t_0 < ... < t_m, m + 1 >= 2, time breakpoints"),
+        Spec::RequiredMatrix("values", "n x (m + 1) matrix, column j the value at t_j"),
+        Spec::OptionalString("interpolation", "'linear' (default), 'cubic' or 'pchip'"),
+        Spec::OptionalString("end_condition", "cubic only: 'not_a_knot' (default), 'clamped' or 'natural'"),
+        Spec::Optional("start_slope", "clamped cubic only: dy/dt at t_0 (size n, or one number)"),
+        Spec::Optional("end_slope", "clamped cubic only: dy/dt at t_m (size n, or one number)")},
+       MakeTrajectory,
+       {{"knots", {0, 1}}, {"values", {1, 2, 0, 1}}}});
 }
 
 }  // namespace blockwork::internal
