@@ -7,9 +7,11 @@
 #include <blockwork/blocks/sources/sine.h>
 #include <blockwork/blocks/sources/step.h>
 #include <blockwork/blocks/sources/trajectory_source.h>
+#include <blockwork/framework/limits.h>
 
 #include <algorithm>
 #include <initializer_list>
+#include <string>
 
 namespace blockwork::internal {
 
@@ -20,7 +22,13 @@ using EndCondition = TrajectorySource::EndCondition;
 
 // 'size' if given, else the longest of the vector parameters `keys` that are given (at least 1).
 int SizeOf(const BlockArguments& a, std::initializer_list<const char*> keys) {
-  if (a.has("size")) return a.integer("size");
+  if (a.has("size")) {
+    const int size = a.integer("size");
+    if (size <= 0 || size > limits::kMaxVectorSize)  // before a vector of `size` entries is made
+      a.Fail("size", "is " + std::to_string(size) + "; expected 1.." + std::to_string(limits::kMaxVectorSize) +
+                         " (limits::kMaxVectorSize)");
+    return size;
+  }
   std::size_t size = 1;
   for (const char* key : keys)
     if (a.has(key)) size = std::max(size, a.numbers(key).size());

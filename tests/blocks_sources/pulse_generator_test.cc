@@ -4,6 +4,7 @@
 
 #include "blocks/block_test_util.h"
 #include "blocks_sources/source_run.h"
+#include "support/allocation_counter.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -171,6 +172,14 @@ TEST(PulseGenerator, RegistryBuildsItWithEveryParameter) {
   EXPECT_THAT(registry.Describe("pulse_generator"), HasSubstr("output y (size 1) reads no input"));
   EXPECT_THAT(ErrorOf([&] { registry.Make("pulse_generator", "p", {{"pulse_width", {50}}}); }),
               HasSubstr("parameter 'pulse_width' is [50]; expected fractions of the period in (0, 1)"));
+}
+
+TEST(PulseGenerator, EvaluationAllocatesNothing) {
+  PulseGenerator block(Vec({1.0, 2.0}), Vec({0.1, 0.2}), Vec({0.5, 0.25}), Vec({0.0, 0.05}), "p");
+  auto ctx = block.CreateDefaultContext();
+  Vector y(2), next(2);
+  EXPECT_EQ(test::CountAllocations([&] { block.CalcOutput(*ctx, block.y(), y); }), 0);
+  EXPECT_EQ(test::CountAllocations([&] { block.CalcDiscreteUpdate(*ctx, next); }), 0);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include "blocks/block_test_util.h"
 #include "blocks_sources/source_run.h"
+#include "support/allocation_counter.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -88,6 +89,16 @@ TEST(Ramp, RegistryBuildsItWithEveryParameter) {
   EXPECT_EQ(At(*block, 2.0), Vec({1, 3}));
   EXPECT_EQ(registry.Make("ramp", "r", {{"size", {4}}})->get_output_port().size(), 4);
   EXPECT_THAT(registry.Describe("ramp"), HasSubstr("output y (size 1) reads no input"));
+}
+
+TEST(Ramp, EvaluationAllocatesNothing) {
+  Ramp block(Vec({1.0, 2.0}), 0.5, Vec({3.0, 4.0}), "r");
+  auto ctx = block.CreateDefaultContext();
+  Vector y(2);
+  for (double t : {0.0, 1.0}) {
+    ctx->SetTime(t);
+    EXPECT_EQ(test::CountAllocations([&] { block.CalcOutput(*ctx, block.y(), y); }), 0);
+  }
 }
 
 }  // namespace

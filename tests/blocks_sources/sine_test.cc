@@ -3,6 +3,7 @@
 #include <blockwork/blocks/block_library.h>
 
 #include "blocks/block_test_util.h"
+#include "support/allocation_counter.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -89,6 +90,19 @@ TEST(Sine, RegistryBuildsItWithEveryParameter) {
   EXPECT_THAT(describe, HasSubstr("output y (size 1) reads no input"));
   EXPECT_THAT(describe, HasSubstr("output ydot (size 1) reads no input"));
   EXPECT_THAT(describe, HasSubstr("output yddot (size 1) reads no input"));
+}
+
+TEST(Sine, EvaluationAllocatesNothing) {
+  Sine block(Vec({1.0, 2.0}), Vec({3.0, 4.0}), Vec({0.0, 1.0}), Vec({0.5, 0.0}), "s");
+  auto ctx = block.CreateDefaultContext();
+  ctx->SetTime(0.3);
+  Vector y(2);
+  EXPECT_EQ(test::CountAllocations([&] {
+              block.CalcOutput(*ctx, block.y(), y);
+              block.CalcOutput(*ctx, block.ydot(), y);
+              block.CalcOutput(*ctx, block.yddot(), y);
+            }),
+            0);
 }
 
 }  // namespace

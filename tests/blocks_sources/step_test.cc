@@ -5,6 +5,7 @@
 
 #include "blocks/block_test_util.h"
 #include "blocks_sources/source_run.h"
+#include "support/allocation_counter.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -92,8 +93,21 @@ TEST(Step, RegistryBuildsItWithEveryParameter) {
   auto sized = registry.Make("step", "s", {{"size", {3}}});
   EXPECT_EQ(At(*sized, 1.0), Vec({1, 1, 1}));
   EXPECT_THAT(registry.Describe("step"), HasSubstr("output y (size 1) reads no input"));
+  for (double size : {-1.0, 0.0, 1048577.0})  // a named error before anything that size is allocated
+    EXPECT_THAT(ErrorOf([&] { registry.Make("step", "s", {{"size", {size}}}); }),
+                HasSubstr("MakeBlock('step', 's'): parameter 'size' is "));
   EXPECT_THAT(ErrorOf([&] { registry.Make("step", "s", {{"initial_value", {1, 2}}, {"final_value", {1, 2, 3}}}); }),
               HasSubstr("parameter 'initial_value'"));
+}
+
+TEST(Step, EvaluationAllocatesNothing) {
+  Step block(0.5, Vec({1.0, 2.0}), Vec({3.0, 4.0}), "s");
+  auto ctx = block.CreateDefaultContext();
+  Vector y(2);
+  for (double t : {0.0, 0.5, 1.0}) {
+    ctx->SetTime(t);
+    EXPECT_EQ(test::CountAllocations([&] { block.CalcOutput(*ctx, block.y(), y); }), 0);
+  }
 }
 
 }  // namespace
