@@ -7,7 +7,8 @@ namespace blockwork {
 Step::Step(double step_time, const Vector& initial_value, const Vector& final_value, std::string name)
     : LeafSystem(std::move(name)), step_time_(step_time), initial_value_(initial_value), final_value_(final_value) {
   const std::string kind = "Step";
-  if (initial_value_.size() == 0) block_checks::Throw(kind, this->name(), "initial_value", "empty", "at least one entry");
+  if (initial_value_.size() == 0)
+    block_checks::Throw(kind, this->name(), "initial_value", "empty", "at least one entry");
   block_checks::CheckSize(kind, this->name(), "initial_value", static_cast<int>(initial_value_.size()));
   const int n = size();
   block_checks::CheckVectorSize(kind, this->name(), "final_value", final_value_, n);

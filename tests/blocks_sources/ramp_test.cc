@@ -72,7 +72,8 @@ TEST(Ramp, RejectsBadParameters) {
               HasSubstr("Ramp 'r': parameter 'slope' is [inf]"));
   EXPECT_THAT(ErrorOf([] { Ramp(Vec({1}), 0.0, Vec({NAN}), "r"); }),
               HasSubstr("Ramp 'r': parameter 'initial_output' is [nan]"));
-  EXPECT_THAT(ErrorOf([] { Ramp(Vec({1}), NAN, Vec({0}), "r"); }), HasSubstr("Ramp 'r': parameter 'start_time' is nan"));
+  EXPECT_THAT(ErrorOf([] { Ramp(Vec({1}), NAN, Vec({0}), "r"); }),
+              HasSubstr("Ramp 'r': parameter 'start_time' is nan"));
   EXPECT_THAT(ErrorOf([] { Ramp(1.0, 0.0, 0.0, -1, "r"); }),
               HasSubstr("Ramp 'r': parameter 'size' is -1; expected a size > 0"));
 }

@@ -126,22 +126,18 @@ TEST(TrajectorySource, NotAKnotAndClampedReproduceACubicPolynomial) {
   const Vector knots = Vec({-1.0, -0.2, 0.3, 1.1, 1.5, 2.0});
   const Matrix values = Sampled(knots, P);
   ExpectReproducesP(TrajectorySource(knots, values, Cubic(EndCondition::kNotAKnot), "s"), knots, "not_a_knot");
-  ExpectReproducesP(TrajectorySource(knots, values, Cubic(EndCondition::kClamped, Vec({Pd(-1.0)}), Vec({Pd(2.0)})), "s"),
-                    knots, "clamped");
+  const Options clamped = Cubic(EndCondition::kClamped, Vec({Pd(-1.0)}), Vec({Pd(2.0)}));
+  ExpectReproducesP(TrajectorySource(knots, values, clamped, "s"), knots, "clamped");
   // Four knots (the smallest general not-a-knot system) and two (clamped: the cubic Hermite piece).
   const Vector four = Vec({-1.0, 0.1, 0.7, 2.0});
   ExpectReproducesP(TrajectorySource(four, Sampled(four, P), Cubic(EndCondition::kNotAKnot), "s"), four, "four");
   const Vector two = Vec({-1.0, 2.0});
-  ExpectReproducesP(
-      TrajectorySource(two, Sampled(two, P), Cubic(EndCondition::kClamped, Vec({Pd(-1.0)}), Vec({Pd(2.0)})), "s"), two,
-      "two clamped");
+  ExpectReproducesP(TrajectorySource(two, Sampled(two, P), clamped, "s"), two, "two clamped");
   // Very uneven knots: the elimination swaps rows (partial pivoting) where a long interval follows short ones.
   const Vector uneven = Vec({-1.0, -0.9, -0.85, -0.8, 1.5, 1.55, 2.0});
   ExpectReproducesP(TrajectorySource(uneven, Sampled(uneven, P), Cubic(EndCondition::kNotAKnot), "s"), uneven,
                     "uneven not_a_knot");
-  ExpectReproducesP(TrajectorySource(uneven, Sampled(uneven, P),
-                                     Cubic(EndCondition::kClamped, Vec({Pd(-1.0)}), Vec({Pd(2.0)})), "s"),
-                    uneven, "uneven clamped");
+  ExpectReproducesP(TrajectorySource(uneven, Sampled(uneven, P), clamped, "s"), uneven, "uneven clamped");
   // The natural spline's p'' = 0 at the ends is not this cubic's, so it differs.
   TrajectorySource natural(knots, values, Cubic(EndCondition::kNatural), "s");
   EXPECT_GT(std::abs(Y(natural, -0.6) - P(-0.6)), 1e-3);
@@ -216,9 +212,9 @@ TEST(TrajectorySource, DerivativesMatchFiniteDifferencesOfTheOutput) {
     TrajectorySource s(knots, values, o, "s");
     const double h = 1e-6;
     for (double t : {0.2, 0.7, 1.0, 1.6, 2.9}) {
-      EXPECT_NEAR((Y(s, t + h) - Y(s, t - h)) / (2 * h), Yd(s, t), 1e-8) << TrajectorySource::to_string(o.interpolation);
-      EXPECT_NEAR((Yd(s, t + h) - Yd(s, t - h)) / (2 * h), Ydd(s, t), 1e-7)
-          << TrajectorySource::to_string(o.interpolation);
+      const char* label = TrajectorySource::to_string(o.interpolation);
+      EXPECT_NEAR((Y(s, t + h) - Y(s, t - h)) / (2 * h), Yd(s, t), 1e-8) << label << " t = " << t;
+      EXPECT_NEAR((Yd(s, t + h) - Yd(s, t - h)) / (2 * h), Ydd(s, t), 1e-7) << label << " t = " << t;
     }
   }
 }
@@ -250,13 +246,12 @@ TEST(TrajectorySource, PchipSlopesAreFritschCarlsonsByHand) {
     for (double t = 0.0; t < 4.0; t += 0.1) EXPECT_EQ(Y(alone, t), Y(s, t, i)) << i << " " << t;
   }
   // The clips: start formula (3 - 5) / 2 = -1 against del_0 = 1: 0; start (3 + 5) / 2 = 4 > 3 del_0: 3.
-  TrajectorySource flat_end(Vec({0, 1, 2, 3}), Sampled(Vec({0, 1, 2, 3}), [](double t) { return t < 1.5 ? t : 5 + t - 2; }),
-                            Pchip(), "s");  // values 0, 1, 5, 6: secants 1, 4, 1
+  // secants 1, 4, 1
+  TrajectorySource flat_end(Vec({0, 1, 2, 3}), (Matrix(1, 4) << 0, 1, 5, 6).finished(), Pchip(), "s");
   EXPECT_EQ(flat_end.knot_slopes()(0, 0), 0.0);  // (3 - 4) / 2 < 0
   EXPECT_EQ(flat_end.knot_slopes()(0, 3), 0.0);
   EXPECT_NEAR(flat_end.knot_slopes()(0, 1), 6.0 / (3.0 + 0.75), 1e-15);
-  TrajectorySource clipped(Vec({0, 1, 2}), Sampled(Vec({0, 1, 2}), [](double t) { return t == 1 ? 1.0 : (t == 2 ? -4.0 : 0.0); }),
-                           Pchip(), "s");  // secants 1, -5
+  TrajectorySource clipped(Vec({0, 1, 2}), (Matrix(1, 3) << 0, 1, -4).finished(), Pchip(), "s");  // secants 1, -5
   EXPECT_EQ(clipped.knot_slopes()(0, 0), 3.0);
   EXPECT_EQ(clipped.knot_slopes()(0, 1), 0.0);
 }
@@ -333,19 +328,22 @@ TEST(TrajectorySource, RejectsBadParameters) {
   EXPECT_THAT(ErrorOf([] { TrajectorySource(Vector(0), Matrix(1, 0), "t"); }),
               HasSubstr(p + "'knots' is empty; expected at least 2 knots"));
   EXPECT_THAT(ErrorOf([&] { TrajectorySource(Vec({0, 1, 1}), row, "t"); }),
-              HasSubstr(p + "'knots' is [0, 1, 1]; expected strictly increasing times, but knots[2] = 1 <= knots[1] = 1"));
+              HasSubstr(p + "'knots' is [0, 1, 1]; expected strictly increasing times, but knots[2] = 1 <= "
+                            "knots[1] = 1"));
   EXPECT_THAT(ErrorOf([&] { TrajectorySource(Vec({0, 2, 1}), row, "t"); }),
               HasSubstr("expected strictly increasing times, but knots[2] = 1 <= knots[1] = 2"));
   EXPECT_THAT(ErrorOf([&] { TrajectorySource(Vec({0, NAN, 1}), row, "t"); }), HasSubstr(p + "'knots' is [0, nan, 1]"));
   EXPECT_THAT(ErrorOf([] { TrajectorySource(Vec({0, 1, 2}), Matrix::Ones(3, 2), "t"); }),
-              HasSubstr(p + "'values' is of shape 3 x 2; expected n x 3: one column per knot, one row per output entry"));
+              HasSubstr(p + "'values' is of shape 3 x 2; expected n x 3: one column per knot, one row per output "
+                            "entry"));
   EXPECT_THAT(ErrorOf([] { TrajectorySource(Vec({0, 1, 2}), Matrix(0, 3), "t"); }),
               HasSubstr(p + "'values' is of shape 0 x 3"));
   EXPECT_THAT(ErrorOf([] { TrajectorySource(Vec({0, 1}), Matrix::Constant(1, 2, INFINITY), "t"); }),
               HasSubstr(p + "'values' is [inf, inf]"));
   const Vector k3 = Vec({0, 1, 2});
   EXPECT_THAT(ErrorOf([&] { TrajectorySource(k3, row, Cubic(EndCondition::kClamped), "t"); }),
-              HasSubstr(p + "'start_slope' is missing; expected 1 slopes (one per output entry) for the clamped cubic"));
+              HasSubstr(p + "'start_slope' is missing; expected 1 slopes (one per output entry) for the clamped "
+                            "cubic"));
   EXPECT_THAT(ErrorOf([&] { TrajectorySource(k3, row, Cubic(EndCondition::kClamped, Vec({0}), Vec({0, 1})), "t"); }),
               HasSubstr(p + "'end_slope' is of size 2; expected size 1"));
   EXPECT_THAT(ErrorOf([&] { TrajectorySource(k3, row, Cubic(EndCondition::kClamped, Vec({NAN}), Vec({0})), "t"); }),
