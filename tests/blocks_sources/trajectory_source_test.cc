@@ -245,13 +245,13 @@ TEST(TrajectorySource, PchipSlopesAreFritschCarlsonsByHand) {
     TrajectorySource alone(knots, values.row(i), Pchip(), "s");
     for (double t = 0.0; t < 4.0; t += 0.1) EXPECT_EQ(Y(alone, t), Y(s, t, i)) << i << " " << t;
   }
-  // The clips: start formula (3 - 5) / 2 = -1 against del_0 = 1: 0; start (3 + 5) / 2 = 4 > 3 del_0: 3.
-  // secants 1, 4, 1
+  // The end clips. Secants (1, 4, 1): the start formula gives (3 - 4) / 2 = -1/2, against del_0 = 1: 0 (and
+  // likewise at the end). Secants (1, -5): (3 + 5) / 2 = 4 > 3 del_0, where the data turns: 3 del_0 = 3.
   TrajectorySource flat_end(Vec({0, 1, 2, 3}), (Matrix(1, 4) << 0, 1, 5, 6).finished(), Pchip(), "s");
-  EXPECT_EQ(flat_end.knot_slopes()(0, 0), 0.0);  // (3 - 4) / 2 < 0
+  EXPECT_EQ(flat_end.knot_slopes()(0, 0), 0.0);
   EXPECT_EQ(flat_end.knot_slopes()(0, 3), 0.0);
   EXPECT_NEAR(flat_end.knot_slopes()(0, 1), 6.0 / (3.0 + 0.75), 1e-15);
-  TrajectorySource clipped(Vec({0, 1, 2}), (Matrix(1, 3) << 0, 1, -4).finished(), Pchip(), "s");  // secants 1, -5
+  TrajectorySource clipped(Vec({0, 1, 2}), (Matrix(1, 3) << 0, 1, -4).finished(), Pchip(), "s");
   EXPECT_EQ(clipped.knot_slopes()(0, 0), 3.0);
   EXPECT_EQ(clipped.knot_slopes()(0, 1), 0.0);
 }
