@@ -1,8 +1,143 @@
 // Registry entries of the blocks in blocks/sources/.
 #include <blockwork/blocks/block_library.h>
 
+#include <blockwork/blocks/sources/clock.h>
+#include <blockwork/blocks/sources/pulse_generator.h>
+#include <blockwork/blocks/sources/ramp.h>
+#include <blockwork/blocks/sources/sine.h>
+#include <blockwork/blocks/sources/step.h>
+#include <blockwork/blocks/sources/trajectory_source.h>
+#include <blockwork/framework/limits.h>
+
+#include <algorithm>
+#include <initializer_list>
+#include <string>
+
 namespace blockwork::internal {
 
-void RegisterSourceBlocks(BlockRegistry& /*registry*/) {}
+namespace {
+using Spec = BlockParameterSpec;
+using Interpolation = TrajectorySource::Interpolation;
+using EndCondition = TrajectorySource::EndCondition;
+
+// 'size' if given, else the longest of the vector parameters `keys` that are given (at least 1).
+int SizeOf(const BlockArguments& a, std::initializer_list<const char*> keys) {
+  if (a.has("size")) {
+    const int size = a.integer("size");
+    if (size <= 0 || size > limits::kMaxVectorSize)  // before a vector of `size` entries is made
+      a.Fail("size", "is " + std::to_string(size) + "; expected 1.." + std::to_string(limits::kMaxVectorSize) +
+                         " (limits::kMaxVectorSize)");
+    return size;
+  }
+  std::size_t size = 1;
+  for (const char* key : keys)
+    if (a.has(key)) size = std::max(size, a.numbers(key).size());
+  return static_cast<int>(size);
+}
+
+// `key` as `size` entries (a single number repeated), or `default_value` repeated when not given.
+Vector VectorOr(const BlockArguments& a, const char* key, int size, double default_value) {
+  return a.has(key) ? a.vector(key, size) : Vector::Constant(size, default_value);
+}
+
+Spec SizeSpec(const char* of) {
+  return Spec::Optional("size", std::string("output size, when ") + of + " are single numbers (default: theirs)");
+}
+
+std::unique_ptr<System> MakeStep(const BlockArguments& a) {
+  const int n = SizeOf(a, {"initial_value", "final_value"});
+  return std::make_unique<Step>(a.scalar("step_time", 1.0), VectorOr(a, "initial_value", n, 0.0),
+                                VectorOr(a, "final_value", n, 1.0), a.name());
+}
+
+std::unique_ptr<System> MakeRamp(const BlockArguments& a) {
+  const int n = SizeOf(a, {"slope", "initial_output"});
+  return std::make_unique<Ramp>(VectorOr(a, "slope", n, 1.0), a.scalar("start_time", 0.0),
+                                VectorOr(a, "initial_output", n, 0.0), a.name());
+}
+
+std::unique_ptr<System> MakePulse(const BlockArguments& a) {
+  const int n = SizeOf(a, {"amplitude", "period", "pulse_width", "phase_delay"});
+  return std::make_unique<PulseGenerator>(VectorOr(a, "amplitude", n, 1.0), VectorOr(a, "period", n, 1.0),
+                                          VectorOr(a, "pulse_width", n, 0.5), VectorOr(a, "phase_delay", n, 0.0),
+                                          a.name());
+}
+
+std::unique_ptr<System> MakeSine(const BlockArguments& a) {
+  const int n = SizeOf(a, {"amplitude", "frequency", "phase", "bias"});
+  return std::make_unique<Sine>(VectorOr(a, "amplitude", n, 1.0), VectorOr(a, "frequency", n, 1.0),
+                                VectorOr(a, "phase", n, 0.0), VectorOr(a, "bias", n, 0.0), a.name());
+}
+
+// The value of the string parameter `key` among `valid` (all the enum's values), or `fallback` when not given.
+template <class E>
+E EnumOr(const BlockArguments& a, const char* key, std::initializer_list<E> valid, E fallback) {
+  if (!a.has(key)) return fallback;
+  const std::string& text = a.string(key);
+  std::string names;
+  for (E e : valid) {
+    if (text == TrajectorySource::to_string(e)) return e;
+    names += std::string(names.empty() ? "" : ", ") + "'" + TrajectorySource::to_string(e) + "'";
+  }
+  a.Fail(key, "is '" + text + "'; expected one of " + names);
+}
+
+std::unique_ptr<System> MakeTrajectory(const BlockArguments& a) {
+  TrajectorySource::Options options;
+  options.interpolation = EnumOr(a, "interpolation", {Interpolation::kLinear, Interpolation::kCubic,
+                                                      Interpolation::kPchip}, Interpolation::kLinear);
+  options.end_condition = EnumOr(a, "end_condition", {EndCondition::kNotAKnot, EndCondition::kClamped,
+                                                      EndCondition::kNatural}, EndCondition::kNotAKnot);
+  const Matrix values = a.matrix("values");
+  const int n = static_cast<int>(values.rows());
+  if (a.has("start_slope")) options.start_slope = a.vector("start_slope", n);
+  if (a.has("end_slope")) options.end_slope = a.vector("end_slope", n);
+  return std::make_unique<TrajectorySource>(a.vector("knots"), values, std::move(options), a.name());
+}
+}  // namespace
+
+void RegisterSourceBlocks(BlockRegistry& registry) {
+  registry.Register("step", {"y = initial_value for t < step_time, final_value from step_time on",
+                             {Spec::Optional("step_time", "switching time, a time breakpoint (default 1)"),
+                              Spec::Optional("initial_value", "output before step_time (default 0)"),
+                              Spec::Optional("final_value", "output from step_time on (default 1)"),
+                              SizeSpec("the values")},
+                             MakeStep});
+  registry.Register("ramp", {"y = initial_output + slope * max(0, t - start_time)",
+                             {Spec::Optional("slope", "dy/dt after start_time (default 1)"),
+                              Spec::Optional("start_time", "time the ramp starts, a time breakpoint (default 0)"),
+                              Spec::Optional("initial_output", "output up to start_time (default 0)"),
+                              SizeSpec("slope and initial_output")},
+                             MakeRamp});
+  registry.Register(
+      "pulse_generator",
+      {"y = amplitude during the first pulse_width of each period from phase_delay on, else 0",
+       {Spec::Optional("amplitude", "level of the pulse (default 1)"),
+        Spec::Optional("period", "period > 0 [s] (default 1)"),
+        Spec::Optional("pulse_width", "fraction of the period the pulse is high, in (0, 1) (default 0.5)"),
+        Spec::Optional("phase_delay", "first rising edge >= 0 [s] (default 0)"),
+        SizeSpec("the parameters")},
+       MakePulse});
+  registry.Register("sine", {"y = amplitude sin(frequency t + phase) + bias, with ydot and yddot",
+                             {Spec::Optional("amplitude", "amplitude (default 1)"),
+                              Spec::Optional("frequency", "angular frequency [rad/s] (default 1)"),
+                              Spec::Optional("phase", "phase [rad] (default 0)"),
+                              Spec::Optional("bias", "offset added (default 0)"), SizeSpec("the parameters")},
+                             MakeSine});
+  registry.Register("clock", {"y = t (a time function source)",
+                              {},
+                              [](const BlockArguments& a) -> std::unique_ptr<System> { return MakeClock(a.name()); }});
+  registry.Register(
+      "trajectory_source",
+      {"y(t) interpolating values at knots (linear, cubic or pchip), with ydot and yddot",
+       {Spec::Required("knots", "knot times t_0 < ... < t_m, m + 1 >= 2, time breakpoints"),
+        Spec::RequiredMatrix("values", "n x (m + 1) matrix, column j the value at t_j"),
+        Spec::OptionalString("interpolation", "'linear' (default), 'cubic' or 'pchip'"),
+        Spec::OptionalString("end_condition", "cubic only: 'not_a_knot' (default), 'clamped' or 'natural'"),
+        Spec::Optional("start_slope", "clamped cubic only: dy/dt at t_0 (size n, or one number)"),
+        Spec::Optional("end_slope", "clamped cubic only: dy/dt at t_m (size n, or one number)")},
+       MakeTrajectory,
+       {{"knots", {0, 1}}, {"values", {1, 2, 0, 1}}}});
+}
 
 }  // namespace blockwork::internal
