@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <utility>
 
 namespace blockwork {
 
@@ -337,12 +338,12 @@ std::unique_ptr<System> MakeDemux(const BlockArguments& a) {
   return std::make_unique<Demux>(a.integer("input_size", sum), sizes, a.name());
 }
 
-// A block with `lower` and `upper` limits (Saturation, RangeStop).
-template <class Block>
-std::unique_ptr<System> MakeWithLimits(const BlockArguments& a) {
+// The `lower` and `upper` limits of a range block (Saturation, RangeStop),
+// each of `size` entries or repeated from one number.
+std::pair<Vector, Vector> Limits(const BlockArguments& a) {
   const int size = a.has("size") ? a.integer("size")
                                  : static_cast<int>(std::max(a.vector("lower").size(), a.vector("upper").size()));
-  return std::make_unique<Block>(a.vector("lower", size), a.vector("upper", size), a.name());
+  return {a.vector("lower", size), a.vector("upper", size)};
 }
 
 std::unique_ptr<System> MakeZoh(const BlockArguments& a) {
@@ -424,17 +425,18 @@ BlockRegistry BlockRegistry::WithPrimitiveBlocks() {
                              Opt("size", "size, when the limits are single numbers"),
                              Opt("zero_crossings", "1 (default): witnesses where u reaches a finite limit")},
                             [](const BlockArguments& a) -> std::unique_ptr<System> {
-                              const int size = a.has("size") ? a.integer("size")
-                                                             : static_cast<int>(std::max(a.vector("lower").size(),
-                                                                                         a.vector("upper").size()));
-                              return std::make_unique<Saturation>(a.vector("lower", size), a.vector("upper", size),
-                                                                  a.name(), a.flag("zero_crossings", true));
+                              const auto [lower, upper] = Limits(a);
+                              return std::make_unique<Saturation>(lower, upper, a.name(),
+                                                                  a.flag("zero_crossings", true));
                             },
                             {{"lower", {-1}}, {"upper", {1}}}});
   r.Register("range_stop", {"ends the run when an entry of u leaves [lower, upper] (the crossing is located)",
                             {Req("lower", "lower limits (-inf: none)"), Req("upper", "upper limits (inf: none)"),
                              Opt("size", "size, when the limits are single numbers")},
-                            MakeWithLimits<RangeStop>,
+                            [](const BlockArguments& a) -> std::unique_ptr<System> {
+                              const auto [lower, upper] = Limits(a);
+                              return std::make_unique<RangeStop>(lower, upper, a.name());
+                            },
                             {{"lower", {-1}}, {"upper", {1}}}});
   r.Register("zero_order_hold", {"samples u at offset + k*period and holds it",
                                  {Req("period", "sample period > 0"), Opt("offset", "first sample time (default 0)"),
