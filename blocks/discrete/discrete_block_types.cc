@@ -1,8 +1,103 @@
 // Registry entries of the blocks in blocks/discrete/.
 #include <blockwork/blocks/block_library.h>
 
+#include <blockwork/blocks/discrete/discrete_derivative.h>
+#include <blockwork/blocks/discrete/discrete_integrator.h>
+#include <blockwork/blocks/discrete/discrete_time_delay.h>
+#include <blockwork/blocks/discrete/unit_delay.h>
+
+#include <algorithm>
+#include <initializer_list>
+#include <memory>
+
 namespace blockwork::internal {
 
-void RegisterDiscreteBlocks(BlockRegistry& /*registry*/) {}
+namespace {
+
+using Spec = BlockParameterSpec;
+
+// 'size' if given, else the longest of the given vector parameters `keys`
+// (a single number is repeated to that size), else 1.
+int SizeFrom(const BlockArguments& a, std::initializer_list<const char*> keys) {
+  if (a.has("size")) return a.integer("size");
+  int n = 1;
+  for (const char* key : keys)
+    if (a.has(key)) n = std::max(n, static_cast<int>(a.vector(key).size()));
+  return n;
+}
+
+std::unique_ptr<System> MakeUnitDelay(const BlockArguments& a) {
+  const double period = a.scalar("period");
+  const double offset = a.scalar("offset", 0.0);
+  if (a.has("initial_value"))
+    return std::make_unique<UnitDelay>(a.vector("initial_value", SizeFrom(a, {"initial_value"})), period, offset,
+                                       a.name());
+  return std::make_unique<UnitDelay>(a.integer("size", 1), period, offset, a.name());
+}
+
+std::unique_ptr<System> MakeTimeDelay(const BlockArguments& a) {
+  Vector history;
+  if (a.has("initial_history")) history = a.vector("initial_history");
+  return std::make_unique<DiscreteTimeDelay>(a.integer("size", 1), a.scalar("period"), a.integer("delay_steps"),
+                                             history, a.scalar("offset", 0.0), a.name());
+}
+
+std::unique_ptr<System> MakeDerivative(const BlockArguments& a) {
+  return std::make_unique<DiscreteDerivative>(a.integer("size", 1), a.scalar("period"),
+                                              a.flag("suppress_initial_transient", true), a.scalar("offset", 0.0),
+                                              a.name());
+}
+
+std::unique_ptr<System> MakeDiscreteIntegrator(const BlockArguments& a) {
+  const int n = SizeFrom(a, {"k", "initial_value", "lower", "upper"});
+  DiscreteIntegrator::Options options;
+  options.offset = a.scalar("offset", 0.0);
+  if (a.has("method")) options.method = ParseDiscreteIntegrationMethod("DiscreteIntegrator", a.name(), a.string("method"));
+  if (a.has("initial_value")) options.initial_value = a.vector("initial_value", n);
+  if (a.has("lower")) options.lower = a.vector("lower", n);
+  if (a.has("upper")) options.upper = a.vector("upper", n);
+  const Vector k = a.has("k") ? a.vector("k", n) : Vector(Vector::Ones(n));
+  return std::make_unique<DiscreteIntegrator>(k, a.scalar("period"), a.name(), options);
+}
+
+}  // namespace
+
+void RegisterDiscreteBlocks(BlockRegistry& registry) {
+  registry.Register("unit_delay", {"y = u one period ago: u(t_{k-1}) on [t_k, t_{k+1})",
+                                   {Spec::Required("period", "sample period > 0"),
+                                    Spec::Optional("offset", "first tick (default 0)"),
+                                    Spec::Optional("size", "size (default 1, or that of 'initial_value')"),
+                                    Spec::Optional("initial_value", "output until the second tick (default zeros)")},
+                                   MakeUnitDelay,
+                                   {{"period", {0.1}}}});
+  registry.Register("discrete_time_delay",
+                    {"y = u N periods ago: u(t_{k-N}) on [t_k, t_{k+1})",
+                     {Spec::Required("period", "sample period > 0"),
+                      Spec::Required("delay_steps", "delay N in periods, an integer >= 1"),
+                      Spec::Optional("size", "size (default 1)"), Spec::Optional("offset", "first tick (default 0)"),
+                      Spec::Optional("initial_history",
+                                     "past samples: size entries (every one) or size*N, oldest first (default zeros)")},
+                     MakeTimeDelay,
+                     {{"period", {0.1}}, {"delay_steps", {3}}}});
+  registry.Register("discrete_derivative",
+                    {"y = (u(t_k) - u(t_{k-1}))/period, held on [t_k, t_{k+1})",
+                     {Spec::Required("period", "sample period > 0"), Spec::Optional("size", "size (default 1)"),
+                      Spec::Optional("offset", "first tick (default 0)"),
+                      Spec::Optional("suppress_initial_transient", "1 (default): y = 0 until u is sampled twice")},
+                     MakeDerivative,
+                     {{"period", {0.1}}}});
+  registry.Register(
+      "discrete_integrator",
+      {"y_k = sat(y_{k-1} + k*period*u by forward_euler, backward_euler or trapezoidal), held",
+       {Spec::Required("period", "sample period > 0"), Spec::Optional("k", "gains (default 1)"),
+        Spec::Optional("size", "size, when the vectors are single numbers"),
+        Spec::Optional("offset", "first tick (default 0)"),
+        Spec::OptionalString("method", "forward_euler (default), backward_euler or trapezoidal"),
+        Spec::Optional("initial_value", "y before and at the first tick (default zeros)"),
+        Spec::Optional("lower", "lower output limits (default none)"),
+        Spec::Optional("upper", "upper output limits (default none)")},
+       MakeDiscreteIntegrator,
+       {{"period", {0.1}}}});
+}
 
 }  // namespace blockwork::internal
