@@ -1,6 +1,8 @@
 // Registry entries of the blocks in blocks/control/.
 #include <blockwork/blocks/block_library.h>
 
+#include <blockwork/blocks/block_checks.h>
+
 #include <blockwork/blocks/control/discrete_pid.h>
 #include <blockwork/blocks/control/pid_controller.h>
 
@@ -14,10 +16,15 @@ namespace {
 
 using Spec = BlockParameterSpec;
 
-// 'size' if given, else the longest of the given vector parameters `keys`
-// (a single number is repeated to that size), else 1.
-int SizeFrom(const BlockArguments& a, std::initializer_list<const char*> keys) {
-  if (a.has("size")) return a.integer("size");
+// 'size' if given (checked as the block `kind` checks sizes, before anything
+// of that size is allocated), else the longest of the given vector
+// parameters `keys` (a single number is repeated to that size), else 1.
+int SizeFrom(const BlockArguments& a, const char* kind, std::initializer_list<const char*> keys) {
+  if (a.has("size")) {
+    const int size = a.integer("size");
+    block_checks::CheckSize(kind, a.name(), "size", size);
+    return size;
+  }
   int n = 1;
   for (const char* key : keys)
     if (a.has(key)) n = std::max(n, static_cast<int>(a.vector(key).size()));
@@ -30,7 +37,9 @@ Vector VectorOr(const BlockArguments& a, const char* key, int n, double default_
 }
 
 std::unique_ptr<System> MakePid(const BlockArguments& a) {
-  const int n = SizeFrom(a, {"kp", "ki", "kd", "filter_coefficient", "kb", "lower", "upper", "initial_integral"});
+  const int n =
+      SizeFrom(a, "PidController",
+               {"kp", "ki", "kd", "filter_coefficient", "kb", "lower", "upper", "initial_integral"});
   PidController::Options options;
   if (a.has("lower")) options.lower = a.vector("lower", n);
   if (a.has("upper")) options.upper = a.vector("upper", n);
@@ -44,7 +53,8 @@ std::unique_ptr<System> MakePid(const BlockArguments& a) {
 }
 
 std::unique_ptr<System> MakeDiscretePid(const BlockArguments& a) {
-  const int n = SizeFrom(a, {"kp", "ki", "kd", "filter_coefficient", "kb", "lower", "upper", "initial_integral"});
+  const int n =
+      SizeFrom(a, "DiscretePid", {"kp", "ki", "kd", "filter_coefficient", "kb", "lower", "upper", "initial_integral"});
   DiscretePid::Options options;
   options.offset = a.scalar("offset", 0.0);
   if (a.has("method")) options.method = ParseDiscreteIntegrationMethod("DiscretePid", a.name(), a.string("method"));

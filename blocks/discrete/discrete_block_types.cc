@@ -1,6 +1,8 @@
 // Registry entries of the blocks in blocks/discrete/.
 #include <blockwork/blocks/block_library.h>
 
+#include <blockwork/blocks/block_checks.h>
+
 #include <blockwork/blocks/discrete/discrete_derivative.h>
 #include <blockwork/blocks/discrete/discrete_integrator.h>
 #include <blockwork/blocks/discrete/discrete_time_delay.h>
@@ -16,10 +18,15 @@ namespace {
 
 using Spec = BlockParameterSpec;
 
-// 'size' if given, else the longest of the given vector parameters `keys`
-// (a single number is repeated to that size), else 1.
-int SizeFrom(const BlockArguments& a, std::initializer_list<const char*> keys) {
-  if (a.has("size")) return a.integer("size");
+// 'size' if given (checked as the block `kind` checks sizes, before anything
+// of that size is allocated), else the longest of the given vector
+// parameters `keys` (a single number is repeated to that size), else 1.
+int SizeFrom(const BlockArguments& a, const char* kind, std::initializer_list<const char*> keys) {
+  if (a.has("size")) {
+    const int size = a.integer("size");
+    block_checks::CheckSize(kind, a.name(), "size", size);
+    return size;
+  }
   int n = 1;
   for (const char* key : keys)
     if (a.has(key)) n = std::max(n, static_cast<int>(a.vector(key).size()));
@@ -30,8 +37,8 @@ std::unique_ptr<System> MakeUnitDelay(const BlockArguments& a) {
   const double period = a.scalar("period");
   const double offset = a.scalar("offset", 0.0);
   if (a.has("initial_value"))
-    return std::make_unique<UnitDelay>(a.vector("initial_value", SizeFrom(a, {"initial_value"})), period, offset,
-                                       a.name());
+    return std::make_unique<UnitDelay>(a.vector("initial_value", SizeFrom(a, "UnitDelay", {"initial_value"})), period,
+                                       offset, a.name());
   return std::make_unique<UnitDelay>(a.integer("size", 1), period, offset, a.name());
 }
 
@@ -49,10 +56,11 @@ std::unique_ptr<System> MakeDerivative(const BlockArguments& a) {
 }
 
 std::unique_ptr<System> MakeDiscreteIntegrator(const BlockArguments& a) {
-  const int n = SizeFrom(a, {"k", "initial_value", "lower", "upper"});
+  const int n = SizeFrom(a, "DiscreteIntegrator", {"k", "initial_value", "lower", "upper"});
   DiscreteIntegrator::Options options;
   options.offset = a.scalar("offset", 0.0);
-  if (a.has("method")) options.method = ParseDiscreteIntegrationMethod("DiscreteIntegrator", a.name(), a.string("method"));
+  if (a.has("method"))
+    options.method = ParseDiscreteIntegrationMethod("DiscreteIntegrator", a.name(), a.string("method"));
   if (a.has("initial_value")) options.initial_value = a.vector("initial_value", n);
   if (a.has("lower")) options.lower = a.vector("lower", n);
   if (a.has("upper")) options.upper = a.vector("upper", n);

@@ -3,6 +3,8 @@
 #include <blockwork/blocks/block_checks.h>
 #include <blockwork/framework/limits.h>
 
+#include <cmath>
+
 namespace blockwork {
 
 namespace {
@@ -47,14 +49,20 @@ void DiscreteTimeDelay::CalcY(const Context& context, VectorRef y) const {
   y = context.discrete_state().head(size_);
 }
 
-void DiscreteTimeDelay::Update(const Context& context, VectorRef next) const {
+EventStatus DiscreteTimeDelay::Update(const Context& context, VectorRef next) const {
   const ConstVectorMap x = context.discrete_state();
   const int n = size_;
-  const int slot = static_cast<int>(x[n + n * steps_]);
+  const double index = x[n + n * steps_];
+  if (!(index >= 0.0 && index < steps_ && index == std::floor(index)))  // a state set from outside
+    return EventStatus::Failed("the ring buffer's slot (discrete state " + std::to_string(n + n * steps_) + ") is " +
+                               block_checks::FormatDouble(index) + "; expected an integer in 0.." +
+                               std::to_string(steps_ - 1));
+  const int slot = static_cast<int>(index);
   const int start = n + slot * n;
   next.head(n) = x.segment(start, n);
   next.segment(start, n) = context.input(u_);
   next[n + n * steps_] = static_cast<double>((slot + 1) % steps_);
+  return EventStatus::Succeeded();
 }
 
 }  // namespace blockwork

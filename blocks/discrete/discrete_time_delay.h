@@ -17,6 +17,8 @@
 //                 y = held, so on [t_k, t_{k+1}) (at the tick too, once its
 //                 events ran): y = u(t_{k-N}), the initial history for k < N;
 //                 before t_0: y = u(t_{-N}). N = 1 is a UnitDelay.
+//                 A slot index set from outside that is not an integer in
+//                 0..N-1 fails the update (EventStatus::Failed, naming it).
 //   throws:       size <= 0 or > limits::kMaxVectorSize, N < 1 or n*(N+1)+1 too
 //                 large, period <= 0 or not finite, offset < 0, an initial
 //                 history of another size or not finite
@@ -53,7 +55,7 @@ class DiscreteTimeDelay final : public LeafSystem {
 
  private:
   void CalcY(const Context& context, VectorRef y) const;
-  void Update(const Context& context, VectorRef next) const;
+  EventStatus Update(const Context& context, VectorRef next) const;
 
   int size_;
   double period_;

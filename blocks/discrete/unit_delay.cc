@@ -16,7 +16,8 @@ UnitDelay::UnitDelay(int size, double period, double offset, std::string name)
 
 UnitDelay::UnitDelay(const Vector& initial_value, double period, double offset, std::string name)
     : LeafSystem(std::move(name)), period_(period), offset_(offset) {
-  if (initial_value.size() == 0) block_checks::Throw(kKind, this->name(), "initial_value", "empty", "at least one entry");
+  if (initial_value.size() == 0)
+    block_checks::Throw(kKind, this->name(), "initial_value", "empty", "at least one entry");
   block_checks::CheckSize(kKind, this->name(), "initial_value", static_cast<int>(initial_value.size()));
   Init(initial_value);
 }

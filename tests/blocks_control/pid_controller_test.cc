@@ -121,7 +121,8 @@ std::vector<double> StepTimes(bool zero_crossings, long* witness_events) {
   options.lower = One(-1.0);
   options.upper = One(1.3);
   options.zero_crossings = zero_crossings;
-  auto loop = Drive([](double t) { return t; }, std::make_unique<PidController>(1.0, 2.0, 0.1, 10.0, 1, "pid", options));
+  auto loop =
+      Drive([](double t) { return t; }, std::make_unique<PidController>(1.0, 2.0, 0.1, 10.0, 1, "pid", options));
   EXPECT_EQ(loop.pid->witness_functions().size(), zero_crossings ? 2u : 0u);
   Simulator sim(*loop.diagram, Tight());
   std::vector<double> times;
@@ -197,7 +198,8 @@ TEST(PidController, RejectsBadArguments) {
   const Vector one = One(1.0);
   auto make = [&](PidController::Options o, double N = 10.0) { PidController(one, one, one, One(N), "pid", o); };
   EXPECT_THAT(ErrorOf([&] { make({}, 0.0); }),
-              HasSubstr("PidController 'pid': parameter 'filter_coefficient' is [0]; expected every entry finite and > 0"));
+              HasSubstr("PidController 'pid': parameter 'filter_coefficient' is [0]; expected every entry finite and "
+                        "> 0"));
   EXPECT_THAT(ErrorOf([&] { make({}, -5.0); }), HasSubstr("parameter 'filter_coefficient' is [-5]"));
   PidController::Options o;
   o.kb = One(-1.0);

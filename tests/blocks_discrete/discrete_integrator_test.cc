@@ -6,6 +6,7 @@
 #include <blockwork/framework/diagram_builder.h>
 #include <blockwork/framework/simulator.h>
 
+#include "support/allocation_counter.h"
 #include "support/error_of.h"
 
 #include <gmock/gmock.h>
@@ -113,8 +114,30 @@ TEST(DiscreteIntegrator, TheMethodsDifferAndApproachTheIntegral) {
   }
 }
 
+TEST(DiscreteIntegrator, TheUpdateDoesNotAllocate) {
+  DiscreteIntegrator::Options options;
+  options.method = Method::kTrapezoidal;
+  options.upper = Vector::Constant(3, 0.5);
+  DiscreteIntegrator integ(2.0, 3, 0.1, "integ", options);
+  auto ctx = integ.CreateDefaultContext();
+  ctx->FixInputPortValue(integ.u(), Vector::Ones(3));
+  Vector next(integ.num_discrete_states()), y(3);
+  const long n = test::CountAllocations([&] {
+    for (int k = 0; k < 5; ++k) {
+      next = ctx->discrete_state();
+      integ.CalcDiscreteUpdate(*ctx, next);
+      ctx->get_mutable_discrete_state() = next;
+      integ.CalcOutput(*ctx, integ.y(), y);
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_EQ(y, Vector::Constant(3, 0.5));  // 0.2 per tick from tick 1: at the limit by tick 4
+}
+
 TEST(DiscreteIntegrator, RejectsBadArguments) {
-  auto make = [](DiscreteIntegrator::Options o, double period = 0.1) { DiscreteIntegrator(Vector::Ones(2), period, "di", o); };
+  auto make = [](DiscreteIntegrator::Options o, double period = 0.1) {
+    DiscreteIntegrator(Vector::Ones(2), period, "di", o);
+  };
   DiscreteIntegrator::Options o;
   EXPECT_THAT(ErrorOf([&] { make(o, 0.0); }),
               HasSubstr("DiscreteIntegrator 'di': parameter 'period' is 0; expected a finite value > 0"));

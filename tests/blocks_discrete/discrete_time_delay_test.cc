@@ -99,6 +99,21 @@ TEST(DiscreteTimeDelay, TheUpdateDoesNotAllocate) {
   EXPECT_EQ(y, Vector::Ones(3));  // u(t_4) after 10 ticks (k = 9: u(t_4) = 1)
 }
 
+TEST(DiscreteTimeDelay, ABadSlotIndexFailsTheUpdate) {
+  DiscreteTimeDelay d(1, 0.5, 3, Vector(), 0.0, "d");
+  auto ctx = d.CreateDefaultContext();
+  ctx->FixInputPortValue(d.u(), Vector::Ones(1));
+  Vector next(d.num_discrete_states());
+  for (double bad : {3.0, -1.0, 0.5, static_cast<double>(NAN)}) {
+    ctx->get_mutable_discrete_state()[4] = bad;
+    next = ctx->discrete_state();
+    const EventStatus status = d.CalcDiscreteUpdate(*ctx, next);
+    EXPECT_TRUE(status.failed()) << bad;
+    EXPECT_THAT(status.message(), HasSubstr("the ring buffer's slot (discrete state 4) is"));
+    EXPECT_THAT(status.message(), HasSubstr("expected an integer in 0..2"));
+  }
+}
+
 TEST(DiscreteTimeDelay, RejectsBadArguments) {
   EXPECT_THAT(ErrorOf([] { DiscreteTimeDelay(1, 0.1, 0, Vector(), 0.0, "d"); }),
               HasSubstr("DiscreteTimeDelay 'd': parameter 'delay_steps' is 0; expected an integer >= 1"));
