@@ -56,7 +56,7 @@ std::unique_ptr<System> MakeDerivative(const BlockArguments& a) {
 }
 
 std::unique_ptr<System> MakeDiscreteIntegrator(const BlockArguments& a) {
-  const int n = SizeFrom(a, "DiscreteIntegrator", {"k", "initial_value", "lower", "upper"});
+  const int n = SizeFrom(a, "DiscreteIntegrator", {"gain", "initial_value", "lower", "upper"});
   DiscreteIntegrator::Options options;
   options.offset = a.scalar("offset", 0.0);
   if (a.has("method"))
@@ -64,8 +64,8 @@ std::unique_ptr<System> MakeDiscreteIntegrator(const BlockArguments& a) {
   if (a.has("initial_value")) options.initial_value = a.vector("initial_value", n);
   if (a.has("lower")) options.lower = a.vector("lower", n);
   if (a.has("upper")) options.upper = a.vector("upper", n);
-  const Vector k = a.has("k") ? a.vector("k", n) : Vector(Vector::Ones(n));
-  return std::make_unique<DiscreteIntegrator>(k, a.scalar("period"), a.name(), options);
+  const Vector gain = a.has("gain") ? a.vector("gain", n) : Vector(Vector::Ones(n));
+  return std::make_unique<DiscreteIntegrator>(gain, a.scalar("period"), a.name(), options);
 }
 
 }  // namespace
@@ -96,8 +96,8 @@ void RegisterDiscreteBlocks(BlockRegistry& registry) {
                      {{"period", {0.1}}}});
   registry.Register(
       "discrete_integrator",
-      {"y_k = sat(y_{k-1} + k*period*u by forward_euler, backward_euler or trapezoidal), held",
-       {Spec::Required("period", "sample period > 0"), Spec::Optional("k", "gains (default 1)"),
+      {"y_k = sat(y_{k-1} + gain*period*u by forward_euler, backward_euler or trapezoidal), held",
+       {Spec::Required("period", "sample period > 0"), Spec::Optional("gain", "gains K (default 1)"),
         Spec::Optional("size", "size, when the vectors are single numbers"),
         Spec::Optional("offset", "first tick (default 0)"),
         Spec::OptionalString("method", "forward_euler (default), backward_euler or trapezoidal"),

@@ -175,7 +175,7 @@ TEST(DiscreteIntegrator, ByNameWithEveryParameter) {
   BlockRegistry registry;
   internal::RegisterDiscreteBlocks(registry);
   auto made = registry.Make("discrete_integrator", "di",
-                            {{"period", {0.2}}, {"k", {2.0}}, {"size", {2}}, {"offset", {0.1}},
+                            {{"period", {0.2}}, {"gain", {2.0}}, {"size", {2}}, {"offset", {0.1}},
                              {"initial_value", {0.5, -0.5}}, {"lower", {-1.0}}, {"upper", {1.0}}},
                             {{"method", "backward_euler"}});
   const auto& integ = dynamic_cast<const DiscreteIntegrator&>(*made);
@@ -195,6 +195,8 @@ TEST(DiscreteIntegrator, ByNameWithEveryParameter) {
                 .method(),
             Method::kForwardEuler);
   EXPECT_THAT(registry.Describe("discrete_integrator"), HasSubstr("output y (size 1) reads no input"));
+  EXPECT_THAT(ErrorOf([&] { registry.Make("discrete_integrator", "di", {{"period", {0.2}}, {"gain", {NAN}}}); }),
+              HasSubstr("DiscreteIntegrator 'di': parameter 'gain'"));
 }
 
 }  // namespace
