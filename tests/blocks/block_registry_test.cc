@@ -21,11 +21,19 @@ using block_test::ErrorOf;
 using block_test::Vec;
 using ::testing::HasSubstr;
 
-TEST(BlockRegistry, ListsThePrimitiveTypes) {
-  const std::vector<std::string> expected = {"adder",      "constant",      "demux",      "first_order_lag",
-                                             "gain",       "gaussian_noise", "integrator", "matrix_gain", "mux",
-                                             "product",    "range_stop",    "saturation", "signal_logger",
-                                             "zero_order_hold"};
+TEST(BlockRegistry, ListsThePrimitiveAndLibraryTypes) {
+  // The primitives of blocks/ and the block library of its group folders
+  // (docs/blocks.md lists each with its ports and parameters).
+  const std::vector<std::string> expected = {
+      "abs",          "adder",           "affine_system",       "backlash",        "clock",
+      "constant",     "dead_zone",       "demux",               "discrete_derivative", "discrete_integrator",
+      "discrete_pid", "discrete_time_delay", "first_order_lag", "gain",            "gaussian_noise",
+      "integrator",   "linear_system",   "lookup_table_1d",     "lookup_table_2d", "matrix_gain",
+      "min_max",      "mux",             "pid_controller",      "product",         "pulse_generator",
+      "quantizer",    "ramp",            "range_stop",          "rate_limiter",    "relay",
+      "saturation",   "sign",            "signal_logger",       "sine",            "step",
+      "switch",       "trajectory_source", "transfer_function", "unit_delay",      "wrap_to_range",
+      "zero_order_hold"};
   EXPECT_EQ(BlockRegistry::WithPrimitiveBlocks().type_names(), expected);
   for (const std::string& type : expected) EXPECT_TRUE(DefaultBlockRegistry().Has(type)) << type;
   EXPECT_THAT(DefaultBlockRegistry().Describe("gain"), HasSubstr("k (numbers, optional): scalar gain"));
@@ -119,7 +127,7 @@ TEST(BlockRegistry, ParametersReachTheBlock) {
 
 TEST(BlockRegistry, ErrorsNameTheProblem) {
   EXPECT_THAT(ErrorOf([] { MakeBlock("gian", "g", {}); }),
-              HasSubstr("MakeBlock: unknown block type 'gian'; valid types: 'adder', 'constant', 'demux'"));
+              HasSubstr("MakeBlock: unknown block type 'gian'; valid types: 'abs', 'adder', 'affine_system'"));
   EXPECT_THAT(ErrorOf([] { MakeBlock("product", "p", {}); }),
               HasSubstr("MakeBlock('product', 'p'): missing parameter 'size'"));
   EXPECT_THAT(ErrorOf([] { MakeBlock("product", "p", {{"size", {1}}, {"sise", {2}}}); }),
