@@ -57,6 +57,28 @@ Vector BlockArguments::vector(const std::string& key, int size) const {
   return v;
 }
 
+Vector BlockArguments::vector_or(const std::string& key, int size, double default_value) const {
+  if (has(key)) return vector(key, size);
+  if (size <= 0 || size > limits::kMaxVectorSize)
+    Fail(key, "would need " + std::to_string(size) + " entries; expected 1.." + std::to_string(limits::kMaxVectorSize) +
+                  " (limits::kMaxVectorSize)");
+  return Vector::Constant(size, default_value);
+}
+
+int BlockArguments::vector_size(std::initializer_list<const char*> keys) const {
+  if (numbers_.count("size")) {
+    const int size = integer("size");
+    if (size <= 0 || size > limits::kMaxVectorSize)  // before a vector of `size` entries is made
+      Fail("size", "is " + std::to_string(size) + "; expected 1.." + std::to_string(limits::kMaxVectorSize) +
+                       " (limits::kMaxVectorSize)");
+    return size;
+  }
+  std::size_t size = 1;
+  for (const char* key : keys)
+    if (auto it = numbers_.find(key); it != numbers_.end()) size = std::max(size, it->second.size());
+  return static_cast<int>(size);
+}
+
 double BlockArguments::scalar(const std::string& key) const {
   const std::vector<double>& v = numbers(key);
   if (v.size() != 1) Fail(key, "has " + std::to_string(v.size()) + " numbers; expected exactly one");
@@ -290,6 +312,9 @@ BlockParameterSpec BlockParameterSpec::RequiredString(std::string key, std::stri
 BlockParameterSpec BlockParameterSpec::OptionalString(std::string key, std::string description) {
   return {std::move(key), Kind::kString, false, std::move(description)};
 }
+BlockParameterSpec BlockParameterSpec::ZeroCrossings(const std::string& where) {
+  return Optional("zero_crossings", "1 (default): witnesses " + where + "; 0: none");
+}
 
 // ---- the primitive blocks ------------------------------------------------------
 
@@ -300,11 +325,6 @@ constexpr auto Req = &Spec::Required;
 constexpr auto Opt = &Spec::Optional;
 constexpr auto OptMatrix = &Spec::OptionalMatrix;
 constexpr auto OptString = &Spec::OptionalString;
-
-// "size" when given, else the size of `key`.
-int SizeOr(const BlockArguments& a, const std::string& key) {
-  return a.has("size") ? a.integer("size") : static_cast<int>(a.vector(key).size());
-}
 
 std::unique_ptr<System> MakeGain(const BlockArguments& a) {
   if (a.has("k") && a.has("matrix")) a.Fail("matrix", "cannot be given together with 'k'");
@@ -326,7 +346,7 @@ std::unique_ptr<System> MakeAdder(const BlockArguments& a) {
 
 std::unique_ptr<System> MakeIntegrator(const BlockArguments& a) {
   if (a.has("initial_value")) {
-    return std::make_unique<Integrator>(a.vector("initial_value", SizeOr(a, "initial_value")), a.name());
+    return std::make_unique<Integrator>(a.vector("initial_value", a.vector_size({"initial_value"})), a.name());
   }
   if (!a.has("size")) a.Fail("size", "is missing (give 'size' or 'initial_value')");
   return std::make_unique<Integrator>(a.integer("size"), a.name());
@@ -341,8 +361,7 @@ std::unique_ptr<System> MakeDemux(const BlockArguments& a) {
 // The `lower` and `upper` limits of a range block (Saturation, RangeStop),
 // each of `size` entries or repeated from one number.
 std::pair<Vector, Vector> Limits(const BlockArguments& a) {
-  const int size = a.has("size") ? a.integer("size")
-                                 : static_cast<int>(std::max(a.vector("lower").size(), a.vector("upper").size()));
+  const int size = a.vector_size({"lower", "upper"});
   return {a.vector("lower", size), a.vector("upper", size)};
 }
 
@@ -350,7 +369,7 @@ std::unique_ptr<System> MakeZoh(const BlockArguments& a) {
   const double period = a.scalar("period");
   const double offset = a.scalar("offset", 0.0);
   if (a.has("initial_value")) {
-    return std::make_unique<ZeroOrderHold>(a.vector("initial_value", SizeOr(a, "initial_value")), period,
+    return std::make_unique<ZeroOrderHold>(a.vector("initial_value", a.vector_size({"initial_value"})), period,
                                            offset, a.name());
   }
   if (!a.has("size")) a.Fail("size", "is missing (give 'size' or 'initial_value')");
@@ -358,13 +377,13 @@ std::unique_ptr<System> MakeZoh(const BlockArguments& a) {
 }
 
 std::unique_ptr<System> MakeNoise(const BlockArguments& a) {
-  return std::make_unique<GaussianNoiseSource>(a.vector("std", SizeOr(a, "std")), a.scalar("period"),
+  return std::make_unique<GaussianNoiseSource>(a.vector("std", a.vector_size({"std"})), a.scalar("period"),
                                                a.unsigned_integer("seed", 0), a.name(),
                                                a.scalar("offset", 0.0));
 }
 
 std::unique_ptr<System> MakeLag(const BlockArguments& a) {
-  const int size = SizeOr(a, "tau");
+  const int size = a.vector_size({"tau"});
   FirstOrderLag::Options options;
   if (a.has("initial_value")) options.initial_value = a.vector("initial_value", size);
   options.start_at_rest = a.flag("start_at_rest", false);

@@ -31,6 +31,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <string>
@@ -67,6 +68,14 @@ class BlockArguments {
   /// `key` as a vector of `size` entries: a single number is repeated. Throws
   /// if it is missing, empty, or has neither 1 nor `size` numbers.
   Vector vector(const std::string& key, int size) const;
+  /// `key` as `size` entries (a single number repeated), or `default_value`
+  /// repeated when `key` is not given; throws as vector(key, size).
+  Vector vector_or(const std::string& key, int size, double default_value) const;
+  /// A block's vector size: "size" when given (an integer in
+  /// 1..limits::kMaxVectorSize, checked before anything of that size is
+  /// made), else the largest number count among the given parameters `keys`
+  /// (per-entry parameters, a single number standing for every entry), else 1.
+  int vector_size(std::initializer_list<const char*> keys) const;
   /// `key`'s one number; throws if it is missing or has another count.
   double scalar(const std::string& key) const;
   /// scalar(key), or `default_value` when `key` is not given.
@@ -131,6 +140,9 @@ struct BlockParameterSpec {
   static BlockParameterSpec RequiredString(std::string key, std::string description);
   /// An optional string.
   static BlockParameterSpec OptionalString(std::string key, std::string description);
+  /// The optional flag "zero_crossings" of a block with switches: "1
+  /// (default): witnesses <where>; 0: none".
+  static BlockParameterSpec ZeroCrossings(const std::string& where);
 };
 
 /// A registered block type: its description, declared parameters and factory.

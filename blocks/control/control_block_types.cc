@@ -6,8 +6,6 @@
 #include <blockwork/blocks/control/discrete_pid.h>
 #include <blockwork/blocks/control/pid_controller.h>
 
-#include <algorithm>
-#include <initializer_list>
 #include <memory>
 
 namespace blockwork::internal {
@@ -16,30 +14,8 @@ namespace {
 
 using Spec = BlockParameterSpec;
 
-// 'size' if given (checked as the block `kind` checks sizes, before anything
-// of that size is allocated), else the longest of the given vector
-// parameters `keys` (a single number is repeated to that size), else 1.
-int SizeFrom(const BlockArguments& a, const char* kind, std::initializer_list<const char*> keys) {
-  if (a.has("size")) {
-    const int size = a.integer("size");
-    block_checks::CheckSize(kind, a.name(), "size", size);
-    return size;
-  }
-  int n = 1;
-  for (const char* key : keys)
-    if (a.has(key)) n = std::max(n, static_cast<int>(a.vector(key).size()));
-  return n;
-}
-
-// `key` as a vector of n entries, or `default_value` repeated when not given.
-Vector VectorOr(const BlockArguments& a, const char* key, int n, double default_value) {
-  return a.has(key) ? a.vector(key, n) : Vector(Vector::Constant(n, default_value));
-}
-
 std::unique_ptr<System> MakePid(const BlockArguments& a) {
-  const int n =
-      SizeFrom(a, "PidController",
-               {"kp", "ki", "kd", "filter_coefficient", "kb", "lower", "upper", "initial_integral"});
+  const int n = a.vector_size({"kp", "ki", "kd", "filter_coefficient", "kb", "lower", "upper", "initial_integral"});
   PidController::Options options;
   if (a.has("lower")) options.lower = a.vector("lower", n);
   if (a.has("upper")) options.upper = a.vector("upper", n);
@@ -47,14 +23,14 @@ std::unique_ptr<System> MakePid(const BlockArguments& a) {
   if (a.has("initial_integral")) options.initial_integral = a.vector("initial_integral", n);
   options.derivative_at_rest = a.flag("derivative_at_rest", true);
   options.zero_crossings = a.flag("zero_crossings", true);
-  return std::make_unique<PidController>(VectorOr(a, "kp", n, 0.0), VectorOr(a, "ki", n, 0.0),
-                                         VectorOr(a, "kd", n, 0.0), VectorOr(a, "filter_coefficient", n, 100.0),
+  return std::make_unique<PidController>(a.vector_or("kp", n, 0.0), a.vector_or("ki", n, 0.0),
+                                         a.vector_or("kd", n, 0.0), a.vector_or("filter_coefficient", n, 100.0),
                                          a.name(), options);
 }
 
 std::unique_ptr<System> MakeDiscretePid(const BlockArguments& a) {
   const int n =
-      SizeFrom(a, "DiscretePid", {"kp", "ki", "kd", "filter_coefficient", "kb", "lower", "upper", "initial_integral"});
+      a.vector_size({"kp", "ki", "kd", "filter_coefficient", "kb", "lower", "upper", "initial_integral"});
   DiscretePid::Options options;
   options.offset = a.scalar("offset", 0.0);
   if (a.has("method")) options.method = ParseDiscreteIntegrationMethod("DiscretePid", a.name(), a.string("method"));
@@ -65,8 +41,8 @@ std::unique_ptr<System> MakeDiscretePid(const BlockArguments& a) {
   if (a.has("upper")) options.upper = a.vector("upper", n);
   if (a.has("kb")) options.kb = a.vector("kb", n);
   if (a.has("initial_integral")) options.initial_integral = a.vector("initial_integral", n);
-  return std::make_unique<DiscretePid>(VectorOr(a, "kp", n, 0.0), VectorOr(a, "ki", n, 0.0),
-                                       VectorOr(a, "kd", n, 0.0), a.scalar("period"), a.name(), options);
+  return std::make_unique<DiscretePid>(a.vector_or("kp", n, 0.0), a.vector_or("ki", n, 0.0),
+                                       a.vector_or("kd", n, 0.0), a.scalar("period"), a.name(), options);
 }
 
 }  // namespace

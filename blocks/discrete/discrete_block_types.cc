@@ -8,8 +8,6 @@
 #include <blockwork/blocks/discrete/discrete_time_delay.h>
 #include <blockwork/blocks/discrete/unit_delay.h>
 
-#include <algorithm>
-#include <initializer_list>
 #include <memory>
 
 namespace blockwork::internal {
@@ -18,26 +16,11 @@ namespace {
 
 using Spec = BlockParameterSpec;
 
-// 'size' if given (checked as the block `kind` checks sizes, before anything
-// of that size is allocated), else the longest of the given vector
-// parameters `keys` (a single number is repeated to that size), else 1.
-int SizeFrom(const BlockArguments& a, const char* kind, std::initializer_list<const char*> keys) {
-  if (a.has("size")) {
-    const int size = a.integer("size");
-    block_checks::CheckSize(kind, a.name(), "size", size);
-    return size;
-  }
-  int n = 1;
-  for (const char* key : keys)
-    if (a.has(key)) n = std::max(n, static_cast<int>(a.vector(key).size()));
-  return n;
-}
-
 std::unique_ptr<System> MakeUnitDelay(const BlockArguments& a) {
   const double period = a.scalar("period");
   const double offset = a.scalar("offset", 0.0);
   if (a.has("initial_value"))
-    return std::make_unique<UnitDelay>(a.vector("initial_value", SizeFrom(a, "UnitDelay", {"initial_value"})), period,
+    return std::make_unique<UnitDelay>(a.vector("initial_value", a.vector_size({"initial_value"})), period,
                                        offset, a.name());
   return std::make_unique<UnitDelay>(a.integer("size", 1), period, offset, a.name());
 }
@@ -56,7 +39,7 @@ std::unique_ptr<System> MakeDerivative(const BlockArguments& a) {
 }
 
 std::unique_ptr<System> MakeDiscreteIntegrator(const BlockArguments& a) {
-  const int n = SizeFrom(a, "DiscreteIntegrator", {"gain", "initial_value", "lower", "upper"});
+  const int n = a.vector_size({"gain", "initial_value", "lower", "upper"});
   DiscreteIntegrator::Options options;
   options.offset = a.scalar("offset", 0.0);
   if (a.has("method"))

@@ -32,10 +32,6 @@ Spec OutOfRangeSpec() {
                               "\"clamp\" (default: hold the end value) or \"extrapolate\" (continue the end segment)");
 }
 
-Spec ZeroCrossingsSpec() {
-  return Spec::Optional("zero_crossings", "1 (default): witnesses at the breakpoints, where the slope jumps; 0: none");
-}
-
 }  // namespace
 
 void RegisterLookupBlocks(BlockRegistry& registry) {
@@ -44,7 +40,7 @@ void RegisterLookupBlocks(BlockRegistry& registry) {
                      {Spec::Required("breakpoints", "strictly increasing, at least 2"),
                       Spec::Required("values", "f at each breakpoint"),
                       Spec::Optional("size", "entries of u and y (default 1), each through the same table"),
-                      OutOfRangeSpec(), ZeroCrossingsSpec()},
+                      OutOfRangeSpec(), Spec::ZeroCrossings("at the breakpoints, where the slope jumps")},
                      [](const BlockArguments& a) -> std::unique_ptr<System> {
                        return std::make_unique<LookupTable1D>(a.vector("breakpoints"), a.vector("values"), a.name(),
                                                               Options(a), a.integer("size", 1));
@@ -55,7 +51,7 @@ void RegisterLookupBlocks(BlockRegistry& registry) {
                      {Spec::Required("breakpoints0", "grid along u0 (the table's rows), strictly increasing, >= 2"),
                       Spec::Required("breakpoints1", "grid along u1 (the table's columns), strictly increasing, >= 2"),
                       Spec::RequiredMatrix("table", "f on the grid: rows = breakpoints0, columns = breakpoints1"),
-                      OutOfRangeSpec(), ZeroCrossingsSpec()},
+                      OutOfRangeSpec(), Spec::ZeroCrossings("at the breakpoints, where the slope jumps")},
                      [](const BlockArguments& a) -> std::unique_ptr<System> {
                        return std::make_unique<LookupTable2D>(a.vector("breakpoints0"), a.vector("breakpoints1"),
                                                               a.matrix("table"), a.name(), Options(a));

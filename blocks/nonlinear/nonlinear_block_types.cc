@@ -11,8 +11,6 @@
 #include <blockwork/blocks/nonlinear/switch.h>
 #include <blockwork/blocks/nonlinear/wrap_to_range.h>
 
-#include <algorithm>
-#include <initializer_list>
 #include <memory>
 #include <string>
 
@@ -22,27 +20,14 @@ namespace {
 
 using Spec = BlockParameterSpec;
 
-Spec ZeroCrossings(const std::string& where) {
-  return Spec::Optional("zero_crossings", "1 (default): witnesses " + where + "; 0: none");
-}
-
-// 'size' if given, else the longest of the vector parameters `keys` that are given.
-int SizeOf(const BlockArguments& a, std::initializer_list<const char*> keys) {
-  if (a.has("size")) return a.integer("size");
-  std::size_t n = 1;
-  for (const char* key : keys)
-    if (a.has(key)) n = std::max(n, static_cast<std::size_t>(a.vector(key).size()));
-  return static_cast<int>(n);
-}
-
 std::unique_ptr<System> MakeDeadZone(const BlockArguments& a) {
-  const int n = SizeOf(a, {"lower", "upper"});
+  const int n = a.vector_size({"lower", "upper"});
   return std::make_unique<DeadZone>(a.vector("lower", n), a.vector("upper", n), a.name(),
                                     a.flag("zero_crossings", true));
 }
 
 std::unique_ptr<System> MakeRateLimiter(const BlockArguments& a) {
-  const int n = SizeOf(a, {"rising_rate", "falling_rate", "tau", "initial_value"});
+  const int n = a.vector_size({"rising_rate", "falling_rate", "tau", "initial_value"});
   RateLimiter::Options options;
   if (a.has("initial_value")) options.initial_value = a.vector("initial_value", n);
   options.zero_crossings = a.flag("zero_crossings", true);
@@ -51,7 +36,7 @@ std::unique_ptr<System> MakeRateLimiter(const BlockArguments& a) {
 }
 
 std::unique_ptr<System> MakeRelay(const BlockArguments& a) {
-  const int n = SizeOf(a, {"switch_on_point", "switch_off_point", "on_value", "off_value"});
+  const int n = a.vector_size({"switch_on_point", "switch_off_point", "on_value", "off_value"});
   Relay::Options options;
   options.initial_on = a.flag("initial_on", false);
   options.zero_crossings = a.flag("zero_crossings", true);
@@ -60,12 +45,12 @@ std::unique_ptr<System> MakeRelay(const BlockArguments& a) {
 }
 
 std::unique_ptr<System> MakeQuantizer(const BlockArguments& a) {
-  const int n = SizeOf(a, {"interval"});
+  const int n = a.vector_size({"interval"});
   return std::make_unique<Quantizer>(a.vector("interval", n), a.name(), a.flag("zero_crossings", true));
 }
 
 std::unique_ptr<System> MakeBacklash(const BlockArguments& a) {
-  const int n = SizeOf(a, {"width", "initial_output"});
+  const int n = a.vector_size({"width", "initial_output"});
   const Vector y0 = a.has("initial_output") ? a.vector("initial_output", n) : Vector::Zero(n);
   return std::make_unique<Backlash>(a.vector("width", n), y0, a.name(), a.flag("zero_crossings", true));
 }
@@ -85,7 +70,7 @@ std::unique_ptr<System> MakeMinMax(const BlockArguments& a) {
 }
 
 std::unique_ptr<System> MakeWrap(const BlockArguments& a) {
-  const int n = SizeOf(a, {"low", "high"});
+  const int n = a.vector_size({"low", "high"});
   return std::make_unique<WrapToRange>(a.vector("low", n), a.vector("high", n), a.name(),
                                        a.flag("zero_crossings", true));
 }
@@ -97,7 +82,7 @@ void RegisterNonlinearBlocks(BlockRegistry& registry) {
   registry.Register("dead_zone", {"y = u - upper above the zone, u - lower below it, 0 inside [lower, upper]",
                                   {Spec::Required("lower", "lower edges of the zone (-inf: none)"),
                                    Spec::Required("upper", "upper edges of the zone (inf: none), >= lower"), size,
-                                   ZeroCrossings("at the finite edges")},
+                                   Spec::ZeroCrossings("at the finite edges")},
                                   MakeDeadZone,
                                   {{"lower", {-1}}, {"upper", {1}}}});
   registry.Register("rate_limiter",
@@ -106,7 +91,7 @@ void RegisterNonlinearBlocks(BlockRegistry& registry) {
                       Spec::Required("falling_rate", "largest rate of fall > 0 (a positive number)"),
                       Spec::Required("tau", "time constant > 0 of the approach once the rate does not bind"), size,
                       Spec::Optional("initial_value", "y(t0) (default zeros)"),
-                      ZeroCrossings("where the rate limits start or stop binding")},
+                      Spec::ZeroCrossings("where the rate limits start or stop binding")},
                      MakeRateLimiter,
                      {{"rising_rate", {1}}, {"falling_rate", {1}}, {"tau", {0.01}}}});
   registry.Register("relay", {"on_value once u rises above switch_on_point, off_value once it falls below "
@@ -116,19 +101,19 @@ void RegisterNonlinearBlocks(BlockRegistry& registry) {
                                Spec::Required("on_value", "output when on"),
                                Spec::Required("off_value", "output when off"), size,
                                Spec::Optional("initial_on", "1: on at t0 when u(t0) is inside the band (default 0)"),
-                               ZeroCrossings("at the switching points")},
+                               Spec::ZeroCrossings("at the switching points")},
                               MakeRelay,
                               {{"switch_on_point", {1}}, {"switch_off_point", {-1}}, {"on_value", {1}},
                                {"off_value", {0}}}});
   registry.Register("quantizer", {"y = interval * round(u / interval), halves away from zero",
                                   {Spec::Required("interval", "quantization interval > 0"), size,
-                                   ZeroCrossings("at the mid-points where y jumps")},
+                                   Spec::ZeroCrossings("at the mid-points where y jumps")},
                                   MakeQuantizer,
                                   {{"interval", {0.5}}}});
   registry.Register("backlash", {"play operator: y follows u -/+ width/2 when pushed, holds in between",
                                  {Spec::Required("width", "deadband width >= 0"),
                                   Spec::Optional("initial_output", "y(t0) before u pushes it (default zeros)"), size,
-                                  ZeroCrossings("where the input engages")},
+                                  Spec::ZeroCrossings("where the input engages")},
                                  MakeBacklash,
                                  {{"width", {1}}}});
   registry.Register("switch", {"y = u0 where the control meets the criterion, else u1",
@@ -137,26 +122,26 @@ void RegisterNonlinearBlocks(BlockRegistry& registry) {
                                                                   "'u2 != 0' (u2: the control)"),
                                 Spec::Optional("threshold", "threshold of the criterion (default 0)"),
                                 Spec::Optional("control_size", "1 (default) or size: one choice per entry"),
-                                ZeroCrossings("where the control crosses the threshold")},
+                                Spec::ZeroCrossings("where the control crosses the threshold")},
                                MakeSwitch,
                                {{"size", {1}}}});
   registry.Register("min_max", {"y = entrywise min or max of the inputs (of one input's entries: a scalar)",
                                 {Spec::RequiredString("function", "'min' or 'max'"),
                                  Spec::Required("size", "size of each input"),
                                  Spec::Optional("num_inputs", "number of inputs >= 1 (default 2)"),
-                                 ZeroCrossings("where another candidate takes the lead")},
+                                 Spec::ZeroCrossings("where another candidate takes the lead")},
                                 MakeMinMax,
                                 {{"size", {1}}},
                                 {{"function", "max"}}});
   registry.Register("abs", {"y = |u|",
-                            {Spec::Required("size", "size"), ZeroCrossings("at u = 0")},
+                            {Spec::Required("size", "size"), Spec::ZeroCrossings("at u = 0")},
                             [](const BlockArguments& a) -> std::unique_ptr<System> {
                               return std::make_unique<Abs>(a.integer("size"), a.name(),
                                                            a.flag("zero_crossings", true));
                             },
                             {{"size", {1}}}});
   registry.Register("sign", {"y = sign(u) in {-1, 0, 1}",
-                             {Spec::Required("size", "size"), ZeroCrossings("at u = 0")},
+                             {Spec::Required("size", "size"), Spec::ZeroCrossings("at u = 0")},
                              [](const BlockArguments& a) -> std::unique_ptr<System> {
                                return std::make_unique<Sign>(a.integer("size"), a.name(),
                                                              a.flag("zero_crossings", true));
@@ -165,7 +150,7 @@ void RegisterNonlinearBlocks(BlockRegistry& registry) {
   registry.Register("wrap_to_range", {"y = u wrapped into [low, high)",
                                       {Spec::Required("low", "lower ends of the ranges (included)"),
                                        Spec::Required("high", "upper ends (excluded), > low"), size,
-                                       ZeroCrossings("where y jumps")},
+                                       Spec::ZeroCrossings("where y jumps")},
                                       MakeWrap,
                                       {{"low", {-M_PI}}, {"high", {M_PI}}}});
 }

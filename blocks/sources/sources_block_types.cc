@@ -9,7 +9,6 @@
 #include <blockwork/blocks/sources/trajectory_source.h>
 #include <blockwork/framework/limits.h>
 
-#include <algorithm>
 #include <initializer_list>
 #include <string>
 
@@ -20,53 +19,33 @@ using Spec = BlockParameterSpec;
 using Interpolation = TrajectorySource::Interpolation;
 using EndCondition = TrajectorySource::EndCondition;
 
-// 'size' if given, else the longest of the vector parameters `keys` that are given (at least 1).
-int SizeOf(const BlockArguments& a, std::initializer_list<const char*> keys) {
-  if (a.has("size")) {
-    const int size = a.integer("size");
-    if (size <= 0 || size > limits::kMaxVectorSize)  // before a vector of `size` entries is made
-      a.Fail("size", "is " + std::to_string(size) + "; expected 1.." + std::to_string(limits::kMaxVectorSize) +
-                         " (limits::kMaxVectorSize)");
-    return size;
-  }
-  std::size_t size = 1;
-  for (const char* key : keys)
-    if (a.has(key)) size = std::max(size, a.numbers(key).size());
-  return static_cast<int>(size);
-}
-
-// `key` as `size` entries (a single number repeated), or `default_value` repeated when not given.
-Vector VectorOr(const BlockArguments& a, const char* key, int size, double default_value) {
-  return a.has(key) ? a.vector(key, size) : Vector::Constant(size, default_value);
-}
-
 Spec SizeSpec(const char* of) {
   return Spec::Optional("size", std::string("output size, when ") + of + " are single numbers (default: theirs)");
 }
 
 std::unique_ptr<System> MakeStep(const BlockArguments& a) {
-  const int n = SizeOf(a, {"initial_value", "final_value"});
-  return std::make_unique<Step>(a.scalar("step_time", 1.0), VectorOr(a, "initial_value", n, 0.0),
-                                VectorOr(a, "final_value", n, 1.0), a.name());
+  const int n = a.vector_size({"initial_value", "final_value"});
+  return std::make_unique<Step>(a.scalar("step_time", 1.0), a.vector_or("initial_value", n, 0.0),
+                                a.vector_or("final_value", n, 1.0), a.name());
 }
 
 std::unique_ptr<System> MakeRamp(const BlockArguments& a) {
-  const int n = SizeOf(a, {"slope", "initial_output"});
-  return std::make_unique<Ramp>(VectorOr(a, "slope", n, 1.0), a.scalar("start_time", 0.0),
-                                VectorOr(a, "initial_output", n, 0.0), a.name());
+  const int n = a.vector_size({"slope", "initial_output"});
+  return std::make_unique<Ramp>(a.vector_or("slope", n, 1.0), a.scalar("start_time", 0.0),
+                                a.vector_or("initial_output", n, 0.0), a.name());
 }
 
 std::unique_ptr<System> MakePulse(const BlockArguments& a) {
-  const int n = SizeOf(a, {"amplitude", "period", "pulse_width", "phase_delay"});
-  return std::make_unique<PulseGenerator>(VectorOr(a, "amplitude", n, 1.0), VectorOr(a, "period", n, 1.0),
-                                          VectorOr(a, "pulse_width", n, 0.5), VectorOr(a, "phase_delay", n, 0.0),
+  const int n = a.vector_size({"amplitude", "period", "pulse_width", "phase_delay"});
+  return std::make_unique<PulseGenerator>(a.vector_or("amplitude", n, 1.0), a.vector_or("period", n, 1.0),
+                                          a.vector_or("pulse_width", n, 0.5), a.vector_or("phase_delay", n, 0.0),
                                           a.name());
 }
 
 std::unique_ptr<System> MakeSine(const BlockArguments& a) {
-  const int n = SizeOf(a, {"amplitude", "frequency", "phase", "bias"});
-  return std::make_unique<Sine>(VectorOr(a, "amplitude", n, 1.0), VectorOr(a, "frequency", n, 1.0),
-                                VectorOr(a, "phase", n, 0.0), VectorOr(a, "bias", n, 0.0), a.name());
+  const int n = a.vector_size({"amplitude", "frequency", "phase", "bias"});
+  return std::make_unique<Sine>(a.vector_or("amplitude", n, 1.0), a.vector_or("frequency", n, 1.0),
+                                a.vector_or("phase", n, 0.0), a.vector_or("bias", n, 0.0), a.name());
 }
 
 // The value of the string parameter `key` among `valid` (all the enum's values), or `fallback` when not given.
