@@ -260,6 +260,17 @@ void LeafSystem::AddWitnessFunction(std::string name, CrossingDirection directio
   witnesses_.push_back({std::move(guard), std::move(handler)});
 }
 
+void LeafSystem::DeclareSwitchWitness(std::string name, CrossingDirection direction, Feedthrough reads,
+                                      WitnessGuard guard) {
+  DeclareWitnessFunction(std::move(name), direction, std::move(reads), std::move(guard),
+                         [](Context&) { return EventStatus::DidNothing(); });
+}
+
+void LeafSystem::DeclareInputLevelWitness(std::string name, InputPortIndex u, int entry, double level) {
+  DeclareSwitchWitness(std::move(name), CrossingDirection::kBoth, Feedthrough::On({u}),
+                       [u, entry, level](const Context& c) { return c.input(u)(entry) - level; });
+}
+
 void LeafSystem::AddInitializationEvent(ContextHandler handler) { init_events_.push_back(std::move(handler)); }
 
 void LeafSystem::DeclareTimeBreakpoints(std::vector<double> times) {

@@ -297,6 +297,14 @@ class LeafSystem : public System {
     ContextHandler h = internal::StatusHandler<Context&>(std::forward<H>(handler), WitnessWhat(name));
     AddWitnessFunction(std::move(name), direction, std::move(guard), std::move(h), &reads, std::move(caches));
   }
+  /// A witness that only locates a switch: the simulator ends a step where
+  /// `guard` (reading only the inputs `reads`) crosses zero in `direction`,
+  /// and its handler does nothing (for a block whose output, or its slope,
+  /// jumps with its input: a saturation's corner, a sign's zero).
+  void DeclareSwitchWitness(std::string name, CrossingDirection direction, Feedthrough reads, WitnessGuard guard);
+  /// DeclareSwitchWitness on entry `entry` of input `u` crossing `level`
+  /// (g = u[entry] - level, both directions).
+  void DeclareInputLevelWitness(std::string name, InputPortIndex u, int entry, double level);
   /// Runs once before the first step, in schedule order (upstream blocks'
   /// outputs are already valid), for example to start a filter at rest on its input.
   template <class F>

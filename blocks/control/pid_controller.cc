@@ -61,10 +61,8 @@ PidController::PidController(const Vector& kp, const Vector& ki, const Vector& k
     for (int i = 0; i < n; ++i) {
       const auto declare = [&](const char* suffix, double limit) {
         if (!std::isfinite(limit)) return;
-        DeclareWitnessFunction(
-            "u" + std::to_string(i) + suffix, CrossingDirection::kBoth, Feedthrough::On({e_}),
-            [this, i, limit](const Context& c) { return Unsaturated(c, i) - limit; },
-            [](Context&) { return EventStatus::DidNothing(); });
+        DeclareSwitchWitness("u" + std::to_string(i) + suffix, CrossingDirection::kBoth, Feedthrough::On({e_}),
+                             [this, i, limit](const Context& c) { return Unsaturated(c, i) - limit; });
       };
       declare("_upper", upper_[i]);
       declare("_lower", lower_[i]);

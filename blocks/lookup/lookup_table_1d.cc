@@ -64,15 +64,9 @@ LookupTable1D::LookupTable1D(const Vector& breakpoints, const Vector& values, st
   u_ = DeclareInputPort("u", size_);
   y_ = DeclareVectorOutputPort("y", size_, Feedthrough::On({u_}), &LookupTable1D::CalcY);
   if (!zero_crossings_) return;
-  const InputPortIndex u = u_;
   for (int i = 0; i < size_; ++i) {
-    for (int j = first; j <= last; ++j) {
-      const double b = breakpoints_[j];
-      DeclareWitnessFunction(
-          "u" + std::to_string(i) + "_breakpoint" + std::to_string(j), CrossingDirection::kBoth,
-          Feedthrough::On({u}), [u, i, b](const Context& c) { return c.input(u)(i) - b; },
-          [](Context&) { return EventStatus::DidNothing(); });
-    }
+    for (int j = first; j <= last; ++j)
+      DeclareInputLevelWitness("u" + std::to_string(i) + "_breakpoint" + std::to_string(j), u_, i, breakpoints_[j]);
   }
 }
 

@@ -38,13 +38,8 @@ LookupTable2D::LookupTable2D(const Vector& breakpoints0, const Vector& breakpoin
   // The grid lines where the slope can jump: all with kClamp, the interior ones with kExtrapolate.
   auto declare = [&](InputPortIndex u, const std::string& input, const Vector& b) {
     const Eigen::Index first = clamp ? 0 : 1, last = clamp ? b.size() - 1 : b.size() - 2;
-    for (Eigen::Index j = first; j <= last; ++j) {
-      const double bj = b[j];
-      DeclareWitnessFunction(
-          input + "_breakpoint" + std::to_string(j), CrossingDirection::kBoth, Feedthrough::On({u}),
-          [u, bj](const Context& c) { return c.input(u)(0) - bj; },
-          [](Context&) { return EventStatus::DidNothing(); });
-    }
+    for (Eigen::Index j = first; j <= last; ++j)
+      DeclareInputLevelWitness(input + "_breakpoint" + std::to_string(j), u, 0, b[j]);
   };
   declare(u0_, "u0", breakpoints0_);
   declare(u1_, "u1", breakpoints1_);

@@ -12,12 +12,7 @@ Abs::Abs(int size, std::string name, bool zero_crossings)
   u_ = DeclareInputPort("u", size);
   y_ = DeclareVectorOutputPort("y", size, Feedthrough::On({u_}), &Abs::CalcY);
   if (!zero_crossings_) return;
-  const InputPortIndex u = u_;
-  for (int i = 0; i < size; ++i) {
-    DeclareWitnessFunction(
-        "u" + std::to_string(i) + "_zero", CrossingDirection::kBoth, Feedthrough::On({u}),
-        [u, i](const Context& c) { return c.input(u)(i); }, [](Context&) { return EventStatus::DidNothing(); });
-  }
+  for (int i = 0; i < size; ++i) DeclareInputLevelWitness("u" + std::to_string(i) + "_zero", u_, i, 0.0);
 }
 
 void Abs::CalcY(const Context& context, VectorRef y) const {

@@ -27,14 +27,10 @@ Backlash::Backlash(const Vector& width, const Vector& initial_output, std::strin
   for (int i = 0; i < n; ++i) {
     const double half = 0.5 * width_[i];
     if (half == 0.0) continue;  // y = u: nothing to locate
-    DeclareWitnessFunction(
-        "u" + std::to_string(i) + "_up", CrossingDirection::kRising, Feedthrough::On({u}),
-        [u, i, half](const Context& c) { return c.input(u)(i) - half - c.discrete_state()(i); },
-        [](Context&) { return EventStatus::DidNothing(); });
-    DeclareWitnessFunction(
-        "u" + std::to_string(i) + "_down", CrossingDirection::kFalling, Feedthrough::On({u}),
-        [u, i, half](const Context& c) { return c.input(u)(i) + half - c.discrete_state()(i); },
-        [](Context&) { return EventStatus::DidNothing(); });
+    DeclareSwitchWitness("u" + std::to_string(i) + "_up", CrossingDirection::kRising, Feedthrough::On({u}),
+                         [u, i, half](const Context& c) { return c.input(u)(i) - half - c.discrete_state()(i); });
+    DeclareSwitchWitness("u" + std::to_string(i) + "_down", CrossingDirection::kFalling, Feedthrough::On({u}),
+                         [u, i, half](const Context& c) { return c.input(u)(i) + half - c.discrete_state()(i); });
   }
 }
 

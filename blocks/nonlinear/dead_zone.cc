@@ -14,17 +14,9 @@ DeadZone::DeadZone(const Vector& lower, const Vector& upper, std::string name, b
   u_ = DeclareInputPort("u", n);
   y_ = DeclareVectorOutputPort("y", n, Feedthrough::On({u_}), &DeadZone::CalcY);
   if (!zero_crossings_) return;
-  const InputPortIndex u = u_;
-  auto declare = [&](int i, const char* suffix, double limit) {
-    if (!std::isfinite(limit)) return;
-    DeclareWitnessFunction(
-        "u" + std::to_string(i) + suffix, CrossingDirection::kBoth, Feedthrough::On({u}),
-        [u, i, limit](const Context& c) { return c.input(u)(i) - limit; },
-        [](Context&) { return EventStatus::DidNothing(); });
-  };
   for (int i = 0; i < n; ++i) {
-    declare(i, "_lower", lower_[i]);
-    declare(i, "_upper", upper_[i]);
+    if (std::isfinite(lower_[i])) DeclareInputLevelWitness("u" + std::to_string(i) + "_lower", u_, i, lower_[i]);
+    if (std::isfinite(upper_[i])) DeclareInputLevelWitness("u" + std::to_string(i) + "_upper", u_, i, upper_[i]);
   }
 }
 

@@ -30,14 +30,12 @@ RateLimiter::RateLimiter(const Vector& rising_rate, const Vector& falling_rate, 
   const InputPortIndex u = u_;
   for (int i = 0; i < n; ++i) {
     const double tau_i = tau_[i], rise = rising_[i], fall = falling_[i];
-    DeclareWitnessFunction(
+    DeclareSwitchWitness(
         "y" + std::to_string(i) + "_rising", CrossingDirection::kBoth, Feedthrough::On({u}),
-        [u, i, tau_i, rise](const Context& c) { return (c.input(u)(i) - c.continuous_state()(i)) / tau_i - rise; },
-        [](Context&) { return EventStatus::DidNothing(); });
-    DeclareWitnessFunction(
+        [u, i, tau_i, rise](const Context& c) { return (c.input(u)(i) - c.continuous_state()(i)) / tau_i - rise; });
+    DeclareSwitchWitness(
         "y" + std::to_string(i) + "_falling", CrossingDirection::kBoth, Feedthrough::On({u}),
-        [u, i, tau_i, fall](const Context& c) { return (c.input(u)(i) - c.continuous_state()(i)) / tau_i + fall; },
-        [](Context&) { return EventStatus::DidNothing(); });
+        [u, i, tau_i, fall](const Context& c) { return (c.input(u)(i) - c.continuous_state()(i)) / tau_i + fall; });
   }
 }
 

@@ -36,14 +36,8 @@ Switch::Switch(int size, std::string name, Options options)
   u1_ = DeclareInputPort("u1", size);
   y_ = DeclareVectorOutputPort("y", size, Feedthrough::On({u0_, control_, u1_}), &Switch::CalcY);
   if (!zero_crossings_) return;
-  const InputPortIndex control = control_;
   const double offset = criterion_ == SwitchCriterion::kNotZero ? 0.0 : threshold_;
-  for (int j = 0; j < options.control_size; ++j) {
-    DeclareWitnessFunction(
-        "control" + std::to_string(j), CrossingDirection::kBoth, Feedthrough::On({control}),
-        [control, j, offset](const Context& c) { return c.input(control)(j) - offset; },
-        [](Context&) { return EventStatus::DidNothing(); });
-  }
+  for (int j = 0; j < options.control_size; ++j) DeclareInputLevelWitness("control" + std::to_string(j), control_, j, offset);
 }
 
 void Switch::CalcY(const Context& context, VectorRef y) const {
