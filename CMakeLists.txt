@@ -89,6 +89,9 @@ add_library(blockwork::blocks ALIAS blockwork_blocks)
 set_target_properties(blockwork_blocks PROPERTIES EXPORT_NAME blocks OUTPUT_NAME blockwork_blocks)
 target_link_libraries(blockwork_blocks PUBLIC blockwork_framework)
 target_compile_options(blockwork_blocks PRIVATE ${BLOCKWORK_WARNINGS})
+# Every block includes Eigen and the LeafSystem declarations: precompiled once.
+target_precompile_headers(blockwork_blocks PRIVATE <Eigen/Dense> <blockwork/framework/leaf_system.h>
+                          <blockwork/blocks/block_checks.h>)
 
 file(GLOB BLOCKWORK_ROBOT_SOURCES CONFIGURE_DEPENDS blocks/robot/*.cc)
 add_library(blockwork_robot ${BLOCKWORK_ROBOT_SOURCES})
@@ -96,6 +99,7 @@ add_library(blockwork::robot ALIAS blockwork_robot)
 set_target_properties(blockwork_robot PROPERTIES EXPORT_NAME robot OUTPUT_NAME blockwork_robot)
 target_link_libraries(blockwork_robot PUBLIC blockwork_blocks)
 target_compile_options(blockwork_robot PRIVATE ${BLOCKWORK_WARNINGS})
+target_precompile_headers(blockwork_robot REUSE_FROM blockwork_blocks)
 
 file(GLOB BLOCKWORK_DIAGRAMS_SOURCES CONFIGURE_DEPENDS diagrams/*.cc)
 if(BLOCKWORK_DIAGRAMS_SOURCES)

@@ -263,7 +263,8 @@ TEST(DiscretePid, ByNameWithEveryParameter) {
   EXPECT_EQ(pid.get_output_port("y").size(), 2);
   auto ctx = pid.CreateDefaultContext();
   EXPECT_EQ(pid.integral(*ctx), Vector::Constant(2, 0.2));
-  const auto& plain = dynamic_cast<const DiscretePid&>(*registry.Make("discrete_pid", "p", {{"period", {0.1}}}));
+  const std::unique_ptr<System> made_plain = registry.Make("discrete_pid", "p", {{"period", {0.1}}});
+  const auto& plain = dynamic_cast<const DiscretePid&>(*made_plain);
   EXPECT_EQ(plain.method(), Method::kForwardEuler);
   EXPECT_EQ(plain.anti_windup(), AntiWindup::kNone);
   EXPECT_EQ(plain.filter_coefficient().size(), 0);
