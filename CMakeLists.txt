@@ -60,7 +60,8 @@ file(GLOB BLOCKWORK_FRAMEWORK_SOURCES CONFIGURE_DEPENDS framework/*.cc framework
 add_library(blockwork_framework ${BLOCKWORK_FRAMEWORK_SOURCES})
 add_library(blockwork::framework ALIAS blockwork_framework)
 # Bit-identical to SUNDIALS' own vector operations: no a * x + y fused into an FMA.
-set_source_files_properties(framework/sundials/compiled_vector_ops.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(framework/sundials/compiled_vector_ops.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off
+                            SKIP_PRECOMPILE_HEADERS ON)
 set_target_properties(blockwork_framework PROPERTIES EXPORT_NAME framework OUTPUT_NAME blockwork_framework)
 target_include_directories(blockwork_framework PUBLIC
   $<BUILD_INTERFACE:${BLOCKWORK_BUILD_INCLUDE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -76,6 +77,8 @@ elseif(BLOCKWORK_REQUIRE_KLU)
   message(FATAL_ERROR "BLOCKWORK_REQUIRE_KLU: SUNDIALS was found without the KLU linear solver (SUNDIALS::sunlinsolklu)")
 endif()
 target_compile_options(blockwork_framework PRIVATE ${BLOCKWORK_WARNINGS})
+target_precompile_headers(blockwork_framework PRIVATE <Eigen/Dense> <blockwork/framework/context.h>
+                          <blockwork/framework/system.h>)
 
 # The primitives in blocks/, the block library in its group folders.
 set(BLOCKWORK_LIBRARY_GROUPS linear control discrete nonlinear sources lookup)
@@ -108,6 +111,7 @@ if(BLOCKWORK_DIAGRAMS_SOURCES)
   set_target_properties(blockwork_diagrams PROPERTIES EXPORT_NAME diagrams OUTPUT_NAME blockwork_diagrams)
   target_link_libraries(blockwork_diagrams PUBLIC blockwork_robot)
   target_compile_options(blockwork_diagrams PRIVATE ${BLOCKWORK_WARNINGS})
+  target_precompile_headers(blockwork_diagrams REUSE_FROM blockwork_blocks)
 endif()
 
 # ---- install + package config ----------------------------------------------
