@@ -1,19 +1,15 @@
 #include <blockwork/blocks/control/discrete_pid.h>
 
 #include <blockwork/blocks/block_checks.h>
+#include <blockwork/blocks/control/pid_parameters.h>
 
 #include <algorithm>
-#include <limits>
 
 namespace blockwork {
 
 namespace {
 constexpr const char* kKind = "DiscretePid";
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Vector OrConstant(const Vector& v, int n, double value) {
-  return v.size() == 0 ? Vector(Vector::Constant(n, value)) : v;
-}
 
 // State layout: six blocks of n, then the "started" flag.
 enum Block { kY = 0, kI = 1, kEPrev = 2, kVPrev = 3, kF = 4, kDPrev = 5 };
@@ -43,14 +39,8 @@ DiscretePid::DiscretePid(const Vector& kp, const Vector& ki, const Vector& kd, d
       n_(options.filter_coefficient), period_(period), offset_(options.offset), method_(options.method),
       anti_windup_(options.anti_windup) {
   const std::string& me = this->name();
-  if (size_ == 0) block_checks::Throw(kKind, me, "kp", "empty", "at least one entry");
-  block_checks::CheckSize(kKind, me, "kp", size_);
+  internal::CheckPidGains(kKind, me, kp_, ki_, kd_);
   const int n = size_;
-  block_checks::CheckFinite(kKind, me, "kp", kp_);
-  block_checks::CheckVectorSize(kKind, me, "ki", ki_, n);
-  block_checks::CheckFinite(kKind, me, "ki", ki_);
-  block_checks::CheckVectorSize(kKind, me, "kd", kd_, n);
-  block_checks::CheckFinite(kKind, me, "kd", kd_);
   block_checks::CheckPositive(kKind, me, "period", period_);
   block_checks::CheckNonNegative(kKind, me, "offset", offset_);
   if (to_string(method_) == std::string("unknown"))
@@ -76,17 +66,12 @@ DiscretePid::DiscretePid(const Vector& kp, const Vector& ki, const Vector& kd, d
     block_checks::Throw(kKind, me, "kb", block_checks::FormatVector(options.kb),
                         "no kb unless anti_windup is back_calculation (it is " + std::string(to_string(anti_windup_)) +
                             ")");
-  block_checks::CheckVectorSizeOrEmpty(kKind, me, "kb", options.kb, n);
-  kb_ = OrConstant(options.kb, n, 0.0);
-  block_checks::CheckNonNegative(kKind, me, "kb", kb_);
-  block_checks::CheckVectorSizeOrEmpty(kKind, me, "lower", options.lower, n);
-  block_checks::CheckVectorSizeOrEmpty(kKind, me, "upper", options.upper, n);
-  lower_ = OrConstant(options.lower, n, -kInf);
-  upper_ = OrConstant(options.upper, n, kInf);
-  block_checks::CheckLimits(kKind, me, lower_, upper_);
-  block_checks::CheckVectorSizeOrEmpty(kKind, me, "initial_integral", options.initial_integral, n);
-  const Vector i0 = OrConstant(options.initial_integral, n, 0.0);
-  block_checks::CheckFinite(kKind, me, "initial_integral", i0);
+  internal::PidLimits checked =
+      internal::CheckPidLimits(kKind, me, n, options.kb, options.lower, options.upper, options.initial_integral);
+  kb_ = std::move(checked.kb);
+  lower_ = std::move(checked.lower);
+  upper_ = std::move(checked.upper);
+  const Vector& i0 = checked.initial_integral;
 
   Vector x0 = Vector::Zero(6 * n + 1);
   x0.segment(kY * n, n) = i0.cwiseMax(lower_).cwiseMin(upper_);

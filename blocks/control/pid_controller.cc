@@ -1,21 +1,16 @@
 #include <blockwork/blocks/control/pid_controller.h>
 
 #include <blockwork/blocks/block_checks.h>
+#include <blockwork/blocks/control/pid_parameters.h>
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <vector>
 
 namespace blockwork {
 
 namespace {
 constexpr const char* kKind = "PidController";
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-Vector OrConstant(const Vector& v, int n, double value) {
-  return v.size() == 0 ? Vector(Vector::Constant(n, value)) : v;
-}
 }  // namespace
 
 PidController::PidController(const Vector& kp, const Vector& ki, const Vector& kd, const Vector& filter_coefficient,
@@ -23,27 +18,16 @@ PidController::PidController(const Vector& kp, const Vector& ki, const Vector& k
     : LeafSystem(std::move(name)), size_(static_cast<int>(kp.size())), kp_(kp), ki_(ki), kd_(kd),
       n_(filter_coefficient), at_rest_(options.derivative_at_rest), zero_crossings_(options.zero_crossings) {
   const std::string& me = this->name();
-  if (size_ == 0) block_checks::Throw(kKind, me, "kp", "empty", "at least one entry");
-  block_checks::CheckSize(kKind, me, "kp", size_);
+  internal::CheckPidGains(kKind, me, kp_, ki_, kd_);
   const int n = size_;
-  block_checks::CheckFinite(kKind, me, "kp", kp_);
-  block_checks::CheckVectorSize(kKind, me, "ki", ki_, n);
-  block_checks::CheckFinite(kKind, me, "ki", ki_);
-  block_checks::CheckVectorSize(kKind, me, "kd", kd_, n);
-  block_checks::CheckFinite(kKind, me, "kd", kd_);
   block_checks::CheckVectorSize(kKind, me, "filter_coefficient", n_, n);
   block_checks::CheckPositive(kKind, me, "filter_coefficient", n_);
-  block_checks::CheckVectorSizeOrEmpty(kKind, me, "kb", options.kb, n);
-  kb_ = OrConstant(options.kb, n, 0.0);
-  block_checks::CheckNonNegative(kKind, me, "kb", kb_);
-  block_checks::CheckVectorSizeOrEmpty(kKind, me, "lower", options.lower, n);
-  block_checks::CheckVectorSizeOrEmpty(kKind, me, "upper", options.upper, n);
-  lower_ = OrConstant(options.lower, n, -kInf);
-  upper_ = OrConstant(options.upper, n, kInf);
-  block_checks::CheckLimits(kKind, me, lower_, upper_);
-  block_checks::CheckVectorSizeOrEmpty(kKind, me, "initial_integral", options.initial_integral, n);
-  const Vector i0 = OrConstant(options.initial_integral, n, 0.0);
-  block_checks::CheckFinite(kKind, me, "initial_integral", i0);
+  internal::PidLimits checked =
+      internal::CheckPidLimits(kKind, me, n, options.kb, options.lower, options.upper, options.initial_integral);
+  kb_ = std::move(checked.kb);
+  lower_ = std::move(checked.lower);
+  upper_ = std::move(checked.upper);
+  const Vector& i0 = checked.initial_integral;
 
   Vector x0 = Vector::Zero(2 * n);
   x0.head(n) = i0;
