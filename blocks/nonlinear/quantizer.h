@@ -22,21 +22,22 @@
 //                 initial level, an input that jumped at an event): the
 //                 guards then jump in the direction their crossing ignores,
 //                 so no false event; it skips the instant of the block's own
-//                 event. y never depends on k.
+//                 event. y never depends on k. (The machinery is
+//                 internal::StairTracker, shared with WrapToRange.)
 //   equation:     y_i = q_i round(u_i / q_i), halves rounded away from zero
 //                 (std::round, like MATLAB's round): u = q/2 gives q,
 //                 u = −q/2 gives −q
 //   throws:       empty interval, an entry <= 0 or not finite
 #pragma once
 
-#include <blockwork/framework/leaf_system.h>
+#include <blockwork/blocks/nonlinear/stair_tracker.h>
 
 #include <string>
 
 namespace blockwork {
 
 /// y = q round(u / q), entrywise (ports and equation above).
-class Quantizer final : public LeafSystem {
+class Quantizer final : public internal::StairTracker {
  public:
   /// One interval per entry (n = interval.size()). Throws blockwork::Error
   /// for an empty `interval` or an entry <= 0 or not finite.
@@ -55,7 +56,6 @@ class Quantizer final : public LeafSystem {
 
  private:
   void CalcY(const Context& context, VectorRef y) const;
-  EventStatus Reanchor(Context& context) const;
 
   Vector q_;
   bool zero_crossings_;

@@ -26,14 +26,14 @@
 //   throws:       empty or mismatched limits, non-finite entries, high_i <= low_i
 #pragma once
 
-#include <blockwork/framework/leaf_system.h>
+#include <blockwork/blocks/nonlinear/stair_tracker.h>
 
 #include <string>
 
 namespace blockwork {
 
 /// y = u wrapped into [low, high), entrywise (ports and equation above).
-class WrapToRange final : public LeafSystem {
+class WrapToRange final : public internal::StairTracker {
  public:
   /// Ranges per entry (n = low.size()). Throws blockwork::Error for an
   /// empty `low`, `high` of another size, non-finite entries, or high_i <= low_i.
@@ -54,7 +54,6 @@ class WrapToRange final : public LeafSystem {
 
  private:
   void CalcY(const Context& context, VectorRef y) const;
-  EventStatus Reanchor(Context& context) const;
 
   Vector low_, high_;
   bool zero_crossings_;
