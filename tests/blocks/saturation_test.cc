@@ -7,6 +7,7 @@
 
 #include "block_test_util.h"
 #include "support/allocation_counter.h"
+#include "support/step_times.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -95,12 +96,6 @@ RampRun SaturateRamp(bool zero_crossings) {
   return run;
 }
 
-double Nearest(const std::vector<double>& times, double t) {
-  double best = kInf;
-  for (double s : times) best = std::min(best, std::abs(s - t));
-  return best;
-}
-
 TEST(Saturation, ZeroCrossingsLandOnTheLimitsAndChangeNoOutput) {
   const double inf = kInf;
   Saturation s(Vec({-1.0, -inf}), Vec({1.0, 2.0}), "sat");
@@ -124,11 +119,11 @@ TEST(Saturation, ZeroCrossingsLandOnTheLimitsAndChangeNoOutput) {
 
   // u = 0.7 t - 1.3 reaches -0.5 at t = 0.8/0.7 and 0.5 at t = 1.8/0.7.
   const RampRun on = SaturateRamp(true), off = SaturateRamp(false);
-  EXPECT_LT(Nearest(on.t, 0.8 / 0.7), 1e-8);
-  EXPECT_LT(Nearest(on.t, 1.8 / 0.7), 1e-8);
+  EXPECT_LT(test::DistanceToNearest(on.t, 0.8 / 0.7), 1e-8);
+  EXPECT_LT(test::DistanceToNearest(on.t, 1.8 / 0.7), 1e-8);
   EXPECT_EQ(on.witness_events, 2);
-  EXPECT_GT(Nearest(off.t, 0.8 / 0.7), 1e-3);
-  EXPECT_GT(Nearest(off.t, 1.8 / 0.7), 1e-3);
+  EXPECT_GT(test::DistanceToNearest(off.t, 0.8 / 0.7), 1e-3);
+  EXPECT_GT(test::DistanceToNearest(off.t, 1.8 / 0.7), 1e-3);
   EXPECT_EQ(off.witness_events, 0);
   EXPECT_EQ(on.max_error, 0.0);
   EXPECT_EQ(off.max_error, 0.0);

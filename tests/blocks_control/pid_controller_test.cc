@@ -10,13 +10,13 @@
 #include "support/allocation_counter.h"
 #include "support/error_of.h"
 #include "support/evaluate.h"
+#include "support/step_times.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
-#include <limits>
 #include <memory>
 #include <vector>
 
@@ -26,7 +26,6 @@ namespace {
 using test::ErrorOf;
 using ::testing::HasSubstr;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 Vector One(double x) { return Vector::Constant(1, x); }
 
@@ -126,20 +125,12 @@ std::vector<double> StepTimes(bool zero_crossings, long* witness_events) {
   EXPECT_EQ(loop.pid->witness_functions().size(), zero_crossings ? 2u : 0u);
   Simulator sim(*loop.diagram, Tight());
   std::vector<double> times;
-  sim.set_monitor([&](const Context& c) {
-    times.push_back(c.time());
-    return MonitorStatus::Continue();
-  });
+  test::RecordStepTimes(sim, times);
   sim.AdvanceTo(2.0);
   *witness_events = sim.stats().witness_events;
   return times;
 }
 
-double Closest(const std::vector<double>& times, double t) {
-  double best = kInf;
-  for (double s : times) best = std::min(best, std::abs(s - t));
-  return best;
-}
 
 TEST(PidController, AStepLandsOnTheSaturationSwitch) {
   // The switching time: RampU(t_s) = 1.3, by Newton.
@@ -152,9 +143,9 @@ TEST(PidController, AStepLandsOnTheSaturationSwitch) {
   long events_on = 0, events_off = 0;
   const std::vector<double> on = StepTimes(true, &events_on);
   const std::vector<double> off = StepTimes(false, &events_off);
-  EXPECT_LT(Closest(on, t_s), 1e-8);
+  EXPECT_LT(test::DistanceToNearest(on, t_s), 1e-8);
   EXPECT_EQ(events_on, 1);
-  EXPECT_GT(Closest(off, t_s), 1e-8);  // without witnesses nothing stops there
+  EXPECT_GT(test::DistanceToNearest(off, t_s), 1e-8);  // without witnesses nothing stops there
   EXPECT_EQ(events_off, 0);
 }
 

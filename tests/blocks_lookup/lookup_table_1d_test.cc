@@ -9,6 +9,7 @@
 
 #include "blocks/block_test_util.h"
 #include "support/allocation_counter.h"
+#include "support/step_times.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -103,29 +104,21 @@ std::vector<double> StepTimes(bool zero_crossings) {
   auto d = b.Build();
   Simulator sim(*d);
   std::vector<double> times;
-  sim.set_monitor([&times](const Context& c) {
-    times.push_back(c.time());
-    return MonitorStatus::Continue();
-  });
+  test::RecordStepTimes(sim, times);
   sim.AdvanceTo(4.0);
   return times;
 }
 
-double Distance(const std::vector<double>& times, double t) {
-  double best = std::numeric_limits<double>::infinity();
-  for (double s : times) best = std::min(best, std::abs(s - t));
-  return best;
-}
 
 TEST(LookupTable1D, ZeroCrossingsLandAStepOnEachBreakpoint) {
   // u = 0.3 + 1.7 t crosses 1, 2.5, 4 and 6.5 at t = (b - 0.3) / 1.7.
   const std::vector<double> crossings = {0.7 / 1.7, 2.2 / 1.7, 3.7 / 1.7, 6.2 / 1.7};
   const std::vector<double> with = StepTimes(true);
-  for (double t : crossings) EXPECT_LT(Distance(with, t), 1e-8) << "crossing at t = " << t;
+  for (double t : crossings) EXPECT_LT(test::DistanceToNearest(with, t), 1e-8) << "crossing at t = " << t;
   // Without witnesses the (linear) ramp is integrated in a few long steps
   // that land nowhere near the corners.
   const std::vector<double> without = StepTimes(false);
-  for (double t : crossings) EXPECT_GT(Distance(without, t), 1e-6) << "crossing at t = " << t;
+  for (double t : crossings) EXPECT_GT(test::DistanceToNearest(without, t), 1e-6) << "crossing at t = " << t;
 }
 
 TEST(LookupTable1D, InputStartingOrStayingOnABreakpointSimulates) {

@@ -9,6 +9,7 @@
 
 #include "blocks/block_test_util.h"
 #include "support/allocation_counter.h"
+#include "support/step_times.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -120,29 +121,21 @@ std::vector<double> StepTimes(bool zero_crossings) {
   auto d = b.Build();
   Simulator sim(*d);
   std::vector<double> times;
-  sim.set_monitor([&times](const Context& c) {
-    times.push_back(c.time());
-    return MonitorStatus::Continue();
-  });
+  test::RecordStepTimes(sim, times);
   sim.AdvanceTo(3.0);
   return times;
 }
 
-double Distance(const std::vector<double>& times, double t) {
-  double best = std::numeric_limits<double>::infinity();
-  for (double s : times) best = std::min(best, std::abs(s - t));
-  return best;
-}
 
 TEST(LookupTable2D, ZeroCrossingsLandAStepOnEachGridLine) {
   // u0 = 0.2 + t crosses 1 at t = 0.8 and 3 at t = 2.8; u1 = 2.5 - 1.5 t
   // crosses 2 at t = 1/3, 0 at t = 5/3 and -1 at t = 7/3.
   const std::vector<double> crossings = {1.0 / 3.0, 0.8, 5.0 / 3.0, 7.0 / 3.0, 2.8};
   const std::vector<double> with = StepTimes(true);
-  for (double t : crossings) EXPECT_LT(Distance(with, t), 1e-8) << "crossing at t = " << t;
+  for (double t : crossings) EXPECT_LT(test::DistanceToNearest(with, t), 1e-8) << "crossing at t = " << t;
   const std::vector<double> without = StepTimes(false);
   int landed = 0;
-  for (double t : crossings) landed += Distance(without, t) < 1e-8;
+  for (double t : crossings) landed += test::DistanceToNearest(without, t) < 1e-8;
   EXPECT_LT(landed, static_cast<int>(crossings.size()));
 }
 

@@ -11,7 +11,7 @@ namespace blockwork {
 namespace {
 
 using nonlinear_test::ErrorOf;
-using nonlinear_test::Nearest;
+using nonlinear_test::DistanceToNearest;
 using nonlinear_test::Vec;
 using ::testing::HasSubstr;
 
@@ -37,12 +37,12 @@ TEST(Abs, TheSolverLandsOnTheZerosOfASine) {
   const double a = std::asin(0.3);
   const std::vector<double> zeros = {(M_PI + a) / 2, (2 * M_PI - a) / 2, (3 * M_PI + a) / 2};
   const auto on = nonlinear_test::Drive(std::make_unique<Abs>(1, "b"), 1, f, 5.0);
-  for (double t : zeros) EXPECT_LT(Nearest(on.t, t), 1e-8) << t;
+  for (double t : zeros) EXPECT_LT(DistanceToNearest(on.t, t), 1e-8) << t;
   EXPECT_EQ(on.stats.witness_events, 3);
   for (std::size_t k = 0; k < on.t.size(); ++k)
     EXPECT_EQ(on.y[k](0), Expected(std::sin(2 * on.t[k]) + 0.3)) << on.t[k];
   const auto off = nonlinear_test::Drive(std::make_unique<Abs>(1, "b", false), 1, f, 5.0);
-  for (double t : zeros) EXPECT_GT(Nearest(off.t, t), 1e-4) << t;
+  for (double t : zeros) EXPECT_GT(DistanceToNearest(off.t, t), 1e-4) << t;
   EXPECT_EQ(off.stats.witness_events, 0);
 }
 

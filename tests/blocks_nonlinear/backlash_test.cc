@@ -12,7 +12,7 @@ namespace blockwork {
 namespace {
 
 using nonlinear_test::ErrorOf;
-using nonlinear_test::Nearest;
+using nonlinear_test::DistanceToNearest;
 using nonlinear_test::Vec;
 using ::testing::HasSubstr;
 
@@ -72,8 +72,8 @@ TEST(Backlash, ATriangleWaveGivesTheAnalyticPlayOperator) {
     for (std::size_t k = 0; k < run.t.size(); ++k)
       EXPECT_NEAR(run.y[k](0), Play(run.t[k], 0.0, 0.25, Triangle, corners), 1e-12) << run.t[k];
     for (double t : engaged) {
-      if (zc) EXPECT_LT(Nearest(run.t, t), 1e-8) << t;
-      else EXPECT_GT(Nearest(run.t, t), 1e-4) << t;
+      if (zc) EXPECT_LT(DistanceToNearest(run.t, t), 1e-8) << t;
+      else EXPECT_GT(DistanceToNearest(run.t, t), 1e-4) << t;
     }
     EXPECT_EQ(run.stats.witness_events, zc ? 6 : 0);
     EXPECT_EQ(run.stats.breakpoints, 5);
@@ -97,9 +97,9 @@ TEST(Backlash, ASmoothInputsTurningPointInsideAStepCostsAtMostItsOvershoot) {
   // The first is exact; the later ones are where u meets the held value,
   // which is off by the overshoot (<= h²/8), so off in time by <= h²/8 / |u'| = h²/8 / 0.8.
   EXPECT_EQ(run.stats.witness_events, 3);
-  EXPECT_LT(Nearest(run.t, std::asin(0.2)), 1e-8);
+  EXPECT_LT(DistanceToNearest(run.t, std::asin(0.2)), 1e-8);
   for (double t : {M_PI - std::asin(0.6), 2 * M_PI - std::asin(0.6)})
-    EXPECT_LT(Nearest(run.t, t), 0.01 * 0.01 / 8 / 0.8 + 1e-8) << t;
+    EXPECT_LT(DistanceToNearest(run.t, t), 0.01 * 0.01 / 8 / 0.8 + 1e-8) << t;
 }
 
 TEST(Backlash, BadParametersAreNamed) {

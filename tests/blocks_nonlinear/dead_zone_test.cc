@@ -12,7 +12,7 @@ namespace blockwork {
 namespace {
 
 using nonlinear_test::ErrorOf;
-using nonlinear_test::Nearest;
+using nonlinear_test::DistanceToNearest;
 using nonlinear_test::Vec;
 using ::testing::HasSubstr;
 
@@ -39,16 +39,16 @@ TEST(DeadZone, TheSolverLandsOnTheEdgesOfARamp) {
   auto ramp = [](double t, VectorRef u) { u(0) = 0.7 * t - 1.3; };
   const double t_in = 0.8 / 0.7, t_out = 1.8 / 0.7;
   const auto on = nonlinear_test::Drive(std::make_unique<DeadZone>(-0.5, 0.5, 1, "dz"), 1, ramp, 4.0);
-  EXPECT_LT(Nearest(on.t, t_in), 1e-8);
-  EXPECT_LT(Nearest(on.t, t_out), 1e-8);
+  EXPECT_LT(DistanceToNearest(on.t, t_in), 1e-8);
+  EXPECT_LT(DistanceToNearest(on.t, t_out), 1e-8);
   EXPECT_EQ(on.stats.witness_events, 2);
   for (std::size_t k = 0; k < on.t.size(); ++k) {
     const double u = 0.7 * on.t[k] - 1.3;
     EXPECT_NEAR(on.y[k](0), u > 0.5 ? u - 0.5 : u < -0.5 ? u + 0.5 : 0.0, 1e-12) << on.t[k];
   }
   const auto off = nonlinear_test::Drive(std::make_unique<DeadZone>(-0.5, 0.5, 1, "dz", false), 1, ramp, 4.0);
-  EXPECT_GT(Nearest(off.t, t_in), 1e-3);
-  EXPECT_GT(Nearest(off.t, t_out), 1e-3);
+  EXPECT_GT(DistanceToNearest(off.t, t_in), 1e-3);
+  EXPECT_GT(DistanceToNearest(off.t, t_out), 1e-3);
   EXPECT_EQ(off.stats.witness_events, 0);
 }
 

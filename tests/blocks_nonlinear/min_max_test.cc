@@ -12,7 +12,7 @@ namespace blockwork {
 namespace {
 
 using nonlinear_test::ErrorOf;
-using nonlinear_test::Nearest;
+using nonlinear_test::DistanceToNearest;
 using nonlinear_test::Vec;
 using ::testing::HasSubstr;
 
@@ -91,10 +91,10 @@ MaxRun MaxOfThree(bool zc) {
 TEST(MinMax, TheSolverLandsWhereTheLeadPassesAndNowhereElse) {
   const std::vector<double> switches = {M_PI / 4, M_PI - std::asin(0.2), 2 * M_PI - std::acos(0.2), 9 * M_PI / 4};
   const MaxRun on = MaxOfThree(true), off = MaxOfThree(false);
-  for (double t : switches) EXPECT_LT(Nearest(on.t, t), 1e-8) << t;
+  for (double t : switches) EXPECT_LT(DistanceToNearest(on.t, t), 1e-8) << t;
   EXPECT_EQ(on.witness_events, 4);
   EXPECT_TRUE(on.right);
-  for (double t : switches) EXPECT_GT(Nearest(off.t, t), 1e-4) << t;
+  for (double t : switches) EXPECT_GT(DistanceToNearest(off.t, t), 1e-4) << t;
   EXPECT_EQ(off.witness_events, 0);
   EXPECT_TRUE(off.right);
 }
@@ -106,7 +106,7 @@ TEST(MinMax, TheMinOverTheEntriesOfOneInput) {
                                         2 * M_PI + std::acos(0.2)};
   auto f = [](double t, VectorRef u) { u << std::sin(t), std::cos(t), 0.2; };
   const auto run = nonlinear_test::Drive(std::make_unique<MinMax>(MinMaxFunction::kMin, 3, 1, "mn"), 3, f, 8.0);
-  for (double t : switches) EXPECT_LT(Nearest(run.t, t), 1e-8) << t;
+  for (double t : switches) EXPECT_LT(DistanceToNearest(run.t, t), 1e-8) << t;
   EXPECT_EQ(run.stats.witness_events, 5);
   for (std::size_t k = 0; k < run.t.size(); ++k)
     EXPECT_EQ(run.y[k](0), std::min({std::sin(run.t[k]), std::cos(run.t[k]), 0.2})) << run.t[k];

@@ -9,6 +9,7 @@
 #include <blockwork/framework/simulator.h>
 
 #include "support/error_of.h"
+#include "support/step_times.h"
 
 #include <algorithm>
 #include <cmath>
@@ -72,12 +73,7 @@ Trace Drive(std::unique_ptr<B> block, int size, std::function<void(double, Vecto
   return trace;
 }
 
-/// The distance from `t` to the nearest recorded step time.
-inline double Nearest(const std::vector<double>& times, double t) {
-  double best = std::numeric_limits<double>::infinity();
-  for (double s : times) best = std::min(best, std::abs(s - t));
-  return best;
-}
+using test::DistanceToNearest;  ///< the distance from t to the nearest recorded step time
 
 /// The registry of this group alone.
 inline BlockRegistry NonlinearRegistry() {

@@ -12,7 +12,7 @@ namespace blockwork {
 namespace {
 
 using nonlinear_test::ErrorOf;
-using nonlinear_test::Nearest;
+using nonlinear_test::DistanceToNearest;
 using nonlinear_test::Vec;
 using ::testing::HasSubstr;
 
@@ -65,14 +65,14 @@ TEST(Quantizer, TheSolverLandsOnEveryJumpOfARamp) {
   std::vector<double> jumps;
   for (double u : {-1.25, -0.75, -0.25, 0.25, 0.75, 1.25}) jumps.push_back((u + 1.3) / 0.7);
   const auto on = nonlinear_test::Drive(std::make_unique<Quantizer>(0.5, 1, "q"), 1, ramp, 4.0);
-  for (double t : jumps) EXPECT_LT(Nearest(on.t, t), 1e-8) << t;
+  for (double t : jumps) EXPECT_LT(DistanceToNearest(on.t, t), 1e-8) << t;
   EXPECT_EQ(on.stats.witness_events, 6);  // exactly one per jump: no false crossing
   for (std::size_t k = 0; k < on.t.size(); ++k) {
     const double u = 0.7 * on.t[k] - 1.3;
     EXPECT_EQ(on.y[k](0), 0.5 * std::round(u / 0.5)) << on.t[k];
   }
   const auto off = nonlinear_test::Drive(std::make_unique<Quantizer>(0.5, 1, "q", false), 1, ramp, 4.0);
-  for (double t : jumps) EXPECT_GT(Nearest(off.t, t), 1e-4) << t;
+  for (double t : jumps) EXPECT_GT(DistanceToNearest(off.t, t), 1e-4) << t;
   EXPECT_EQ(off.stats.witness_events, 0);
 }
 
@@ -84,7 +84,7 @@ TEST(Quantizer, LongStepsMissNoJump) {
                                         nonlinear_test::Tight(0.0));
   std::vector<double> jumps;
   for (double u : {-1.25, -0.75, -0.25, 0.25, 0.75, 1.25}) jumps.push_back((u + 1.3) / 0.7);
-  for (double t : jumps) EXPECT_LT(Nearest(on.t, t), 1e-8) << t;
+  for (double t : jumps) EXPECT_LT(DistanceToNearest(on.t, t), 1e-8) << t;
   EXPECT_EQ(on.stats.witness_events, 6);
   EXPECT_LT(on.stats.steps, 40);  // long steps indeed
   for (std::size_t k = 0; k < on.t.size(); ++k)
@@ -93,7 +93,7 @@ TEST(Quantizer, LongStepsMissNoJump) {
   const auto down = nonlinear_test::Drive(std::make_unique<Quantizer>(0.5, 1, "q"), 1,
                                           [](double t, VectorRef u) { u(0) = 1.3 - 0.7 * t; }, 4.0, {},
                                           nonlinear_test::Tight(0.0));
-  for (double t : jumps) EXPECT_LT(Nearest(down.t, t), 1e-8) << t;
+  for (double t : jumps) EXPECT_LT(DistanceToNearest(down.t, t), 1e-8) << t;
   EXPECT_EQ(down.stats.witness_events, 6);
 }
 

@@ -11,7 +11,7 @@ namespace blockwork {
 namespace {
 
 using nonlinear_test::ErrorOf;
-using nonlinear_test::Nearest;
+using nonlinear_test::DistanceToNearest;
 using nonlinear_test::Vec;
 using ::testing::HasSubstr;
 
@@ -51,14 +51,14 @@ TEST(RateLimiter, StepGivesARampThenTheExponentialApproach) {
     return std::make_unique<RateLimiter>(Vec({1.0, 5.0}), Vec({5.0, 0.5}), Vec({0.1, 0.2}), "r", options);
   };
   const auto on = nonlinear_test::Drive(make(true), 2, step, 3.0);
-  EXPECT_LT(Nearest(on.t, 1.9), 1e-8);
-  EXPECT_LT(Nearest(on.t, 1.8), 1e-8);
+  EXPECT_LT(DistanceToNearest(on.t, 1.9), 1e-8);
+  EXPECT_LT(DistanceToNearest(on.t, 1.8), 1e-8);
   EXPECT_EQ(on.stats.witness_events, 2);
   for (std::size_t k = 0; k < on.t.size(); ++k)
     EXPECT_LT((on.y[k] - exact(on.t[k])).cwiseAbs().maxCoeff(), 1e-8) << on.t[k];
   const auto off = nonlinear_test::Drive(make(false), 2, step, 3.0);
-  EXPECT_GT(Nearest(off.t, 1.9), 1e-6);
-  EXPECT_GT(Nearest(off.t, 1.8), 1e-6);
+  EXPECT_GT(DistanceToNearest(off.t, 1.9), 1e-6);
+  EXPECT_GT(DistanceToNearest(off.t, 1.8), 1e-6);
   EXPECT_EQ(off.stats.witness_events, 0);
 }
 

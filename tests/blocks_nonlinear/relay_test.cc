@@ -11,7 +11,7 @@ namespace blockwork {
 namespace {
 
 using nonlinear_test::ErrorOf;
-using nonlinear_test::Nearest;
+using nonlinear_test::DistanceToNearest;
 using nonlinear_test::Vec;
 using ::testing::HasSubstr;
 
@@ -74,7 +74,7 @@ TEST(Relay, SwitchesAtTheAnalyticTimesOfASine) {
     return std::make_unique<Relay>(0.5, -0.3, 2.0, -1.0, 1, "relay", o);
   };
   const auto on = nonlinear_test::Drive(make(true, false), 1, sine, 8.0);
-  for (double ts : times) EXPECT_LT(Nearest(on.t, ts), 1e-8) << ts;
+  for (double ts : times) EXPECT_LT(DistanceToNearest(on.t, ts), 1e-8) << ts;
   EXPECT_EQ(on.stats.witness_events, 3);
   for (std::size_t k = 0; k < on.t.size(); ++k) {
     // At a located switching time the event has run: the new mode.
@@ -91,7 +91,7 @@ TEST(Relay, SwitchesAtTheAnalyticTimesOfASine) {
   // Without zero crossings no step lands on a switch, but the mode follows u
   // (the per-step publish): the output is right at every step.
   const auto off = nonlinear_test::Drive(make(false, false), 1, sine, 8.0);
-  for (double ts : times) EXPECT_GT(Nearest(off.t, ts), 1e-6) << ts;
+  for (double ts : times) EXPECT_GT(DistanceToNearest(off.t, ts), 1e-6) << ts;
   EXPECT_EQ(off.stats.witness_events, 0);
   for (std::size_t k = 0; k < off.t.size(); ++k)
     EXPECT_EQ(off.y[k](0), Mode(off.t[k], false) != 0.0 ? 2.0 : -1.0) << off.t[k];

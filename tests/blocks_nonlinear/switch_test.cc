@@ -13,7 +13,7 @@ namespace blockwork {
 namespace {
 
 using nonlinear_test::ErrorOf;
-using nonlinear_test::Nearest;
+using nonlinear_test::DistanceToNearest;
 using nonlinear_test::Vec;
 using ::testing::HasSubstr;
 
@@ -96,10 +96,10 @@ SwitchRun SwitchRamp(bool zc) {
 
 TEST(Switch, TheSolverLandsOnTheSwitchOfARampControl) {
   const SwitchRun on = SwitchRamp(true), off = SwitchRamp(false);
-  EXPECT_LT(Nearest(on.t, 1.5 / 0.7), 1e-8);
+  EXPECT_LT(DistanceToNearest(on.t, 1.5 / 0.7), 1e-8);
   EXPECT_EQ(on.witness_events, 1);
   EXPECT_TRUE(on.right);
-  EXPECT_GT(Nearest(off.t, 1.5 / 0.7), 1e-3);
+  EXPECT_GT(DistanceToNearest(off.t, 1.5 / 0.7), 1e-3);
   EXPECT_EQ(off.witness_events, 0);
   EXPECT_TRUE(off.right);
 }

@@ -11,7 +11,7 @@ namespace blockwork {
 namespace {
 
 using nonlinear_test::ErrorOf;
-using nonlinear_test::Nearest;
+using nonlinear_test::DistanceToNearest;
 using nonlinear_test::Vec;
 using ::testing::HasSubstr;
 
@@ -60,7 +60,7 @@ TEST(WrapToRange, TheSolverLandsOnEveryWrapOfARamp) {
   std::vector<double> wraps;
   for (int k : {1, 3, 5}) wraps.push_back((k * M_PI - 0.1) / 2);
   const auto on = nonlinear_test::Drive(std::make_unique<WrapToRange>(-M_PI, M_PI, 1, "w"), 1, ramp, 8.0);
-  for (double t : wraps) EXPECT_LT(Nearest(on.t, t), 1e-8) << t;
+  for (double t : wraps) EXPECT_LT(DistanceToNearest(on.t, t), 1e-8) << t;
   EXPECT_EQ(on.stats.witness_events, 3);  // one per wrap: no false crossing
   for (std::size_t k = 0; k < on.t.size(); ++k) {
     const double u = 2 * on.t[k] + 0.1;
@@ -69,7 +69,7 @@ TEST(WrapToRange, TheSolverLandsOnEveryWrapOfARamp) {
     EXPECT_NEAR(std::remainder(on.y[k](0) - u, 2 * M_PI), 0.0, 1e-12) << on.t[k];
   }
   const auto off = nonlinear_test::Drive(std::make_unique<WrapToRange>(-M_PI, M_PI, 1, "w", false), 1, ramp, 8.0);
-  for (double t : wraps) EXPECT_GT(Nearest(off.t, t), 1e-4) << t;
+  for (double t : wraps) EXPECT_GT(DistanceToNearest(off.t, t), 1e-4) << t;
   EXPECT_EQ(off.stats.witness_events, 0);
 }
 
@@ -79,12 +79,12 @@ TEST(WrapToRange, LongStepsMissNoWrapEitherWay) {
   const auto up = nonlinear_test::Drive(std::make_unique<WrapToRange>(-M_PI, M_PI, 1, "w"), 1,
                                         [](double t, VectorRef u) { u(0) = 2 * t + 0.1; }, 8.0, {},
                                         nonlinear_test::Tight(0.0));
-  for (int k : {1, 3, 5}) EXPECT_LT(Nearest(up.t, (k * M_PI - 0.1) / 2), 1e-8) << k;
+  for (int k : {1, 3, 5}) EXPECT_LT(DistanceToNearest(up.t, (k * M_PI - 0.1) / 2), 1e-8) << k;
   EXPECT_EQ(up.stats.witness_events, 3);
   const auto down = nonlinear_test::Drive(std::make_unique<WrapToRange>(-M_PI, M_PI, 1, "w"), 1,
                                           [](double t, VectorRef u) { u(0) = 0.1 - 2 * t; }, 8.0, {},
                                           nonlinear_test::Tight(0.0));
-  for (int k : {1, 3, 5}) EXPECT_LT(Nearest(down.t, (k * M_PI + 0.1) / 2), 1e-8) << k;
+  for (int k : {1, 3, 5}) EXPECT_LT(DistanceToNearest(down.t, (k * M_PI + 0.1) / 2), 1e-8) << k;
   EXPECT_EQ(down.stats.witness_events, 3);
   for (std::size_t k = 0; k < down.t.size(); ++k)
     EXPECT_NEAR(std::remainder(down.y[k](0) - (0.1 - 2 * down.t[k]), 2 * M_PI), 0.0, 1e-12);

@@ -7,6 +7,8 @@
 #include <blockwork/framework/leaf_system.h>
 #include <blockwork/framework/simulator.h>
 
+#include "support/step_times.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -34,21 +36,13 @@ inline Run IntegrateSource(std::unique_ptr<LeafSystem> source, OutputPortIndex p
   auto d = b.Build();
   Simulator sim(*d, config);
   Run run;
-  sim.set_monitor([&run](const Context& c) {
-    run.step_times.push_back(c.time());
-    return MonitorStatus::Continue();
-  });
+  test::RecordStepTimes(sim, run.step_times);
   sim.AdvanceTo(t_final);
   run.integral = sim.get_context().GetSubsystemContext(*x).continuous_state();
   run.stats = sim.stats();
   return run;
 }
 
-/// The distance from `t` to the nearest of `times` (inf if empty).
-inline double DistanceToNearest(const std::vector<double>& times, double t) {
-  double best = std::numeric_limits<double>::infinity();
-  for (double s : times) best = std::min(best, std::abs(s - t));
-  return best;
-}
+using test::DistanceToNearest;  ///< the distance from t to the nearest of the times (inf if empty)
 
 }  // namespace blockwork::source_test
