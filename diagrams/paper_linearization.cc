@@ -3,8 +3,6 @@
 #include <blockwork/blocks/robot/derivative_filter.h>
 #include <blockwork/framework/leaf_system.h>
 
-#include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cstdio>
 #include <map>
@@ -13,44 +11,22 @@ namespace blockwork::diagrams {
 
 namespace {
 
-// Sorts eigenpairs by decreasing real part, then decreasing imaginary part.
-void SortedEigen(const Matrix& A, Eigen::VectorXcd* values, Eigen::MatrixXcd* vectors) {
-  Eigen::EigenSolver<Matrix> solver(A, /*computeEigenvectors=*/true);
-  if (solver.info() != Eigen::Success) throw Error("LinearizePaperLoop: the eigenvalue iteration did not converge");
-  const Eigen::VectorXcd v = solver.eigenvalues();
-  const Eigen::MatrixXcd V = solver.eigenvectors();
-  std::vector<Eigen::Index> order(static_cast<std::size_t>(v.size()));
-  for (Eigen::Index i = 0; i < v.size(); ++i) order[static_cast<std::size_t>(i)] = i;
-  std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
-    return v[a].real() != v[b].real() ? v[a].real() > v[b].real() : v[a].imag() > v[b].imag();
-  });
-  values->resize(v.size());
-  vectors->resize(V.rows(), V.cols());
-  for (Eigen::Index k = 0; k < v.size(); ++k) {
-    (*values)[k] = v[order[static_cast<std::size_t>(k)]];
-    vectors->col(k) = V.col(order[static_cast<std::size_t>(k)]);
-  }
-}
-
 LoopLinearization Linearized(const std::string& variant, const Diagram& diagram, const Context& context,
                              std::vector<std::string> set_steady) {
   LoopLinearization out;
   out.variant = variant;
   out.linearization = Linearize(diagram, context, {}, {});
-  SortedEigen(out.linearization.A, &out.eigenvalues, &out.eigenvectors);
+  EigenPairs pairs = EigenDecomposition(out.linearization.A);
+  out.eigenvalues = std::move(pairs.values);
+  out.eigenvectors = std::move(pairs.vectors);
   out.set_steady = std::move(set_steady);
   return out;
 }
 
-// "<path>.<state>" of every continuous (or discrete) state entry, with its index.
-std::map<std::string, int> StateIndex(const System& system, bool discrete) {
+// Each name of `names` with its position.
+std::map<std::string, int> IndexOf(const std::vector<std::string>& names) {
   std::map<std::string, int> index;
-  int k = 0;
-  for (const LeafSystem* leaf : system.leaves()) {
-    const int size = discrete ? leaf->num_discrete_states() : leaf->num_continuous_states();
-    for (int i = 0; i < size; ++i, ++k)
-      index[leaf->path_name() + "." + (discrete ? "xd" + std::to_string(i) : leaf->continuous_state_name(i))] = k;
-  }
+  for (int k = 0; k < static_cast<int>(names.size()); ++k) index[names[static_cast<std::size_t>(k)]] = k;
   return index;
 }
 
@@ -70,7 +46,8 @@ std::vector<LoopLinearization> LinearizePaperLoop(double time, const std::vector
   std::vector<LoopLinearization> out;
   out.push_back(Linearized("nominal", *nominal.diagram, at, {}));
 
-  const auto xc = StateIndex(*nominal.diagram, false), xd = StateIndex(*nominal.diagram, true);
+  const auto xc = IndexOf(ContinuousStateNames(*nominal.diagram));
+  const auto xd = IndexOf(DiscreteStateNames(*nominal.diagram));
   for (const std::string& name : variants) {
     options.variant = name;
     ClosedLoop loop = BuildClosedLoop(options);
@@ -78,10 +55,12 @@ std::vector<LoopLinearization> LinearizePaperLoop(double time, const std::vector
     context->SetTime(at.time());
     std::vector<std::string> missing;
     std::vector<const robot::DerivativeFilter*> filters;
-    int k = 0, kd = 0;
+    const std::vector<std::string> continuous = ContinuousStateNames(*loop.diagram);
+    const std::vector<std::string> discrete = DiscreteStateNames(*loop.diagram);
+    int k = 0;
     for (const LeafSystem* leaf : loop.diagram->leaves()) {
       for (int i = 0; i < leaf->num_continuous_states(); ++i, ++k) {
-        const std::string state = leaf->path_name() + "." + leaf->continuous_state_name(i);
+        const std::string& state = continuous[static_cast<std::size_t>(k)];
         if (auto it = xc.find(state); it != xc.end()) {
           context->get_mutable_continuous_state()[k] = at.continuous_state()[it->second];
           continue;
@@ -93,14 +72,13 @@ std::vector<LoopLinearization> LinearizePaperLoop(double time, const std::vector
         if (filters.empty() || filters.back() != filter) filters.push_back(filter);
         missing.push_back(state);
       }
-      for (int i = 0; i < leaf->num_discrete_states(); ++i, ++kd) {
-        const std::string state = leaf->path_name() + ".xd" + std::to_string(i);
-        auto it = xd.find(state);
-        if (it == xd.end())
-          throw Error("LinearizePaperLoop: variant '" + name + "': discrete state '" + state +
-                      "' is not in the nominal loop");
-        context->get_mutable_discrete_state()[kd] = at.discrete_state()[it->second];
-      }
+    }
+    for (std::size_t kd = 0; kd < discrete.size(); ++kd) {
+      auto it = xd.find(discrete[kd]);
+      if (it == xd.end())
+        throw Error("LinearizePaperLoop: variant '" + name + "': discrete state '" + discrete[kd] +
+                    "' is not in the nominal loop");
+      context->get_mutable_discrete_state()[static_cast<Eigen::Index>(kd)] = at.discrete_state()[it->second];
     }
     // A filter at rest on its input: z1 = u, z2 = 0 (its input, the measured
     // torque, does not depend on the filter's own state).

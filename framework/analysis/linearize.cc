@@ -126,16 +126,6 @@ class Evaluator {
   std::vector<Witness> witnesses_;
 };
 
-std::vector<std::string> StateNames(const System& system, bool discrete) {
-  std::vector<std::string> names;
-  for (const LeafSystem* leaf : system.leaves()) {
-    const int size = discrete ? leaf->num_discrete_states() : leaf->num_continuous_states();
-    for (int i = 0; i < size; ++i)
-      names.push_back(leaf->path_name() + "." +
-                      (discrete ? "xd" + std::to_string(i) : leaf->continuous_state_name(i)));
-  }
-  return names;
-}
 
 std::string WitnessPorts(const LeafSystem& leaf, int index) {
   std::string ports;
@@ -155,6 +145,21 @@ void CheckFiniteEntries(const Matrix& M, const char* name, const std::vector<std
 }
 
 }  // namespace
+
+std::vector<std::string> ContinuousStateNames(const System& system) {
+  std::vector<std::string> names;
+  for (const LeafSystem* leaf : system.leaves())
+    for (int i = 0; i < leaf->num_continuous_states(); ++i)
+      names.push_back(leaf->path_name() + "." + leaf->continuous_state_name(i));
+  return names;
+}
+
+std::vector<std::string> DiscreteStateNames(const System& system) {
+  std::vector<std::string> names;
+  for (const LeafSystem* leaf : system.leaves())
+    for (int i = 0; i < leaf->num_discrete_states(); ++i) names.push_back(leaf->path_name() + ".xd" + std::to_string(i));
+  return names;
+}
 
 Linearization Linearize(const System& system, const Context& context, const std::vector<InputPortIndex>& inputs,
                         const std::vector<OutputPortIndex>& outputs, const LinearizeOptions& options) {
@@ -200,7 +205,8 @@ Linearization Linearize(const System& system, const Context& context, const std:
     k += size;
   }
 
-  const std::vector<std::string> state_names = StateNames(system, choice.discrete);
+  const std::vector<std::string> state_names =
+      choice.discrete ? DiscreteStateNames(system) : ContinuousStateNames(system);
   std::vector<std::string> columns = state_names, rows = state_names;
   for (InputPortIndex u : inputs)
     for (int i = 0; i < system.get_input_port(u).size(); ++i)
@@ -339,20 +345,41 @@ Linearization Linearize(const System& system, const Context& context, const Line
   return Linearize(system, context, inputs, outputs, options);
 }
 
-Eigen::VectorXcd Eigenvalues(const Matrix& A) {
+namespace {
+
+// The eigen-decomposition of A, checked, with pairs ordered by decreasing
+// real part, then decreasing imaginary part.
+EigenPairs SortedEigen(const char* caller, const Matrix& A, bool vectors) {
   if (A.rows() != A.cols())
-    throw Error("Eigenvalues: the matrix is " + std::to_string(A.rows()) + "x" + std::to_string(A.cols()) +
-                "; expected a square matrix");
-  if (!A.allFinite()) throw Error("Eigenvalues: the matrix has a non-finite entry");
-  if (A.size() == 0) return Eigen::VectorXcd();
-  Eigen::EigenSolver<Matrix> solver(A, /*computeEigenvectors=*/false);
-  if (solver.info() != Eigen::Success) throw Error("Eigenvalues: the QR iteration did not converge");
-  Eigen::VectorXcd values = solver.eigenvalues();
-  std::sort(values.data(), values.data() + values.size(), [](const std::complex<double>& a, const std::complex<double>& b) {
-    return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag();
+    throw Error(std::string(caller) + ": the matrix is " + std::to_string(A.rows()) + "x" +
+                std::to_string(A.cols()) + "; expected a square matrix");
+  if (!A.allFinite()) throw Error(std::string(caller) + ": the matrix has a non-finite entry");
+  EigenPairs out;
+  if (A.size() == 0) return out;
+  Eigen::EigenSolver<Matrix> solver(A, vectors);
+  if (solver.info() != Eigen::Success) throw Error(std::string(caller) + ": the QR iteration did not converge");
+  const Eigen::VectorXcd values = solver.eigenvalues();
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(values.size()));
+  for (Eigen::Index i = 0; i < values.size(); ++i) order[static_cast<std::size_t>(i)] = i;
+  std::sort(order.begin(), order.end(), [&values](Eigen::Index a, Eigen::Index b) {
+    return values[a].real() != values[b].real() ? values[a].real() > values[b].real()
+                                                : values[a].imag() > values[b].imag();
   });
-  return values;
+  out.values.resize(values.size());
+  for (Eigen::Index k = 0; k < values.size(); ++k) out.values[k] = values[order[static_cast<std::size_t>(k)]];
+  if (vectors) {
+    const Eigen::MatrixXcd V = solver.eigenvectors();
+    out.vectors.resize(V.rows(), V.cols());
+    for (Eigen::Index k = 0; k < values.size(); ++k) out.vectors.col(k) = V.col(order[static_cast<std::size_t>(k)]);
+  }
+  return out;
 }
+
+}  // namespace
+
+Eigen::VectorXcd Eigenvalues(const Matrix& A) { return SortedEigen("Eigenvalues", A, false).values; }
+
+EigenPairs EigenDecomposition(const Matrix& A) { return SortedEigen("EigenDecomposition", A, true); }
 
 Vector FrequencyResponseData::Magnitude(int output, int input) const {
   Vector out(omega.size());

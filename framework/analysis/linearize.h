@@ -90,10 +90,25 @@ Linearization Linearize(const System& system, const Context& context, const std:
 /// Linearize for every input port and every output port of `system`.
 Linearization Linearize(const System& system, const Context& context, const LinearizeOptions& options = {});
 
+/// "<block path>.<state name>" of each continuous state entry of `system`, in
+/// the order of the context's continuous state (Linearization::state_names).
+std::vector<std::string> ContinuousStateNames(const System& system);
+/// "<block path>.xd<i>" of each discrete state entry of `system`, in the
+/// order of the context's discrete state.
+std::vector<std::string> DiscreteStateNames(const System& system);
+
 /// The eigenvalues of the square matrix `A`, ordered by decreasing real part
 /// (then decreasing imaginary part). Throws blockwork::Error if `A` is not
 /// square or has a non-finite entry.
 Eigen::VectorXcd Eigenvalues(const Matrix& A);
+
+/// Eigenvalues and eigenvectors of a square matrix.
+struct EigenPairs {
+  Eigen::VectorXcd values;   ///< in Eigenvalues' order
+  Eigen::MatrixXcd vectors;  ///< column k belongs to values[k]
+};
+/// Eigenvalues(A) with their eigenvectors; throws as Eigenvalues.
+EigenPairs EigenDecomposition(const Matrix& A);
 
 /// G(jw) at each frequency of a linear system.
 struct FrequencyResponseData {

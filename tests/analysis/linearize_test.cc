@@ -71,6 +71,16 @@ TEST(Linearize, PendulumMatchesItsAnalyticJacobian) {
   EXPECT_NEAR(poles[0].real(), -Pendulum::b / 2, 1e-8);
   EXPECT_NEAR(poles[0].imag(), wd, 1e-8);  // the positive imaginary part first
   EXPECT_NEAR(poles[1].imag(), -wd, 1e-8);
+  // With eigenvectors: the same order, and A v = lambda v.
+  const Matrix A0 = Linearize(pendulum, *context).A;
+  const EigenPairs pairs = EigenDecomposition(A0);
+  ASSERT_EQ(pairs.values.size(), 2);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(pairs.values[k], poles[k]);
+    const Eigen::VectorXcd v = pairs.vectors.col(k);
+    EXPECT_LT((A0.cast<std::complex<double>>() * v - pairs.values[k] * v).norm(), 1e-9 * v.norm());
+  }
+  EXPECT_EQ(ContinuousStateNames(pendulum), lin.state_names);
   // The caller's context is not changed.
   EXPECT_EQ(context->continuous_state(), Vector::Zero(2));
 }
