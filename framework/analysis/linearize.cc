@@ -1,5 +1,6 @@
 #include <blockwork/framework/analysis/linearize.h>
 
+#include <blockwork/framework/internal/config_checks.h>
 #include <blockwork/framework/leaf_system.h>
 
 #include <Eigen/Eigenvalues>
@@ -9,18 +10,13 @@
 #include <cmath>
 #include <complex>
 #include <set>
-#include <sstream>
 
 namespace blockwork {
 
 namespace {
 
-std::string Text(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
+// Every digit: a step or a slope in a message must be the one used.
+std::string Text(double x) { return internal::Num(x, 17); }
 
 // The state Linearize differentiates: continuous, or the discrete state of a
 // purely discrete system; `period` is 0 for continuous.
