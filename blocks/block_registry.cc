@@ -15,6 +15,9 @@
 #include <blockwork/blocks/saturation.h>
 #include <blockwork/blocks/signal_logger.h>
 #include <blockwork/blocks/zero_order_hold.h>
+#include <cxxabi.h>
+#include <cstdlib>
+#include <typeinfo>
 #include <blockwork/framework/limits.h>
 
 #include <algorithm>
@@ -170,6 +173,10 @@ void BlockRegistry::Register(const std::string& type, BlockType spec) {
   if (type.empty()) throw Error("BlockRegistry::Register: empty type name");
   if (!spec.factory) throw Error("BlockRegistry::Register('" + type + "'): no factory");
   if (Has(type)) throw Error("BlockRegistry::Register: type '" + type + "' is already registered");
+  if ((spec.block_class == nullptr) != !spec.save) {
+    throw Error("BlockRegistry::Register('" + type + "'): block_class and save must be set together");
+  }
+  if (spec.block_class != nullptr) saver_of_class_.emplace(std::type_index(*spec.block_class), type);
   types_.emplace(type, std::move(spec));
 }
 
@@ -290,6 +297,37 @@ std::unique_ptr<System> BlockRegistry::Make(const std::string& type, const std::
   }
   const BlockArguments args(type, name, numbers, strings);
   return spec.factory(args);
+}
+
+namespace {
+std::string ClassName(const System& block) {
+  int status = 0;
+  char* name = abi::__cxa_demangle(typeid(block).name(), nullptr, nullptr, &status);
+  std::string out = status == 0 && name != nullptr ? name : typeid(block).name();
+  std::free(name);
+  return out;
+}
+}  // namespace
+
+bool BlockRegistry::CanSave(const System& block) const {
+  return saver_of_class_.count(std::type_index(typeid(block))) != 0;
+}
+
+BlockRecipe BlockRegistry::Save(const System& block) const {
+  auto it = saver_of_class_.find(std::type_index(typeid(block)));
+  if (it == saver_of_class_.end()) {
+    throw Error(std::string(block.is_diagram() ? "diagram" : "block") + " '" + block.path_name() +
+                "' (class " + ClassName(block) +
+                ") cannot be saved: no registered block type saves this class");
+  }
+  BlockRecipe recipe;
+  recipe.type = it->second;
+  types_.at(it->second).save(block, recipe);
+  if (!Has(recipe.type)) {
+    throw Error("BlockRegistry::Save('" + block.path_name() + "'): the saver of type '" + it->second +
+                "' names the unregistered type '" + recipe.type + "'");
+  }
+  return recipe;
 }
 
 // ---- BlockParameterSpec -------------------------------------------------------

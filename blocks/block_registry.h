@@ -35,6 +35,8 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <typeindex>
+#include <typeinfo>
 #include <vector>
 
 namespace blockwork {
@@ -115,6 +117,25 @@ std::vector<double> MatrixParameter(const Matrix& m);
 /// BlockArguments' accessors or the block's own constructor).
 using BlockFactory = std::function<std::unique_ptr<System>(const BlockArguments&)>;
 
+/// What rebuilds a block: its registered type and the parameters its factory
+/// takes. BlockRegistry::Save writes one; Make(recipe.type, name,
+/// recipe.numbers, recipe.strings) rebuilds an equal block.
+struct BlockRecipe {
+  std::string type;             ///< the registered type, such as "gain"
+  ParameterMap numbers;         ///< every numeric parameter, explicit (matrices as MatrixParameter)
+  StringParameterMap strings;   ///< every string parameter, explicit
+};
+
+/// Writes into `recipe` the parameters that rebuild `block` (of the C++ class
+/// the type declared in BlockType::block_class) with the type's factory:
+/// every parameter that changes the block's behaviour, explicitly, numbers
+/// exactly (a saved and rebuilt block computes the same bits). recipe.type
+/// comes filled with the registered type's name; a saver whose class several
+/// types make (such as a discrete and a continuous form) may set another
+/// registered type. Throws blockwork::Error naming the block when it holds
+/// something no parameter can express.
+using BlockSaver = std::function<void(const System& block, BlockRecipe& recipe)>;
+
 /// One declared parameter of a block type, checked by MakeBlock before the factory runs.
 struct BlockParameterSpec {
   /// How the parameter is given.
@@ -156,6 +177,22 @@ struct BlockType {
   /// parameter is optional; a type that needs some gives an example.
   ParameterMap example_numbers{};
   StringParameterMap example_strings{};  ///< string parameters of that example
+  /// The C++ class the factory makes (typeid of the block), for saving:
+  /// with `save`, or neither. Several types may name one class (an alias
+  /// such as matrix_gain): the first registered with a saver saves it.
+  const std::type_info* block_class{nullptr};
+  BlockSaver save{};  ///< writes a block's recipe; empty: blocks of this type cannot be saved
+
+  /// Sets block_class to Block and `save` to `write`, which gets the block as
+  /// a `const Block&`: `type = SavedAs<Gain>(type, [](const Gain& g, BlockRecipe& r) {...})`.
+  template <class Block, class Write>
+  static BlockType SavedAs(BlockType type, Write write) {
+    type.block_class = &typeid(Block);
+    type.save = [write](const System& block, BlockRecipe& recipe) {
+      write(static_cast<const Block&>(block), recipe);
+    };
+    return type;
+  }
 };
 
 /// Block types by name: the factories MakeBlock uses.
@@ -191,6 +228,15 @@ class BlockRegistry {
   /// Unknown types throw, listing the valid ones.
   std::string Describe(const std::string& type) const;
 
+  /// The recipe that rebuilds `block`: the type registered with a saver for
+  /// its C++ class, and the parameters that saver writes. Throws
+  /// blockwork::Error naming the block (its path) and its C++ class when no
+  /// registered type can save it ("block 'ctrl/f' (class ...) cannot be
+  /// saved: no registered block type saves this class").
+  BlockRecipe Save(const System& block) const;
+  /// True when Save(block) has a saver to call (it may still throw).
+  bool CanSave(const System& block) const;
+
   /// Builds a block of `type` called `name`. Throws blockwork::Error for an
   /// unknown type (listing the valid ones), an unknown parameter or one of
   /// the wrong kind (listing the valid ones), a missing required parameter,
@@ -201,6 +247,7 @@ class BlockRegistry {
 
  private:
   std::map<std::string, BlockType> types_;
+  std::map<std::type_index, std::string> saver_of_class_;  // class -> first type registered with a saver
 };
 
 /// The process-wide registry used by MakeBlock / RegisterBlock, created on
