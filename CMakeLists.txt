@@ -24,6 +24,7 @@ option(BLOCKWORK_REQUIRE_DOXYGEN "Fail the configure step if doxygen is not foun
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED)
 find_package(Boost 1.71 REQUIRED)  # Boost.Graph is header-only
+find_package(yaml-cpp REQUIRED)    # io/ only (diagram files)
 
 set(BLOCKWORK_WARNINGS -Wall -Wextra -Wpedantic)
 if(BLOCKWORK_SANITIZE AND BLOCKWORK_SANITIZE_THREAD)
@@ -48,7 +49,7 @@ include(GNUInstallDirs)
 # include path: `#include <framework/system.h>` does not compile anywhere.
 set(BLOCKWORK_BUILD_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
 file(MAKE_DIRECTORY ${BLOCKWORK_BUILD_INCLUDE_DIR}/blockwork)
-foreach(dir framework blocks diagrams)
+foreach(dir framework blocks diagrams io)
   if(NOT EXISTS ${BLOCKWORK_BUILD_INCLUDE_DIR}/blockwork/${dir})
     file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${dir} ${BLOCKWORK_BUILD_INCLUDE_DIR}/blockwork/${dir} SYMBOLIC)
   endif()
@@ -113,6 +114,15 @@ if(BLOCKWORK_DIAGRAMS_SOURCES)
   target_compile_options(blockwork_diagrams PRIVATE ${BLOCKWORK_WARNINGS})
   target_precompile_headers(blockwork_diagrams REUSE_FROM blockwork_blocks)
 endif()
+
+# Diagram files (YAML): load, save, paths. The only library that sees yaml-cpp.
+file(GLOB BLOCKWORK_IO_SOURCES CONFIGURE_DEPENDS io/*.cc)
+add_library(blockwork_io ${BLOCKWORK_IO_SOURCES})
+add_library(blockwork::io ALIAS blockwork_io)
+set_target_properties(blockwork_io PROPERTIES EXPORT_NAME io OUTPUT_NAME blockwork_io)
+target_link_libraries(blockwork_io PUBLIC blockwork_robot PRIVATE yaml-cpp)
+target_compile_options(blockwork_io PRIVATE ${BLOCKWORK_WARNINGS})
+target_precompile_headers(blockwork_io REUSE_FROM blockwork_blocks)
 
 # ---- install + package config ----------------------------------------------
 include(cmake/Install.cmake OPTIONAL)

@@ -2,7 +2,7 @@
 # project can find_package(blockwork) and link blockwork::framework etc.
 include(CMakePackageConfigHelpers)
 
-set(_bw_targets blockwork_framework blockwork_blocks blockwork_robot)
+set(_bw_targets blockwork_framework blockwork_blocks blockwork_robot blockwork_io)
 if(TARGET blockwork_diagrams)
   list(APPEND _bw_targets blockwork_diagrams)
 endif()
@@ -16,7 +16,7 @@ install(TARGETS ${_bw_targets} EXPORT blockworkTargets
 # framework/ or blocks/. Sub-folders of framework/ hold its private parts
 # (the SUNDIALS back-ends; SUNDIALS is a private dependency) and are not
 # installed, except analysis/ (Linearize), which is public.
-set(_bw_header_dirs framework framework/analysis blocks blocks/robot diagrams)
+set(_bw_header_dirs framework framework/analysis blocks blocks/robot diagrams io)
 foreach(group IN LISTS BLOCKWORK_LIBRARY_GROUPS)
   list(APPEND _bw_header_dirs blocks/${group})
 endforeach()

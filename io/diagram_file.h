@@ -31,6 +31,12 @@ namespace blockwork::io {
 
 struct DiagramDescription;
 
+/// The registry diagram files use by default: the primitive blocks, the
+/// block library and the robot blocks (blocks/robot/robot_block_types.h).
+/// Made once, on first use (thread-safe), and never changed after; a
+/// program that registers types of its own passes its own registry.
+const BlockRegistry& StandardBlockRegistry();
+
 /// One block of a diagram: a registered type with its parameters, or a
 /// nested diagram (written inline or by `include:`).
 struct BlockDescription {
@@ -144,11 +150,11 @@ struct ParameterSetting {
 /// applies `settings` in order. Throws blockwork::Error "file:line:column:
 /// ..." for anything wrong (docs/diagram-files.md, "Errors").
 DiagramFile LoadDiagramFile(const std::string& path, const std::vector<ParameterSetting>& settings = {},
-                            const BlockRegistry& registry = DefaultBlockRegistry());
+                            const BlockRegistry& registry = StandardBlockRegistry());
 /// The same from text; `name` stands for the file in messages, and relative
 /// `base:` and `include:` paths are taken from the current folder.
 DiagramFile ParseDiagramFile(const std::string& text, const std::string& name = "<text>",
-                             const BlockRegistry& registry = DefaultBlockRegistry());
+                             const BlockRegistry& registry = StandardBlockRegistry());
 /// Sets one parameter by path (ParameterSetting); throws naming the path
 /// when it does not exist or the value does not fit (`where` is the
 /// position reported, such as the `set:` entry; empty for a command line).
@@ -172,23 +178,23 @@ struct BuiltDiagram {
 /// and adds one SignalLogger per logged port, named "log_<k>", as the last
 /// block of the diagram that holds the port's block. Errors name the
 /// position of what caused them.
-BuiltDiagram BuildDiagram(const DiagramFile& file, const BlockRegistry& registry = DefaultBlockRegistry());
+BuiltDiagram BuildDiagram(const DiagramFile& file, const BlockRegistry& registry = StandardBlockRegistry());
 
 /// The description of a built diagram: every block's recipe
 /// (BlockRegistry::Save), nested diagrams inline, connections and exports in
 /// order. Throws blockwork::Error naming the first block that cannot be saved.
-DiagramDescription DescribeDiagram(const Diagram& diagram, const BlockRegistry& registry = DefaultBlockRegistry());
+DiagramDescription DescribeDiagram(const Diagram& diagram, const BlockRegistry& registry = StandardBlockRegistry());
 
 /// `file` as YAML text: every parameter explicit, nested diagrams inline,
 /// numbers in their shortest exact form (ParseDiagramFile reads it back equal).
-std::string FormatDiagramFile(const DiagramFile& file, const BlockRegistry& registry = DefaultBlockRegistry());
+std::string FormatDiagramFile(const DiagramFile& file, const BlockRegistry& registry = StandardBlockRegistry());
 
 /// Writes `diagram` as a file (DescribeDiagram, FormatDiagramFile, written
 /// atomically) with default simulation settings and no log or metrics.
 void SaveDiagram(const Diagram& diagram, const std::string& path,
-                 const BlockRegistry& registry = DefaultBlockRegistry());
+                 const BlockRegistry& registry = StandardBlockRegistry());
 /// Writes `file` (FormatDiagramFile) atomically.
 void SaveDiagramFile(const DiagramFile& file, const std::string& path,
-                     const BlockRegistry& registry = DefaultBlockRegistry());
+                     const BlockRegistry& registry = StandardBlockRegistry());
 
 }  // namespace blockwork::io

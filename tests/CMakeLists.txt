@@ -5,7 +5,7 @@ include(GoogleTest)
 # One test program per folder of tests/ (tests/<area>/*.cc -> <area>_tests),
 # linked against every blockwork library, so adding a test file or an area
 # needs no CMake edit.
-set(BLOCKWORK_TEST_LIBS blockwork::framework blockwork::blocks blockwork::robot blockwork_test_models)
+set(BLOCKWORK_TEST_LIBS blockwork::framework blockwork::blocks blockwork::robot blockwork::io blockwork_test_models)
 if(TARGET blockwork_diagrams)
   list(APPEND BLOCKWORK_TEST_LIBS blockwork::diagrams)
 endif()

@@ -1,0 +1,971 @@
+// Reading diagram files: YAML tree -> DiagramFile, with base files,
+// includes, variant edits and `set` (docs/diagram-files.md).
+#include <blockwork/io/diagram_file.h>
+
+#include <blockwork/framework/limits.h>
+#include <blockwork/io/numbers.h>
+#include <blockwork/io/path.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace blockwork::io {
+
+// ---- BlockDescription / DiagramDescription --------------------------------------
+
+BlockDescription::BlockDescription(const BlockDescription& o)
+    : name(o.name), type(o.type), numbers(o.numbers), strings(o.strings),
+      diagram(o.diagram ? std::make_unique<DiagramDescription>(*o.diagram) : nullptr), include(o.include),
+      where(o.where), parameter_where(o.parameter_where) {}
+
+BlockDescription& BlockDescription::operator=(const BlockDescription& o) {
+  if (this != &o) *this = BlockDescription(o);
+  return *this;
+}
+
+BlockDescription::~BlockDescription() = default;
+
+BlockDescription* DiagramDescription::FindBlock(const std::string& block) {
+  for (BlockDescription& b : blocks) {
+    if (b.name == block) return &b;
+  }
+  return nullptr;
+}
+
+const BlockDescription* DiagramDescription::FindBlock(const std::string& block) const {
+  return const_cast<DiagramDescription*>(this)->FindBlock(block);
+}
+
+std::string to_string(MetricDescription::Kind kind) {
+  switch (kind) {
+    case MetricDescription::Kind::kMax: return "max";
+    case MetricDescription::Kind::kMin: return "min";
+    case MetricDescription::Kind::kMaxAbs: return "max_abs";
+    case MetricDescription::Kind::kRms: return "rms";
+    case MetricDescription::Kind::kFinal: return "final";
+  }
+  return "?";
+}
+
+namespace {
+
+using Kind = BlockParameterSpec::Kind;
+
+// ---- closest names, for "did you mean" ----------------------------------------------
+
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// "; did you mean 'gain', 'gains'?" for up to three names within a few edits, or "".
+std::string Closest(const std::string& wrong, const std::vector<std::string>& valid) {
+  std::vector<std::pair<std::size_t, std::string>> near;
+  const std::size_t limit = std::max<std::size_t>(2, wrong.size() / 3);
+  for (const std::string& v : valid) {
+    const std::size_t d = EditDistance(wrong, v);
+    const bool prefix = wrong.size() >= 3 && v.compare(0, wrong.size(), wrong) == 0;
+    if (d <= limit || prefix) near.emplace_back(prefix ? 0 : d, v);
+  }
+  std::stable_sort(near.begin(), near.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  if (near.empty()) return "";
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < near.size() && k < 3; ++k) names.push_back(near[k].second);
+  return "; did you mean " + QuoteList(names) + "?";
+}
+
+// ---- node accessors -----------------------------------------------------------------
+
+const YamlNode& Expect(const YamlNode& n, YamlNode::Kind kind, const std::string& what) {
+  if (n.kind != kind) {
+    const char* want = kind == YamlNode::Kind::kMap        ? "a map"
+                       : kind == YamlNode::Kind::kSequence ? "a list"
+                                                           : "a single value";
+    FailAt(n.where, what + " must be " + want + ", not " + n.Describe());
+  }
+  return n;
+}
+
+// Checks that a map has only `allowed` keys.
+void CheckKeys(const YamlNode& map, const std::vector<std::string>& allowed, const std::string& what) {
+  for (int k = 0; k < map.map_size(); ++k) {
+    const std::string& key = map.key(k).value;
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      FailAt(map.key(k).where, "unknown key '" + key + "' in " + what + Closest(key, allowed) +
+                                   "; valid keys: " + QuoteList(allowed));
+    }
+  }
+}
+
+std::string Text(const YamlNode& n, const std::string& what) {
+  if (!n.is_scalar()) FailAt(n.where, what + " must be a single value, not " + n.Describe());
+  return n.value;
+}
+
+double Number(const YamlNode& n, const std::string& what) {
+  if (!n.is_scalar()) FailAt(n.where, what + " must be a number, not " + n.Describe());
+  if (n.quoted) FailAt(n.where, what + " must be a number, not the quoted text \"" + n.value + "\"");
+  try {
+    return ParseNumber(n.value, what);
+  } catch (const Error& e) {
+    FailAt(n.where, e.what());
+  }
+}
+
+double FiniteNumber(const YamlNode& n, const std::string& what) {
+  const double x = Number(n, what);
+  if (!std::isfinite(x)) FailAt(n.where, what + " must be finite");
+  return x;
+}
+
+long Integer(const YamlNode& n, const std::string& what, long lo, long hi) {
+  const double x = Number(n, what);
+  if (!(x == std::floor(x)) || x < static_cast<double>(lo) || x > static_cast<double>(hi)) {
+    FailAt(n.where, what + " must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi) +
+                        ", not " + n.value);
+  }
+  return static_cast<long>(x);
+}
+
+bool Flag(const YamlNode& n, const std::string& what) {
+  const std::string v = Text(n, what);
+  if (v == "true" || v == "1") return true;
+  if (v == "false" || v == "0") return false;
+  FailAt(n.where, what + " must be true or false, not '" + v + "'");
+}
+
+std::vector<double> Numbers(const YamlNode& n, const std::string& what) {
+  if (n.is_scalar()) return {Number(n, what)};
+  Expect(n, YamlNode::Kind::kSequence, what);
+  if (static_cast<long>(n.items.size()) > limits::kMaxVectorSize) {
+    FailAt(n.where, what + " has " + std::to_string(n.items.size()) + " entries; at most " +
+                        std::to_string(limits::kMaxVectorSize));
+  }
+  std::vector<double> out;
+  out.reserve(n.items.size());
+  for (std::size_t i = 0; i < n.items.size(); ++i) out.push_back(Number(n.items[i], what + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
+// {rows, cols, data} -> the registry's {rows, cols, row-major data}.
+std::vector<double> MatrixNumbers(const YamlNode& n, const std::string& what) {
+  if (!n.is_map()) FailAt(n.where, what + " is a matrix: write {rows: R, cols: C, data: [row-major entries]}, not " + n.Describe());
+  CheckKeys(n, {"rows", "cols", "data"}, what);
+  const YamlNode* rows = n.Find("rows");
+  const YamlNode* cols = n.Find("cols");
+  const YamlNode* data = n.Find("data");
+  if (!rows || !cols || !data) FailAt(n.where, what + " needs rows, cols and data");
+  const long r = Integer(*rows, what + ".rows", 1, limits::kMaxVectorSize);
+  const long c = Integer(*cols, what + ".cols", 1, limits::kMaxVectorSize);
+  if (r * c > limits::kMaxVectorSize) FailAt(n.where, what + " has more than " + std::to_string(limits::kMaxVectorSize) + " entries");
+  std::vector<double> entries = Numbers(*data, what + ".data");
+  if (static_cast<long>(entries.size()) != r * c) {
+    FailAt(data->where, what + ".data has " + std::to_string(entries.size()) + " entries; rows * cols = " +
+                            std::to_string(r * c));
+  }
+  std::vector<double> out{static_cast<double>(r), static_cast<double>(c)};
+  out.insert(out.end(), entries.begin(), entries.end());
+  return out;
+}
+
+// ---- files ------------------------------------------------------------------------------
+
+std::string ReadFile(const std::string& path, const SourcePosition& named_at) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    FailAt(named_at, "cannot read '" + path + "': " +
+                         (std::filesystem::exists(path, ec) ? "not a regular file" : "no such file"));
+  }
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && static_cast<long>(size) > kMaxYamlBytes) {
+    FailAt(named_at, "'" + path + "' has " + std::to_string(size) + " bytes; at most " +
+                         std::to_string(kMaxYamlBytes) + " are read");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) FailAt(named_at, "cannot read '" + path + "'");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string Resolve(const std::string& relative, const std::string& including_file) {
+  std::filesystem::path p(relative);
+  if (p.is_absolute()) return p.lexically_normal().string();
+  const std::filesystem::path folder = including_file.empty() || including_file.front() == '<'
+                                           ? std::filesystem::path(".")
+                                           : std::filesystem::path(including_file).parent_path();
+  return (folder / p).lexically_normal().string();
+}
+
+// ---- the reader -------------------------------------------------------------------------
+
+class Reader {
+ public:
+  explicit Reader(const BlockRegistry& registry) : registry_(registry) {}
+
+  DiagramFile ReadFile(const std::string& path, const SourcePosition& named_at) {
+    const std::string text = io::ReadFile(path, named_at);
+    return ReadText(text, path);
+  }
+
+  DiagramFile ReadText(const std::string& text, const std::string& file) {
+    Enter(file);
+    const YamlNode root = ParseYaml(text, file);
+    DiagramFile out = ReadRoot(root, file);
+    Leave();
+    return out;
+  }
+
+ private:
+  // The chain of files being read (bases and includes), for cycles and depth.
+  void Enter(const std::string& file) {
+    if (file.front() != '<') {
+      std::error_code ec;
+      const std::string key = std::filesystem::weakly_canonical(file, ec).string();
+      for (const std::string& open : chain_) {
+        if (open == key) {
+          std::string cycle;
+          for (const std::string& f : chain_names_) cycle += f + " -> ";
+          throw Error(file + ": include cycle: " + cycle + file);
+        }
+      }
+      chain_.push_back(key);
+    } else {
+      chain_.push_back(file);
+    }
+    chain_names_.push_back(file);
+    if (static_cast<int>(chain_.size()) > limits::kMaxDiagramDepth) {
+      throw Error(file + ": base and include chain deeper than " + std::to_string(limits::kMaxDiagramDepth) +
+                  " files (the framework's nesting limit): depth " + std::to_string(chain_.size()));
+    }
+    files_read_.push_back(file);
+  }
+  void Leave() {
+    chain_.pop_back();
+    chain_names_.pop_back();
+  }
+
+  DiagramFile ReadRoot(const YamlNode& root, const std::string& file) {
+    if (root.is_null()) FailAt({file, 1, 1}, "the file is empty; a diagram file is a map with 'name' and 'blocks'");
+    Expect(root, YamlNode::Kind::kMap, "a diagram file");
+    const YamlNode* base = root.Find("base");
+    DiagramFile out;
+    if (base) {
+      CheckKeys(root, {"blockwork", "base", "name", "remove", "disconnect", "unexport_inputs", "unexport_outputs",
+                       "add", "connect", "export_inputs", "export_outputs", "repoint_outputs", "set", "simulation",
+                       "log", "metrics", "view"},
+                "a variant file (one with 'base')");
+      CheckVersion(root);
+      const std::string base_path = Resolve(Text(*base, "base"), file);
+      out = ReadFile(base_path, base->where);
+      if (const YamlNode* n = root.Find("name")) out.diagram.name = Name(*n, "name");
+      ApplyEdits(root, out.diagram);
+    } else {
+      CheckKeys(root, {"blockwork", "name", "blocks", "connections", "inputs", "outputs", "set", "simulation", "log",
+                       "metrics", "view"},
+                "a diagram file");
+      CheckVersion(root);
+      out.diagram = ReadDiagram(root, file, "the diagram");
+      out.simulation.where = root.where;
+    }
+    out.path = file;
+    if (const YamlNode* n = root.Find("simulation")) ReadSimulation(*n, out.simulation);
+    if (const YamlNode* n = root.Find("log")) out.log = ReadLog(*n);
+    if (const YamlNode* n = root.Find("metrics")) ReadMetrics(*n, out.metrics);
+    if (const YamlNode* n = root.Find("set")) {
+      Expect(*n, YamlNode::Kind::kMap, "set");
+      for (int k = 0; k < n->map_size(); ++k) SetFromNode(out, n->key(k), n->value_at(k));
+    }
+    out.files_read = files_read_;
+    return out;
+  }
+
+  void CheckVersion(const YamlNode& root) {
+    if (const YamlNode* v = root.Find("blockwork")) {
+      if (Integer(*v, "blockwork (the format version)", 0, 1000) != 1) {
+        FailAt(v->where, "this blockwork reads format version 1, not " + v->value);
+      }
+    }
+  }
+
+  std::string Name(const YamlNode& n, const std::string& what) {
+    const std::string name = Text(n, what);
+    try {
+      CheckName(name, what);
+    } catch (const Error& e) {
+      FailAt(n.where, e.what());
+    }
+    return name;
+  }
+
+  DiagramDescription ReadDiagram(const YamlNode& map, const std::string& file, const std::string& what) {
+    DiagramDescription d;
+    d.where = map.where;
+    if (const YamlNode* n = map.Find("name")) d.name = Name(*n, "name");
+    const YamlNode* blocks = map.Find("blocks");
+    if (!blocks) FailAt(map.where, what + " has no 'blocks' list");
+    Expect(*blocks, YamlNode::Kind::kSequence, "blocks");
+    for (const YamlNode& b : blocks->items) {
+      BlockDescription block = ReadBlock(b, file);
+      if (d.FindBlock(block.name)) FailAt(b.where, "duplicate block name '" + block.name + "' in " + what);
+      d.blocks.push_back(std::move(block));
+    }
+    if (const YamlNode* n = map.Find("connections")) ReadConnections(*n, d.connections);
+    if (const YamlNode* n = map.Find("inputs")) {
+      Expect(*n, YamlNode::Kind::kSequence, "inputs");
+      for (const YamlNode& e : n->items) AddExportedInput(d, ReadExportedInput(e), e.where);
+    }
+    if (const YamlNode* n = map.Find("outputs")) {
+      Expect(*n, YamlNode::Kind::kSequence, "outputs");
+      for (const YamlNode& e : n->items) AddExportedOutput(d, ReadExportedOutput(e), e.where);
+    }
+    return d;
+  }
+
+  BlockDescription ReadBlock(const YamlNode& b, const std::string& file) {
+    Expect(b, YamlNode::Kind::kMap, "a block");
+    CheckKeys(b, {"name", "type", "parameters", "diagram", "include"}, "a block");
+    BlockDescription block;
+    block.where = b.where;
+    const YamlNode* name = b.Find("name");
+    if (!name) FailAt(b.where, "a block needs a 'name'");
+    block.name = Name(*name, "a block's name");
+    const YamlNode* type = b.Find("type");
+    const YamlNode* inline_diagram = b.Find("diagram");
+    const YamlNode* include = b.Find("include");
+    const int given = (type != nullptr) + (inline_diagram != nullptr) + (include != nullptr);
+    if (given != 1) {
+      FailAt(b.where, "block '" + block.name + "' needs exactly one of 'type', 'diagram' (inline) or 'include' (a file)");
+    }
+    if (type) {
+      block.type = Text(*type, "a block's type");
+      if (!registry_.Has(block.type)) {
+        FailAt(type->where, "unknown block type '" + block.type + "'" + Closest(block.type, registry_.type_names()) +
+                                " (`blockwork blocks` lists every type)");
+      }
+      if (const YamlNode* p = b.Find("parameters")) ReadParameters(*p, block);
+      CheckRequired(block);
+    } else {
+      if (b.Find("parameters")) FailAt(b.Find("parameters")->where, "a nested diagram takes no 'parameters'; set its blocks' by path");
+      if (inline_diagram) {
+        Expect(*inline_diagram, YamlNode::Kind::kMap, "diagram");
+        CheckKeys(*inline_diagram, {"blocks", "connections", "inputs", "outputs"}, "an inline diagram");
+        block.diagram = std::make_unique<DiagramDescription>(ReadDiagram(*inline_diagram, file, "diagram '" + block.name + "'"));
+      } else {
+        block.include = Text(*include, "include");
+        const DiagramFile inner = ReadFile(Resolve(block.include, file), include->where);
+        block.diagram = std::make_unique<DiagramDescription>(inner.diagram);
+      }
+      block.diagram->name = block.name;
+    }
+    return block;
+  }
+
+ public:
+  // Parameters of a registered type, checked against its declaration.
+  void ReadParameters(const YamlNode& p, BlockDescription& block) {
+    Expect(p, YamlNode::Kind::kMap, "parameters of block '" + block.name + "'");
+    for (int k = 0; k < p.map_size(); ++k) SetParameterValue(block, p.key(k).value, p.key(k).where, p.value_at(k), {});
+  }
+
+  const BlockParameterSpec& Spec(const BlockDescription& block, const std::string& key, const SourcePosition& where) {
+    const BlockType& type = registry_.Get(block.type);
+    std::vector<std::string> valid;
+    for (const BlockParameterSpec& s : type.parameters) {
+      if (s.key == key) return s;
+      valid.push_back(s.key);
+    }
+    FailAt(where, "block '" + block.name + "' (" + block.type + ") has no parameter '" + key + "'" +
+                      Closest(key, valid) + "; valid parameters: " + QuoteList(valid));
+  }
+
+  // Sets `key` of `block` to `value`, whole or (with indices) one entry.
+  void SetParameterValue(BlockDescription& block, const std::string& key, const SourcePosition& key_where,
+                         const YamlNode& value, const std::vector<long>& indices) {
+    const BlockParameterSpec& spec = Spec(block, key, key_where);
+    const std::string what = "parameter '" + key + "' of block '" + block.name + "' (" + block.type + ")";
+    block.parameter_where[key] = value.where;
+    if (spec.kind == Kind::kString) {
+      if (!indices.empty()) FailAt(key_where, what + " is a string; it has no entries to index");
+      if (!value.is_scalar()) FailAt(value.where, what + " must be a string, not " + value.Describe());
+      block.strings[key] = value.value;
+      return;
+    }
+    if (indices.empty()) {
+      block.numbers[key] = spec.kind == Kind::kMatrix ? MatrixNumbers(value, what) : Numbers(value, what);
+      return;
+    }
+    auto it = block.numbers.find(key);
+    if (it == block.numbers.end()) {
+      FailAt(key_where, what + " is not given in the file, so it has no entry to set; set it whole");
+    }
+    std::vector<double>& numbers = it->second;
+    long flat = 0;
+    if (spec.kind == Kind::kMatrix) {
+      if (indices.size() != 2) FailAt(key_where, what + " is a matrix: index it as [row][column]");
+      const long rows = static_cast<long>(numbers[0]), cols = static_cast<long>(numbers[1]);
+      if (indices[0] >= rows || indices[1] >= cols) {
+        FailAt(key_where, what + ": entry [" + std::to_string(indices[0]) + "][" + std::to_string(indices[1]) +
+                              "] is outside its " + std::to_string(rows) + " x " + std::to_string(cols));
+      }
+      flat = 2 + indices[0] * cols + indices[1];
+    } else {
+      if (indices.size() != 1) FailAt(key_where, what + " is a vector: index it as [i]");
+      if (indices[0] >= static_cast<long>(numbers.size())) {
+        FailAt(key_where, what + ": entry [" + std::to_string(indices[0]) + "] is outside its " +
+                              std::to_string(numbers.size()) + " entries");
+      }
+      flat = indices[0];
+    }
+    numbers[flat] = Number(value, what + " entry");
+  }
+
+ private:
+  void CheckRequired(const BlockDescription& block) {
+    for (const BlockParameterSpec& s : registry_.Get(block.type).parameters) {
+      const bool given = s.kind == Kind::kString ? block.strings.count(s.key) : block.numbers.count(s.key);
+      if (s.required && !given) {
+        FailAt(block.where, "block '" + block.name + "' (" + block.type + ") is missing parameter '" + s.key + "' (" +
+                                s.description + ")");
+      }
+    }
+  }
+
+  void ReadConnections(const YamlNode& n, std::vector<ConnectionDescription>& out) {
+    Expect(n, YamlNode::Kind::kSequence, "connections");
+    for (const YamlNode& c : n.items) out.push_back(ReadConnection(c));
+  }
+
+ public:
+  static ConnectionDescription ReadConnection(const YamlNode& c) {
+    const std::string text = Text(c, "a connection");
+    const std::size_t arrow = text.find("->");
+    auto trim = [](std::string s) {
+      const auto b = s.find_first_not_of(" \t");
+      const auto e = s.find_last_not_of(" \t");
+      return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+    };
+    if (arrow == std::string::npos || text.find("->", arrow + 2) != std::string::npos) {
+      FailAt(c.where, "a connection is written \"block.output -> block.input\", not '" + text + "'");
+    }
+    ConnectionDescription out{trim(text.substr(0, arrow)), trim(text.substr(arrow + 2)), c.where};
+    for (const std::string* end : {&out.from, &out.to}) {
+      try {
+        const Path p = ParsePath(*end);
+        if (p.member.empty() || !p.indices.empty()) throw Error("path '" + *end + "' must name a port: block.port");
+      } catch (const Error& e) {
+        FailAt(c.where, std::string("in connection '") + text + "': " + e.what());
+      }
+    }
+    return out;
+  }
+
+ private:
+  ExportedInputDescription ReadExportedInput(const YamlNode& e) {
+    Expect(e, YamlNode::Kind::kMap, "an exported input");
+    CheckKeys(e, {"name", "to"}, "an exported input");
+    ExportedInputDescription in;
+    in.where = e.where;
+    const YamlNode* to = e.Find("to");
+    if (!to) FailAt(e.where, "an exported input needs 'to' (the inner input port, or a list of them)");
+    if (to->is_scalar()) {
+      in.to.push_back(PortRef(*to));
+    } else {
+      Expect(*to, YamlNode::Kind::kSequence, "to");
+      for (const YamlNode& t : to->items) in.to.push_back(PortRef(t));
+    }
+    in.name = e.Find("name") ? Name(*e.Find("name"), "an exported input's name") : ParsePath(in.to.front()).member;
+    return in;
+  }
+
+  ExportedOutputDescription ReadExportedOutput(const YamlNode& e) {
+    Expect(e, YamlNode::Kind::kMap, "an exported output");
+    CheckKeys(e, {"name", "from"}, "an exported output");
+    ExportedOutputDescription out;
+    out.where = e.where;
+    const YamlNode* from = e.Find("from");
+    if (!from) FailAt(e.where, "an exported output needs 'from' (the inner output port)");
+    out.from = PortRef(*from);
+    out.name = e.Find("name") ? Name(*e.Find("name"), "an exported output's name") : ParsePath(out.from).member;
+    return out;
+  }
+
+  static std::string PortRef(const YamlNode& n) {
+    const std::string text = Text(n, "a port");
+    try {
+      const Path p = ParsePath(text);
+      if (p.member.empty() || !p.indices.empty()) throw Error("path '" + text + "' must name a port: block.port");
+    } catch (const Error& e) {
+      FailAt(n.where, e.what());
+    }
+    return text;
+  }
+
+  static void AddExportedInput(DiagramDescription& d, ExportedInputDescription in, const SourcePosition& where) {
+    for (ExportedInputDescription& e : d.inputs) {
+      if (e.name == in.name) FailAt(where, "diagram input '" + in.name + "' is exported twice");
+    }
+    d.inputs.push_back(std::move(in));
+  }
+  static void AddExportedOutput(DiagramDescription& d, ExportedOutputDescription out, const SourcePosition& where) {
+    for (ExportedOutputDescription& e : d.outputs) {
+      if (e.name == out.name) FailAt(where, "diagram output '" + out.name + "' is exported twice");
+    }
+    d.outputs.push_back(std::move(out));
+  }
+
+  // ---- variant edits ----------------------------------------------------------------
+
+  // The diagram at `blocks` (a block path of nested diagrams; empty: root).
+  static DiagramDescription& DiagramAt(DiagramDescription& root, const std::vector<std::string>& blocks,
+                                       const SourcePosition& where, const std::string& path) {
+    DiagramDescription* d = &root;
+    for (const std::string& b : blocks) {
+      BlockDescription* block = d->FindBlock(b);
+      if (!block) FailAt(where, "path '" + path + "': no block '" + b + "' in diagram '" + d->name + "'" + Closest(b, BlockNames(*d)));
+      if (!block->is_diagram()) FailAt(where, "path '" + path + "': block '" + b + "' is not a diagram");
+      d = block->diagram.get();
+    }
+    return *d;
+  }
+
+ public:
+  static std::vector<std::string> BlockNames(const DiagramDescription& d) {
+    std::vector<std::string> names;
+    for (const BlockDescription& b : d.blocks) names.push_back(b.name);
+    return names;
+  }
+
+  static Path ParseAt(const std::string& text, const SourcePosition& where) {
+    try {
+      return ParsePath(text);
+    } catch (const Error& e) {
+      FailAt(where, e.what());
+    }
+  }
+
+ private:
+  // A full-path connection "a/b.y -> a/c.u" as (the diagram both are in, "b.y", "c.u").
+  struct Located {
+    DiagramDescription* diagram;
+    std::string from, to;
+    bool exported_input;  // "a.x -> a/c.u": diagram a's input x feeds c.u
+  };
+  static Located Locate(DiagramDescription& root, const ConnectionDescription& c) {
+    const Path from = ParseAt(c.from, c.where), to = ParseAt(c.to, c.where);
+    std::vector<std::string> to_parent(to.blocks.begin(), to.blocks.end() - (to.blocks.empty() ? 0 : 1));
+    if (to.blocks.empty()) FailAt(c.where, "connection target '" + c.to + "' names no block");
+    if (from.blocks == to_parent) {  // the source is the enclosing diagram's own input
+      DiagramDescription& d = DiagramAt(root, to_parent, c.where, c.to);
+      return {&d, from.member, to.blocks.back() + "." + to.member, true};
+    }
+    std::vector<std::string> from_parent(from.blocks.begin(), from.blocks.end() - (from.blocks.empty() ? 0 : 1));
+    if (from.blocks.empty() || from_parent != to_parent) {
+      FailAt(c.where, "connection '" + c.from + " -> " + c.to +
+                          "' must join two blocks of one diagram (or a diagram's input to one of its blocks)");
+    }
+    DiagramDescription& d = DiagramAt(root, to_parent, c.where, c.to);
+    return {&d, from.blocks.back() + "." + from.member, to.blocks.back() + "." + to.member, false};
+  }
+
+  void ApplyEdits(const YamlNode& root, DiagramDescription& d) {
+    if (const YamlNode* n = root.Find("remove")) {
+      Expect(*n, YamlNode::Kind::kSequence, "remove");
+      for (const YamlNode& item : n->items) Remove(d, item);
+    }
+    if (const YamlNode* n = root.Find("disconnect")) {
+      Expect(*n, YamlNode::Kind::kSequence, "disconnect");
+      for (const YamlNode& item : n->items) Disconnect(d, ReadConnection(item));
+    }
+    if (const YamlNode* n = root.Find("unexport_inputs")) {
+      Expect(*n, YamlNode::Kind::kSequence, "unexport_inputs");
+      for (const YamlNode& item : n->items) Unexport(d, item, true);
+    }
+    if (const YamlNode* n = root.Find("unexport_outputs")) {
+      Expect(*n, YamlNode::Kind::kSequence, "unexport_outputs");
+      for (const YamlNode& item : n->items) Unexport(d, item, false);
+    }
+    if (const YamlNode* n = root.Find("add")) {
+      Expect(*n, YamlNode::Kind::kSequence, "add");
+      for (const YamlNode& item : n->items) Add(d, item);
+    }
+    if (const YamlNode* n = root.Find("connect")) {
+      Expect(*n, YamlNode::Kind::kSequence, "connect");
+      for (const YamlNode& item : n->items) Connect(d, ReadConnection(item));
+    }
+    if (const YamlNode* n = root.Find("export_inputs")) {
+      Expect(*n, YamlNode::Kind::kSequence, "export_inputs");
+      for (const YamlNode& item : n->items) ExportInputs(d, item);
+    }
+    if (const YamlNode* n = root.Find("export_outputs")) {
+      Expect(*n, YamlNode::Kind::kSequence, "export_outputs");
+      for (const YamlNode& item : n->items) ExportOutputs(d, item);
+    }
+    if (const YamlNode* n = root.Find("repoint_outputs")) {
+      Expect(*n, YamlNode::Kind::kMap, "repoint_outputs");
+      for (int k = 0; k < n->map_size(); ++k) Repoint(d, n->key(k), n->value_at(k));
+    }
+  }
+
+  // Removes a block with every connection and export that touches it (as
+  // DiagramBuilder::RemoveSystem: an exported input left without targets goes too).
+  static void Remove(DiagramDescription& root, const YamlNode& item) {
+    const std::string text = Text(item, "remove");
+    const Path p = ParseAt(text, item.where);
+    if (!p.member.empty() || !p.indices.empty() || p.blocks.empty()) FailAt(item.where, "remove takes a block path, not '" + text + "'");
+    DiagramDescription& d = DiagramAt(root, {p.blocks.begin(), p.blocks.end() - 1}, item.where, text);
+    const std::string& name = p.blocks.back();
+    auto it = std::find_if(d.blocks.begin(), d.blocks.end(), [&](const BlockDescription& b) { return b.name == name; });
+    if (it == d.blocks.end()) FailAt(item.where, "remove: no block '" + name + "' in diagram '" + d.name + "'" + Closest(name, BlockNames(d)));
+    d.blocks.erase(it);
+    auto of = [&](const std::string& port) { return port.compare(0, name.size() + 1, name + ".") == 0; };
+    d.connections.erase(std::remove_if(d.connections.begin(), d.connections.end(),
+                                       [&](const ConnectionDescription& c) { return of(c.from) || of(c.to); }),
+                        d.connections.end());
+    for (ExportedInputDescription& e : d.inputs) e.to.erase(std::remove_if(e.to.begin(), e.to.end(), of), e.to.end());
+    d.inputs.erase(std::remove_if(d.inputs.begin(), d.inputs.end(),
+                                  [](const ExportedInputDescription& e) { return e.to.empty(); }),
+                   d.inputs.end());
+    d.outputs.erase(std::remove_if(d.outputs.begin(), d.outputs.end(),
+                                   [&](const ExportedOutputDescription& e) { return of(e.from); }),
+                    d.outputs.end());
+  }
+
+  static void Disconnect(DiagramDescription& root, const ConnectionDescription& c) {
+    const Located l = Locate(root, c);
+    if (l.exported_input) {
+      for (auto e = l.diagram->inputs.begin(); e != l.diagram->inputs.end(); ++e) {
+        if (e->name != l.from) continue;
+        auto t = std::find(e->to.begin(), e->to.end(), l.to);
+        if (t == e->to.end()) break;
+        e->to.erase(t);
+        if (e->to.empty()) l.diagram->inputs.erase(e);
+        return;
+      }
+      FailAt(c.where, "disconnect: diagram input '" + c.from + "' does not feed '" + c.to + "'");
+    }
+    auto it = std::find_if(l.diagram->connections.begin(), l.diagram->connections.end(),
+                           [&](const ConnectionDescription& x) { return x.from == l.from && x.to == l.to; });
+    if (it == l.diagram->connections.end()) FailAt(c.where, "disconnect: there is no connection '" + c.from + " -> " + c.to + "'");
+    l.diagram->connections.erase(it);
+  }
+
+  static void Connect(DiagramDescription& root, const ConnectionDescription& c) {
+    const Located l = Locate(root, c);
+    if (l.exported_input) {
+      for (ExportedInputDescription& e : l.diagram->inputs) {
+        if (e.name == l.from) {
+          e.to.push_back(l.to);
+          return;
+        }
+      }
+      l.diagram->inputs.push_back({l.from, {l.to}, c.where});
+      return;
+    }
+    l.diagram->connections.push_back({l.from, l.to, c.where});
+  }
+
+  static void Unexport(DiagramDescription& root, const YamlNode& item, bool input) {
+    const std::string text = Text(item, input ? "unexport_inputs" : "unexport_outputs");
+    const Path p = ParseAt(text, item.where);
+    if (p.member.empty() || !p.indices.empty()) FailAt(item.where, "name an exported port as diagram.port (the root's as .port), not '" + text + "'");
+    DiagramDescription& d = DiagramAt(root, p.blocks, item.where, text);
+    if (input) {
+      auto it = std::find_if(d.inputs.begin(), d.inputs.end(), [&](const auto& e) { return e.name == p.member; });
+      if (it == d.inputs.end()) FailAt(item.where, "diagram '" + d.name + "' exports no input '" + p.member + "'");
+      d.inputs.erase(it);
+    } else {
+      auto it = std::find_if(d.outputs.begin(), d.outputs.end(), [&](const auto& e) { return e.name == p.member; });
+      if (it == d.outputs.end()) FailAt(item.where, "diagram '" + d.name + "' exports no output '" + p.member + "'");
+      d.outputs.erase(it);
+    }
+  }
+
+  // {name: diagram.port, to: [diagram/block.port, ...]}
+  void ExportInputs(DiagramDescription& root, const YamlNode& item) {
+    Expect(item, YamlNode::Kind::kMap, "export_inputs entry");
+    CheckKeys(item, {"name", "to"}, "an export_inputs entry");
+    const YamlNode* name = item.Find("name");
+    const YamlNode* to = item.Find("to");
+    if (!name || !to) FailAt(item.where, "an export_inputs entry needs 'name' (diagram.port) and 'to'");
+    const Path p = ParseAt(Text(*name, "name"), name->where);
+    DiagramDescription& d = DiagramAt(root, p.blocks, name->where, name->value);
+    ExportedInputDescription in{p.member, {}, item.where};
+    std::vector<const YamlNode*> targets;
+    if (to->is_sequence()) {
+      for (const YamlNode& t : to->items) targets.push_back(&t);
+    } else {
+      targets.push_back(to);
+    }
+    for (const YamlNode* t : targets) in.to.push_back(Relative(*t, p.blocks));
+    AddExportedInput(d, std::move(in), item.where);
+  }
+
+  void ExportOutputs(DiagramDescription& root, const YamlNode& item) {
+    Expect(item, YamlNode::Kind::kMap, "export_outputs entry");
+    CheckKeys(item, {"name", "from"}, "an export_outputs entry");
+    const YamlNode* name = item.Find("name");
+    const YamlNode* from = item.Find("from");
+    if (!name || !from) FailAt(item.where, "an export_outputs entry needs 'name' (diagram.port) and 'from'");
+    const Path p = ParseAt(Text(*name, "name"), name->where);
+    DiagramDescription& d = DiagramAt(root, p.blocks, name->where, name->value);
+    AddExportedOutput(d, {p.member, Relative(*from, p.blocks), item.where}, item.where);
+  }
+
+  static void Repoint(DiagramDescription& root, const YamlNode& key, const YamlNode& value) {
+    const Path p = ParseAt(key.value, key.where);
+    DiagramDescription& d = DiagramAt(root, p.blocks, key.where, key.value);
+    for (ExportedOutputDescription& e : d.outputs) {
+      if (e.name == p.member) {
+        e.from = Relative(value, p.blocks);
+        e.where = value.where;
+        return;
+      }
+    }
+    FailAt(key.where, "repoint_outputs: diagram '" + d.name + "' exports no output '" + p.member + "'");
+  }
+
+  // "a/b/c.u" with diagram path {a, b} -> "c.u".
+  static std::string Relative(const YamlNode& n, const std::vector<std::string>& diagram) {
+    const std::string text = PortRef(n);
+    const Path p = ParsePath(text);
+    if (p.blocks.size() != diagram.size() + 1 || !std::equal(diagram.begin(), diagram.end(), p.blocks.begin())) {
+      FailAt(n.where, "port '" + text + "' is not a port of a block directly inside '" + Path{diagram, "", {}}.block_path() + "'");
+    }
+    return p.blocks.back() + "." + p.member;
+  }
+
+  void Add(DiagramDescription& root, const YamlNode& item) {
+    Expect(item, YamlNode::Kind::kMap, "an added block");
+    const YamlNode* name = item.Find("name");
+    if (!name) FailAt(item.where, "an added block needs a 'name' (its path: diagram/name)");
+    const Path p = ParseAt(Text(*name, "name"), name->where);
+    if (!p.member.empty() || !p.indices.empty() || p.blocks.empty()) FailAt(name->where, "an added block's name is a block path");
+    DiagramDescription& d = DiagramAt(root, {p.blocks.begin(), p.blocks.end() - 1}, name->where, name->value);
+    // Read it as a block named by its last path element.
+    YamlNode copy = item;
+    for (int k = 0; k < copy.map_size(); ++k) {
+      if (copy.key(k).value == "name") copy.items[2 * k + 1].value = p.blocks.back();
+    }
+    BlockDescription block = ReadBlock(copy, item.where.file);
+    if (d.FindBlock(block.name)) FailAt(item.where, "duplicate block name '" + block.name + "' in diagram '" + d.name + "'");
+    d.blocks.push_back(std::move(block));
+  }
+
+ public:
+  // `set:` and --set.
+  void SetFromNode(DiagramFile& file, const YamlNode& key, const YamlNode& value) {
+    const Path p = ParseAt(key.value, key.where);
+    if (p.member.empty() || p.blocks.empty()) FailAt(key.where, "set: '" + key.value + "' must name a parameter: block.parameter");
+    DiagramDescription& d = DiagramAt(file.diagram, {p.blocks.begin(), p.blocks.end() - 1}, key.where, key.value);
+    BlockDescription* block = d.FindBlock(p.blocks.back());
+    if (!block) {
+      FailAt(key.where, "set: path '" + key.value + "': no block '" + p.blocks.back() + "' in diagram '" + d.name + "'" +
+                            Closest(p.blocks.back(), BlockNames(d)));
+    }
+    if (block->is_diagram()) FailAt(key.where, "set: '" + p.blocks.back() + "' is a diagram; name one of its blocks");
+    SetParameterValue(*block, p.member, key.where, value, p.indices);
+  }
+
+ private:
+  void ReadSimulation(const YamlNode& n, SimulationDescription& s) {
+    Expect(n, YamlNode::Kind::kMap, "simulation");
+    CheckKeys(n, {"integrator", "rtol", "atol", "atol_by_path", "t_final", "state_limit", "initial_state", "max_step",
+                  "initial_step", "max_steps", "max_events", "max_bdf_order", "linear_solver", "band_upper",
+                  "band_lower", "max_nonlinear_iterations", "nonlinear_convergence_coefficient", "check_finite",
+                  "zeno_relative_interval", "check_crossing_direction"},
+              "simulation");
+    s.where = n.where;
+    SimulatorConfig& c = s.config;
+    for (int k = 0; k < n.map_size(); ++k) {
+      const std::string& key = n.key(k).value;
+      const YamlNode& v = n.value_at(k);
+      const std::string what = "simulation." + key;
+      if (key == "integrator") {
+        try {
+          c.integrator = IntegratorKindFromString(Text(v, what));
+        } catch (const Error& e) {
+          FailAt(v.where, e.what());
+        }
+      } else if (key == "rtol") {
+        c.rtol = FiniteNumber(v, what);
+      } else if (key == "atol") {
+        c.atol = FiniteNumber(v, what);
+      } else if (key == "atol_by_path") {
+        Expect(v, YamlNode::Kind::kMap, what);
+        c.atol_by_system.clear();
+        for (int j = 0; j < v.map_size(); ++j) c.atol_by_system.emplace_back(v.key(j).value, FiniteNumber(v.value_at(j), what + "." + v.key(j).value));
+      } else if (key == "t_final") {
+        s.t_final = FiniteNumber(v, what);
+      } else if (key == "state_limit") {
+        s.state_limit = Number(v, what);
+        if (!(s.state_limit >= 0)) FailAt(v.where, what + " must be >= 0 (0: no guard)");
+      } else if (key == "initial_state") {
+        Expect(v, YamlNode::Kind::kMap, what);
+        s.initial_state.clear();
+        for (int j = 0; j < v.map_size(); ++j) {
+          const std::vector<double> x = Numbers(v.value_at(j), what + "." + v.key(j).value);
+          s.initial_state.emplace_back(v.key(j).value, Eigen::Map<const Vector>(x.data(), static_cast<Eigen::Index>(x.size())));
+        }
+      } else if (key == "max_step") {
+        c.max_step = FiniteNumber(v, what);
+      } else if (key == "initial_step") {
+        c.initial_step = FiniteNumber(v, what);
+      } else if (key == "max_steps") {
+        c.max_steps = Integer(v, what, 1, 1L << 53);
+      } else if (key == "max_events") {
+        c.max_events = Integer(v, what, 1, 1L << 53);
+      } else if (key == "max_bdf_order") {
+        c.max_bdf_order = static_cast<int>(Integer(v, what, 1, 5));
+      } else if (key == "linear_solver") {
+        const std::string name = Text(v, what);
+        const std::vector<std::string> valid{"dense", "banded", "klu", "auto"};
+        if (name == "dense") c.linear_solver = LinearSolverKind::kDense;
+        else if (name == "banded") c.linear_solver = LinearSolverKind::kBanded;
+        else if (name == "klu") c.linear_solver = LinearSolverKind::kKlu;
+        else if (name == "auto") c.linear_solver = LinearSolverKind::kAuto;
+        else FailAt(v.where, what + " is '" + name + "'; valid: " + QuoteList(valid));
+      } else if (key == "band_upper") {
+        c.band_upper = static_cast<int>(Integer(v, what, -1, limits::kMaxVectorSize));
+      } else if (key == "band_lower") {
+        c.band_lower = static_cast<int>(Integer(v, what, -1, limits::kMaxVectorSize));
+      } else if (key == "max_nonlinear_iterations") {
+        c.max_nonlinear_iterations = static_cast<int>(Integer(v, what, 0, 1000000));
+      } else if (key == "nonlinear_convergence_coefficient") {
+        c.nonlinear_convergence_coefficient = FiniteNumber(v, what);
+      } else if (key == "check_finite") {
+        c.check_finite = Flag(v, what);
+      } else if (key == "zeno_relative_interval") {
+        c.zeno_relative_interval = FiniteNumber(v, what);
+      } else if (key == "check_crossing_direction") {
+        c.check_crossing_direction = Flag(v, what);
+      }
+    }
+  }
+
+  LogDescription ReadLog(const YamlNode& n) {
+    Expect(n, YamlNode::Kind::kMap, "log");
+    CheckKeys(n, {"period", "ports"}, "log");
+    LogDescription log;
+    log.where = n.where;
+    const YamlNode* period = n.Find("period");
+    const YamlNode* ports = n.Find("ports");
+    if (!period || !ports) FailAt(n.where, "log needs 'period' (seconds) and 'ports' (a list of port paths)");
+    log.period = FiniteNumber(*period, "log.period");
+    if (!(log.period > 0)) FailAt(period->where, "log.period must be > 0");
+    Expect(*ports, YamlNode::Kind::kSequence, "log.ports");
+    for (const YamlNode& p : ports->items) {
+      log.ports.push_back(PortPath(p, "a logged port"));
+      log.port_where.push_back(p.where);
+    }
+    return log;
+  }
+
+  static std::string PortPath(const YamlNode& n, const std::string& what) {
+    const std::string text = Text(n, what);
+    const Path p = ParseAt(text, n.where);
+    if (p.member.empty() || p.blocks.empty() || !p.indices.empty()) FailAt(n.where, what + " must be block/path.port, not '" + text + "'");
+    return text;
+  }
+
+  void ReadMetrics(const YamlNode& n, std::vector<MetricDescription>& metrics) {
+    Expect(n, YamlNode::Kind::kSequence, "metrics");
+    for (const YamlNode& m : n.items) {
+      Expect(m, YamlNode::Kind::kMap, "a metric");
+      CheckKeys(m, {"name", "kind", "of", "minus", "window", "components"}, "a metric");
+      MetricDescription d;
+      d.where = m.where;
+      const YamlNode* name = m.Find("name");
+      const YamlNode* kind = m.Find("kind");
+      const YamlNode* of = m.Find("of");
+      if (!name || !kind || !of) FailAt(m.where, "a metric needs 'name', 'kind' and 'of'");
+      d.name = Name(*name, "a metric's name");
+      const std::string k = Text(*kind, "kind");
+      const std::vector<std::string> kinds{"max", "min", "max_abs", "rms", "final"};
+      if (k == "max") d.kind = MetricDescription::Kind::kMax;
+      else if (k == "min") d.kind = MetricDescription::Kind::kMin;
+      else if (k == "max_abs") d.kind = MetricDescription::Kind::kMaxAbs;
+      else if (k == "rms") d.kind = MetricDescription::Kind::kRms;
+      else if (k == "final") d.kind = MetricDescription::Kind::kFinal;
+      else FailAt(kind->where, "metric kind '" + k + "' is not one of " + QuoteList(kinds) + Closest(k, kinds));
+      d.of = SignalPath(*of);
+      if (const YamlNode* minus = m.Find("minus")) d.minus = SignalPath(*minus);
+      if (const YamlNode* w = m.Find("window")) {
+        Expect(*w, YamlNode::Kind::kSequence, "window");
+        if (w->items.size() != 2) FailAt(w->where, "window is [t_begin, t_end]");
+        d.t_begin = Number(w->items[0], "window start");
+        d.t_end = Number(w->items[1], "window end");
+        if (!(d.t_begin <= d.t_end)) FailAt(w->where, "window start must not be after its end");
+      }
+      if (const YamlNode* c = m.Find("components")) {
+        const std::string v = Text(*c, "components");
+        if (v == "max") d.components = MetricDescription::Components::kMax;
+        else if (v == "each") d.components = MetricDescription::Components::kEach;
+        else FailAt(c->where, "components is 'max' (the max over the components) or 'each', not '" + v + "'");
+      }
+      auto same = std::find_if(metrics.begin(), metrics.end(), [&](const auto& x) { return x.name == d.name; });
+      if (same != metrics.end()) {
+        *same = d;  // a variant's metric replaces its base's of the same name
+      } else {
+        metrics.push_back(d);
+      }
+    }
+  }
+
+  static std::string SignalPath(const YamlNode& n) {
+    const std::string text = Text(n, "a signal");
+    const Path p = ParseAt(text, n.where);
+    if (p.member.empty() || p.blocks.empty() || p.indices.size() > 1) {
+      FailAt(n.where, "a signal is a logged port, optionally one entry: block/path.port or block/path.port[i]; not '" + text + "'");
+    }
+    return text;
+  }
+
+  const BlockRegistry& registry_;
+  std::vector<std::string> chain_, chain_names_;
+  std::vector<std::string> files_read_;
+};
+
+}  // namespace
+
+DiagramFile LoadDiagramFile(const std::string& path, const std::vector<ParameterSetting>& settings,
+                            const BlockRegistry& registry) {
+  Reader reader(registry);
+  DiagramFile file = reader.ReadFile(path, {path});
+  for (const ParameterSetting& s : settings) SetParameter(file, s, registry);
+  return file;
+}
+
+DiagramFile ParseDiagramFile(const std::string& text, const std::string& name, const BlockRegistry& registry) {
+  Reader reader(registry);
+  return reader.ReadText(text, name);
+}
+
+void SetParameter(DiagramFile& file, const ParameterSetting& setting, const BlockRegistry& registry,
+                  const SourcePosition& where) {
+  Reader reader(registry);
+  YamlNode key;
+  key.kind = YamlNode::Kind::kScalar;
+  key.value = setting.path;
+  key.where = where;
+  const std::string origin = where.ToString() + " " + setting.path;
+  YamlNode value = ParseYaml(setting.value, origin);
+  reader.SetFromNode(file, key, value);
+}
+
+}  // namespace blockwork::io
