@@ -13,6 +13,11 @@ option(BLOCKWORK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(BLOCKWORK_BUILD_EXAMPLES "Build the examples" ON)
 option(BLOCKWORK_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(BLOCKWORK_SANITIZE_THREAD "Build with ThreadSanitizer (scripts/test.sh builds the framework tests so)" OFF)
+# The diagram-file fuzz build (clang only, its own build folder): the
+# libraries the loader needs (framework, blocks, robot, io) instrumented for
+# libFuzzer under ASan + UBSan, and the fuzz target tests/fuzz/; no tests,
+# examples, benchmarks or diagrams (docs/hardening.md, "Fuzzing").
+option(BLOCKWORK_FUZZ "Build only the diagram-file loader and its libFuzzer target (clang)" OFF)
 # Debian 12's SUNDIALS has KLU. Without it the KLU tests accept the "built
 # without KLU" error, so scripts/test.sh requires it: a broken detection
 # fails the configure step instead of passing those tests vacuously.
@@ -37,6 +42,18 @@ endif()
 if(BLOCKWORK_SANITIZE_THREAD)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+endif()
+if(BLOCKWORK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BLOCKWORK_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  if(BLOCKWORK_SANITIZE OR BLOCKWORK_SANITIZE_THREAD)
+    message(FATAL_ERROR "BLOCKWORK_FUZZ brings its own sanitizers: leave BLOCKWORK_SANITIZE* off")
+  endif()
+  # Coverage instrumentation everywhere; only the fuzz target links libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 include(GNUInstallDirs)
@@ -106,7 +123,7 @@ target_compile_options(blockwork_robot PRIVATE ${BLOCKWORK_WARNINGS})
 target_precompile_headers(blockwork_robot REUSE_FROM blockwork_blocks)
 
 file(GLOB BLOCKWORK_DIAGRAMS_SOURCES CONFIGURE_DEPENDS diagrams/*.cc)
-if(BLOCKWORK_DIAGRAMS_SOURCES)
+if(BLOCKWORK_DIAGRAMS_SOURCES AND NOT BLOCKWORK_FUZZ)
   add_library(blockwork_diagrams ${BLOCKWORK_DIAGRAMS_SOURCES})
   add_library(blockwork::diagrams ALIAS blockwork_diagrams)
   set_target_properties(blockwork_diagrams PROPERTIES EXPORT_NAME diagrams OUTPUT_NAME blockwork_diagrams)
@@ -128,6 +145,10 @@ target_precompile_headers(blockwork_io REUSE_FROM blockwork_blocks)
 include(cmake/Install.cmake OPTIONAL)
 
 # ---- examples, tests, benchmarks --------------------------------------------
+if(BLOCKWORK_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 # enable_testing() first: examples/ registers tests too (the README's example,
 # the main job's figures), and add_test before it is silently ignored.
 if(BLOCKWORK_BUILD_TESTS)

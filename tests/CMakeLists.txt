@@ -16,7 +16,8 @@ list(SORT areas)
 list(REMOVE_ITEM areas framework)
 list(PREPEND areas framework)
 foreach(area IN LISTS areas)
-  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area} OR area STREQUAL "data" OR area STREQUAL "support" OR area STREQUAL "downstream")
+  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area} OR area STREQUAL "data" OR area STREQUAL "support" OR area STREQUAL "downstream"
+     OR area STREQUAL "fuzz")
     continue()
   endif()
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cc)
@@ -54,6 +55,9 @@ foreach(area IN LISTS areas)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)
 endforeach()
+
+# The diagram-file fuzz target's corpus, replayed as a test (tests/fuzz/).
+add_subdirectory(fuzz)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/extra.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/extra.cmake)
