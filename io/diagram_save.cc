@@ -4,6 +4,7 @@
 
 #include <blockwork/framework/atomic_file.h>
 #include <blockwork/io/numbers.h>
+#include <blockwork/io/yaml_text.h>
 
 #include <cmath>
 #include <sstream>
@@ -41,64 +42,7 @@ DiagramDescription DescribeDiagram(const Diagram& diagram, const BlockRegistry& 
 namespace {
 
 using Kind = BlockParameterSpec::Kind;
-
-// A scalar as YAML: plain when it cannot be read as anything else, else double-quoted.
-std::string Scalar(const std::string& s) {
-  bool plain = !s.empty();
-  for (char c : s) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                    c == '/' || c == '.' || c == '[' || c == ']';
-    if (!ok) plain = false;
-  }
-  if (plain) {
-    const char f = s.front();
-    plain = (f >= 'a' && f <= 'z') || (f >= 'A' && f <= 'Z') || f == '_';
-    for (const char* reserved : {"true", "false", "null", "yes", "no", "on", "off", "inf", "nan", "y", "n"}) {
-      std::string lower = s;
-      for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      if (lower == reserved) plain = false;
-    }
-    if (s.find('[') != std::string::npos) plain = false;
-  }
-  if (plain) return s;
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (c < 0x20) {
-          char buffer[8];
-          std::snprintf(buffer, sizeof(buffer), "\\x%02x", c);
-          out += buffer;
-        } else {
-          out += static_cast<char>(c);
-        }
-    }
-  }
-  return out + "\"";
-}
-
-std::string Number(double x) {
-  if (std::isinf(x)) return x > 0 ? ".inf" : "-.inf";
-  return FormatNumber(x);
-}
-
-std::string Numbers(const std::vector<double>& v) {
-  if (v.size() == 1) return Number(v[0]);
-  std::string out = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + Number(v[i]);
-  return out + "]";
-}
-
-std::string MatrixText(const std::vector<double>& v) {
-  const std::vector<double> data(v.begin() + 2, v.end());
-  std::string list = "[";
-  for (std::size_t i = 0; i < data.size(); ++i) list += (i ? ", " : "") + Number(data[i]);
-  return "{rows: " + Number(v[0]) + ", cols: " + Number(v[1]) + ", data: " + list + "]}";
-}
+using namespace yaml_text;
 
 class Writer {
  public:
@@ -141,21 +85,7 @@ class Writer {
       return;
     }
     out_ << indent << "    type: " << Scalar(b.type) << "\n";
-    if (b.numbers.empty() && b.strings.empty()) return;
-    out_ << indent << "    parameters:\n";
-    // In the type's declared order, then anything else (sorted).
-    const BlockType& type = registry_.Get(b.type);
-    for (const BlockParameterSpec& s : type.parameters) {
-      if (s.kind == Kind::kString) {
-        auto it = b.strings.find(s.key);
-        if (it != b.strings.end()) out_ << indent << "      " << s.key << ": " << Scalar(it->second) << "\n";
-      } else {
-        auto it = b.numbers.find(s.key);
-        if (it == b.numbers.end()) continue;
-        out_ << indent << "      " << s.key << ": "
-             << (s.kind == Kind::kMatrix ? MatrixText(it->second) : Numbers(it->second)) << "\n";
-      }
-    }
+    out_ << Parameters(b, indent + "    ", registry_);
   }
 
   void Simulation(const SimulationDescription& s) {
