@@ -125,7 +125,7 @@ void AddPlantSide(ClosedLoopAssembly& a) {
   b.Connect("torque_noise.y", "torque_sensor.u1");
 
   b.ExportInput(arm->get_input_port("u"), "u");
-  for (const char* name : {"q", "qd", "qdd", "theta", "thetad", "tau_j", "x", "xd", "xdd"})
+  for (const char* name : {"q", "qd", "qdd", "theta", "thetad", "tau_j", "x", "xd", "xdd", "tau_j_dot"})
     b.ExportOutput(arm->get_output_port(name), name);
   b.ExportOutput(contact->get_output_port("F_n"), "F_n");
   b.ExportOutput(contact->get_output_port("contact"), "contact");

@@ -82,3 +82,12 @@ endif()
 add_executable(paper_linearization paper_linearization.cc)
 target_link_libraries(paper_linearization PRIVATE blockwork::diagrams)
 target_compile_options(paper_linearization PRIVATE ${BLOCKWORK_WARNINGS})
+
+# The paper loop's diagram files, generated from its C++ build; ctest checks
+# that the shipped diagrams/paper/*.yaml are current.
+add_executable(paper_files paper_files.cc)
+target_link_libraries(paper_files PRIVATE blockwork::diagrams blockwork::io CLI11::CLI11)
+target_compile_options(paper_files PRIVATE ${BLOCKWORK_WARNINGS})
+if(BLOCKWORK_BUILD_TESTS)
+  add_test(NAME paper_files_current COMMAND paper_files --check ${PROJECT_SOURCE_DIR}/diagrams/paper)
+endif()

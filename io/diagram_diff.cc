@@ -301,11 +301,13 @@ std::string FormatVariantFile(const DiagramFile& base, const DiagramFile& varian
                        same->components == m.components;
     if (!equal) metrics.push_back(m);
   }
+  std::vector<std::string> dropped;
   for (const MetricDescription& m : base.metrics) {
     if (std::none_of(variant.metrics.begin(), variant.metrics.end(), [&](const auto& x) { return x.name == m.name; })) {
-      Cannot("metrics", "metric '" + m.name + "' dropped");
+      dropped.push_back(m.name);
     }
   }
+  List(out, "remove_metrics", dropped, false);
   if (!metrics.empty()) {
     DiagramFile f;
     f.metrics = metrics;

@@ -268,7 +268,7 @@ class Reader {
     if (base) {
       CheckKeys(root, {"blockwork", "base", "name", "remove", "disconnect", "unexport_inputs", "unexport_outputs",
                        "add", "connect", "export_inputs", "export_outputs", "repoint_outputs", "set", "simulation",
-                       "log", "metrics", "view"},
+                       "log", "metrics", "remove_metrics", "view"},
                 "a variant file (one with 'base')");
       CheckVersion(root);
       const std::string base_path = Resolve(Text(*base, "base"), file);
@@ -286,7 +286,17 @@ class Reader {
     out.path = file;
     if (const YamlNode* n = root.Find("simulation")) ReadSimulation(*n, out.simulation);
     if (const YamlNode* n = root.Find("log")) out.log = ReadLog(*n);
+    if (const YamlNode* n = root.Find("remove_metrics")) {
+      Expect(*n, YamlNode::Kind::kSequence, "remove_metrics");
+      for (const YamlNode& item : n->items) {
+        const std::string name = Text(item, "remove_metrics");
+        auto it = std::find_if(out.metrics.begin(), out.metrics.end(), [&](const auto& m) { return m.name == name; });
+        if (it == out.metrics.end()) FailAt(item.where, "remove_metrics: the base declares no metric '" + name + "'");
+        out.metrics.erase(it);
+      }
+    }
     if (const YamlNode* n = root.Find("metrics")) ReadMetrics(*n, out.metrics);
+    CheckMetricsAreLogged(out);
     if (const YamlNode* n = root.Find("set")) {
       Expect(*n, YamlNode::Kind::kMap, "set");
       for (int k = 0; k < n->map_size(); ++k) SetFromNode(out, n->key(k), n->value_at(k));
@@ -923,6 +933,22 @@ class Reader {
         *same = d;  // a variant's metric replaces its base's of the same name
       } else {
         metrics.push_back(d);
+      }
+    }
+  }
+
+  // A metric reads logged data: its ports must be in log.ports.
+  static void CheckMetricsAreLogged(const DiagramFile& file) {
+    for (const MetricDescription& m : file.metrics) {
+      for (const std::string* signal : {&m.of, &m.minus}) {
+        if (signal->empty()) continue;
+        Path p = ParsePath(*signal);
+        p.indices.clear();
+        const std::string port = p.ToString();
+        if (std::find(file.log.ports.begin(), file.log.ports.end(), port) == file.log.ports.end()) {
+          FailAt(m.where, "metric '" + m.name + "' reads '" + port + "', which the log section does not log" +
+                              Closest(port, file.log.ports));
+        }
       }
     }
   }

@@ -57,6 +57,14 @@ FlexibleJointArm::FlexibleJointArm(FlexibleJointArmParams params, std::string na
   DeclareCacheOutputPort("x", kinematics_, &ArmKinematics::x);  // views of the cache entry
   DeclareCacheOutputPort("xd", kinematics_, &ArmKinematics::xd);
   DeclareCacheOutputPort("xdd", acceleration_, &ArmAcceleration::xdd);
+  DeclareVectorOutputPort("tau_j_dot", 2, Feedthrough::None(), &FlexibleJointArm::CalcTauJDot);
+}
+
+void FlexibleJointArm::CalcTauJDot(const Context& c, VectorRef out) const {
+  // τ̇_j = K_j (θ̇ − q̇), entry by entry as the paper run's trace computes it.
+  const auto x = c.continuous_state();
+  out(0) = params_.Kj(0) * (x(6) - x(2));
+  out(1) = params_.Kj(1) * (x(7) - x(3));
 }
 
 double FlexibleJointArm::Energy(const Eigen::Ref<const Vector>& x) const {

@@ -8,7 +8,8 @@
 //
 // Inputs:  u (2, motor torques), F_s (2, force the tool applies to the
 //          environment; the environment pushes back with −F_s).
-// Outputs: q, qd, qdd, theta, thetad, tau_j, x, xd, xdd (2 each).
+// Outputs: q, qd, qdd, theta, thetad, tau_j, x, xd, xdd, tau_j_dot (2 each);
+//          tau_j_dot = τ̇_j = K_j (θ̇ − q̇), the rate the observer estimates.
 //          Only qdd and xdd read an input (F_s); all others are functions of
 //          the state. q̈ does not read u: u acts on θ̈, and q̈ sees the motors
 //          only through τ_j, which is state. q, qd, theta, thetad are views
@@ -96,6 +97,7 @@ class FlexibleJointArm final : public LeafSystem {
   void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;
   void CalcKinematics(const Context& c, ArmKinematics& k) const;
   void CalcAcceleration(const Context& c, ArmAcceleration& a) const;  // reads F_s and "kinematics"
+  void CalcTauJDot(const Context& c, VectorRef out) const;  // K_j (θ̇ − q̇), from the state
 
   FlexibleJointArmParams params_;
   InputPortIndex u_;
