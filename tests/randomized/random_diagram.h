@@ -97,6 +97,8 @@ class RandomBlock : public LeafSystem {
     }
     if (s_.num_states > 0) DeclareContinuousState(Vector::Zero(s_.num_states));
   }
+  /// The description it realizes (what a saver writes, tests/io/randomized_save_test.cc).
+  const RandomBlockSpec& spec() const { return s_; }
 
  private:
   void DoCalcTimeDerivatives(const Context& c, VectorRef xdot) const override {
