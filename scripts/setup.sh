@@ -6,6 +6,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libsundials-dev libboost-graph-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libyaml-cpp-dev
+  clang-14 libclang-rt-14-dev
   graphviz gnuplot-nox doxygen
 )
 missing=()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds and runs every test: a Release build, then the same suite under
 # AddressSanitizer + UndefinedBehaviorSanitizer in a separate build folder,
-# then the framework's tests under ThreadSanitizer.
+# then the framework's tests under ThreadSanitizer, then 30 s of fuzzing
+# of the diagram-file loader (scripts/fuzz.sh).
 #   scripts/test.sh          everything (what CI runs)
 #   scripts/test.sh --fast   Release build only, for everyday work
 set -euo pipefail
@@ -37,4 +38,8 @@ if [ "$fast" -eq 0 ]; then
   export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
   build-tsan/tests/framework_tests
   build-tsan/tests/simulator_tests
+
+  # The diagram-file loader under libFuzzer (clang-14, ASan + UBSan, its own
+  # build of only the libraries it needs), 30 s from tests/fuzz/corpus/.
+  scripts/fuzz.sh 30
 fi
