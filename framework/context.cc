@@ -17,7 +17,7 @@ Context::~Context() = default;
 namespace {
 // Summed in 64 bits: the caps are checked on the sums before anything is allocated.
 struct Totals {
-  long long xc = 0, xd = 0, params = 0, outputs = 0, abstract = 0, caches = 0;
+  long long xc = 0, xd = 0, params = 0, outputs = 0, abstract = 0, caches = 0, witnesses = 0;
   long long entries() const { return xc + xd + params + outputs; }
 };
 
@@ -34,6 +34,7 @@ Totals Count(const std::vector<const LeafSystem*>& leaves) {
     }
     t.abstract += static_cast<long long>(LeafSystemAccess::abstract_state_models(*leaf).size());
     t.caches += leaf->num_cache_entries();
+    t.witnesses += static_cast<long long>(leaf->witness_functions().size());
   }
   return t;
 }
@@ -47,12 +48,24 @@ void CheckTotals(const Totals& t, const std::string& who, const char* caller) {
                 " discrete states, " + std::to_string(t.params) + " parameters, " + std::to_string(t.outputs) +
                 " outputs), more than the limit of " + std::to_string(limits::kMaxContextEntries) +
                 " (limits::kMaxContextEntries)");
+  if (t.witnesses > limits::kMaxWitnesses)
+    throw Error(std::string(caller) + ": system '" + who + "' has " + std::to_string(t.witnesses) +
+                " witness functions, more than the limit of " + std::to_string(limits::kMaxWitnesses) +
+                " (limits::kMaxWitnesses)");
 }
 }  // namespace
 
 void internal::ContextAccess::CheckSize(const std::vector<const LeafSystem*>& leaves, const std::string& who,
                                         const char* caller) {
   CheckTotals(Count(leaves), who, caller);
+}
+
+long long internal::ContextAccess::Entries(const std::vector<const LeafSystem*>& leaves) {
+  return Count(leaves).entries();
+}
+
+long long internal::ContextAccess::Witnesses(const std::vector<const LeafSystem*>& leaves) {
+  return Count(leaves).witnesses;
 }
 
 std::unique_ptr<Context> internal::ContextAccess::CreateFor(const System& root) {

@@ -7,6 +7,8 @@
 
 namespace blockwork {
 
+using internal::ContextAccess;
+
 namespace {
 std::string Describe(const OutputPort& p) {
   return "output port '" + p.name() + "' of system '" + p.system().name() + "'";
@@ -97,6 +99,20 @@ void DiagramBuilder::AddSystemImpl(std::unique_ptr<System> system) {
   if (by_name_.count(system->name()) != 0)
     throw Error("AddSystem: diagram '" + name_ + "' already has a system named '" + system->name() +
                 "'; names must be unique (existing: " + QuoteList(GetSystemNames()) + ")");
+  // Build's size limits, checked as the systems come in: a builder fed from
+  // a file stops at the first system past a limit instead of making the rest.
+  const long long entries = entries_ + ContextAccess::Entries(system->leaves());
+  const long long witnesses = witnesses_ + ContextAccess::Witnesses(system->leaves());
+  if (entries > limits::kMaxContextEntries)
+    throw Error("AddSystem: diagram '" + name_ + "' with system '" + system->name() + "' would need " +
+                std::to_string(entries) + " numbers in a context, more than the limit of " +
+                std::to_string(limits::kMaxContextEntries) + " (limits::kMaxContextEntries)");
+  if (witnesses > limits::kMaxWitnesses)
+    throw Error("AddSystem: diagram '" + name_ + "' with system '" + system->name() + "' would have " +
+                std::to_string(witnesses) + " witness functions, more than the limit of " +
+                std::to_string(limits::kMaxWitnesses) + " (limits::kMaxWitnesses)");
+  entries_ = entries;
+  witnesses_ = witnesses;
   by_name_.emplace(system->name(), system.get());
   SetLive(*system, true);
   systems_.push_back(std::move(system));
@@ -279,6 +295,8 @@ void DiagramBuilder::RemoveSystem(const System& system) {
   exported_outputs_.erase(std::remove_if(exported_outputs_.begin(), exported_outputs_.end(),
                                          [&](const Diagram::ExportedOutput& e) { return &e.source->system() == &system; }),
                           exported_outputs_.end());
+  entries_ -= ContextAccess::Entries(system.leaves());
+  witnesses_ -= ContextAccess::Witnesses(system.leaves());
   by_name_.erase(system.name());  // before the system is destroyed
   SetLive(system, false);
   systems_.erase(std::find_if(systems_.begin(), systems_.end(), [&](const auto& s) { return s.get() == &system; }));

@@ -177,6 +177,10 @@ class DiagramBuilder {
   std::unordered_map<const void*, std::string> removed_;  // what was removed, by address: for messages
   std::unordered_map<const InputPort*, const OutputPort*> source_of_;
   std::unordered_map<const InputPort*, int> exported_input_of_;  // index in exported_inputs_
+  // What the systems added (and not removed) hold, for the limits of
+  // framework/limits.h: numbers of a context and witness functions.
+  long long entries_{0};
+  long long witnesses_{0};
 };
 
 }  // namespace blockwork

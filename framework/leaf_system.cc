@@ -247,6 +247,10 @@ void LeafSystem::AddPublish(double period, double offset, bool per_step, Context
 void LeafSystem::AddWitnessFunction(std::string name, CrossingDirection direction, WitnessGuard guard,
                                     ContextHandler handler, const Feedthrough* reads, std::vector<CacheIndex> caches) {
   const std::string what = "witness '" + name + "'";
+  if (witnesses_.size() >= static_cast<std::size_t>(limits::kMaxWitnesses))
+    throw Error("DeclareWitnessFunction: " + what + " would be witness function " +
+                std::to_string(witnesses_.size() + 1) + " of system '" + this->name() + "', more than the limit of " +
+                std::to_string(limits::kMaxWitnesses) + " (limits::kMaxWitnesses)");
   if (!guard) throw Error("DeclareWitnessFunction: " + what + " of system '" + this->name() + "' needs a guard function");
   WitnessDeclaration w;
   if (reads != nullptr) {

@@ -19,6 +19,12 @@ inline constexpr int kMaxPorts = 4096;
 /// Doubles of one context: every state, parameter and computed output of
 /// every leaf, summed in 64 bits (32 MiB).
 inline constexpr long long kMaxContextEntries = 1LL << 22;
+/// Witness functions (zero-crossing guards) of one system: a leaf's own
+/// (DeclareWitnessFunction), or a diagram's summed over its leaves. Each one
+/// costs a few hundred bytes in its block and an evaluation at every step,
+/// so a size that gives a witness per entry (a saturation of 2^20 entries)
+/// is refused here rather than taking gigabytes and seconds to make.
+inline constexpr int kMaxWitnesses = 1 << 16;
 /// Levels of diagrams nested in one another (a leaf in the root is level 1).
 inline constexpr int kMaxDiagramDepth = 1000;
 /// Bytes of a system, port or export name.

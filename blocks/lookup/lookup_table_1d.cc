@@ -54,11 +54,11 @@ LookupTable1D::LookupTable1D(const Vector& breakpoints, const Vector& values, st
   const int k = static_cast<int>(breakpoints_.size());
   const int first = clamp ? 0 : 1, last = clamp ? k - 1 : k - 2;
   const long long witnesses = zero_crossings_ ? static_cast<long long>(size_) * std::max(0, last - first + 1) : 0;
-  if (witnesses > limits::kMaxVectorSize) {
+  if (witnesses > limits::kMaxWitnesses) {
     block_checks::Throw(kind, this->name(), "zero_crossings",
                         "on with " + std::to_string(witnesses) + " witnesses (size times breakpoints)",
-                        "at most " + std::to_string(limits::kMaxVectorSize) +
-                            " (limits::kMaxVectorSize); switch zero_crossings off");
+                        "at most " + std::to_string(limits::kMaxWitnesses) +
+                            " (limits::kMaxWitnesses); switch zero_crossings off");
   }
 
   u_ = DeclareInputPort("u", size_);

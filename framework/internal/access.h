@@ -200,8 +200,12 @@ class ContextAccess {
   /// as CheckSize if it would be too large.
   static std::unique_ptr<Context> CreateFor(const System& root);
   /// Throws, naming `caller` and the diagram `who` (not yet built), if a
-  /// context of these leaves would hold more than limits::kMaxContextEntries numbers.
+  /// context of these leaves would hold more than limits::kMaxContextEntries
+  /// numbers, or the leaves have more than limits::kMaxWitnesses witness functions.
   static void CheckSize(const std::vector<const LeafSystem*>& leaves, const std::string& who, const char* caller);
+  /// What CheckSize counts of these leaves: the numbers of a context, and the witness functions.
+  static long long Entries(const std::vector<const LeafSystem*>& leaves);
+  static long long Witnesses(const std::vector<const LeafSystem*>& leaves);
   static Storage& storage(const Context& c) { return *c.storage_; }
   /// The root context of `c` (c itself for a root).
   static const Context& root(const Context& c) { return *c.root_; }

@@ -101,7 +101,7 @@ TEST(SizeLimits, AbsurdSizesAreRefusedBeforeTheyAreAllocated) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
 }
 
-TEST(SizeLimits, AContextOfMoreThanTheLimitIsRefusedAtBuild) {
+TEST(SizeLimits, AContextOfMoreThanTheLimitIsRefusedWhenTheSystemIsAdded) {
   // Four states of 2^20 entries fill the limit of 2^22 exactly; one more
   // output entry is one too many. (Each block allocates its 8 MiB default state.)
   class Big : public LeafSystem {
@@ -118,12 +118,68 @@ TEST(SizeLimits, AContextOfMoreThanTheLimitIsRefusedAtBuild) {
   DiagramBuilder full("full");
   for (int i = 0; i < 4; ++i) full.AddSystem<Big>("b" + std::to_string(i), 0);
   EXPECT_EQ(full.Build()->num_continuous_states(), 1 << 22);
+  // AddSystem refuses the system that crosses the limit (Build would), so a
+  // builder fed from a file stops there instead of making every block first.
   DiagramBuilder over("over");
   for (int i = 0; i < 3; ++i) over.AddSystem<Big>("b" + std::to_string(i), 0);
+  EXPECT_EQ(ErrorOf([&] { over.AddSystem<Big>("b3", 1); }),
+            "AddSystem: diagram 'over' with system 'b3' would need 4194305 numbers in a context, more than the limit "
+            "of 4194304 (limits::kMaxContextEntries)");
+  EXPECT_EQ(over.GetSystemNames().size(), 3u);
+  // A removed system no longer counts.
+  over.RemoveSystem("b2");
   over.AddSystem<Big>("b3", 1);
-  EXPECT_EQ(ErrorOf([&] { over.Build(); }),
-            "Build: system 'over' needs 4194305 numbers in a context (4194304 continuous states, 0 discrete states, 0 "
-            "parameters, 1 outputs), more than the limit of 4194304 (limits::kMaxContextEntries)");
+  EXPECT_EQ(over.Build()->num_continuous_states(), 3 << 20);
+  // A lone leaf past the limit: its context is refused, naming each part.
+  class Huge : public LeafSystem {
+   public:
+    Huge() : LeafSystem("huge") {
+      DeclareContinuousState(limits::kMaxVectorSize);
+      DeclareDiscreteState(Vector::Zero(limits::kMaxVectorSize));
+      DeclareNumericParameter("p", Vector::Zero(limits::kMaxVectorSize));
+      DeclareNumericParameter("q", Vector::Zero(limits::kMaxVectorSize));
+      DeclareVectorOutputPort("y", 1, Feedthrough::None(), [](const Context&, VectorRef y) { y.setZero(); });
+    }
+
+   private:
+    void DoCalcTimeDerivatives(const Context&, VectorRef xdot) const override { xdot.setZero(); }
+  };
+  EXPECT_EQ(ErrorOf([] { Huge().CreateDefaultContext(); }),
+            "CreateDefaultContext: system 'huge' needs 4194305 numbers in a context (1048576 continuous states, "
+            "1048576 discrete states, 2097152 parameters, 1 outputs), more than the limit of 4194304 "
+            "(limits::kMaxContextEntries)");
+}
+
+// A leaf with `n` witness functions on its input.
+class Witnessed : public LeafSystem {
+ public:
+  Witnessed(std::string name, int n) : LeafSystem(std::move(name)) {
+    const InputPortIndex u = DeclareInputPort("u", 1);
+    for (int i = 0; i < n; ++i) DeclareInputLevelWitness("w" + std::to_string(i), u, 0, i);
+  }
+};
+
+TEST(WitnessLimit, OneSystemAndOneDiagramHaveAtMostTheLimit) {
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(Witnessed("full", limits::kMaxWitnesses).witness_functions().size(), 65536u);
+  EXPECT_EQ(ErrorOf([] { Witnessed("over", limits::kMaxWitnesses + 1); }),
+            "DeclareWitnessFunction: witness 'w65536' would be witness function 65537 of system 'over', more than "
+            "the limit of 65536 (limits::kMaxWitnesses)");
+  // Summed over a diagram's leaves, nested diagrams included, when each is added.
+  DiagramBuilder inner("inner");
+  inner.AddSystem<Witnessed>("a", 40000);
+  inner.ExportInput(inner.GetInputPortByName("a.u"), "u");
+  DiagramBuilder top("top");
+  top.AddSystem(inner.Build());
+  EXPECT_EQ(ErrorOf([&] { top.AddSystem<Witnessed>("b", 30000); }),
+            "AddSystem: diagram 'top' with system 'b' would have 70000 witness functions, more than the limit of "
+            "65536 (limits::kMaxWitnesses)");
+  top.AddSystem<Witnessed>("b", 25536);
+  top.ExportInput(top.GetInputPortByName("inner.u"), "u");
+  top.ExportInput(top.GetInputPortByName("b.u"), "v");
+  EXPECT_EQ(top.Build()->leaves().size(), 2u);
+  // Refused in a fraction of what a witness per entry of 2^20 entries took (seconds, hundreds of MB).
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
 }
 
 TEST(DepthLimit, NestingBeyondTheLimitIsRefusedAtBuild) {
