@@ -330,9 +330,10 @@ class Reader {
     const YamlNode* blocks = map.Find("blocks");
     if (!blocks) FailAt(map.where, what + " has no 'blocks' list");
     Expect(*blocks, YamlNode::Kind::kSequence, "blocks");
+    std::set<std::string> names;  // not FindBlock per block: quadratic in a file of 10,000 blocks
     for (const YamlNode& b : blocks->items) {
       BlockDescription block = ReadBlock(b, file);
-      if (d.FindBlock(block.name)) FailAt(b.where, "duplicate block name '" + block.name + "' in " + what);
+      if (!names.insert(block.name).second) FailAt(b.where, "duplicate block name '" + block.name + "' in " + what);
       d.blocks.push_back(std::move(block));
     }
     if (const YamlNode* n = map.Find("connections")) ReadConnections(*n, d.connections);
