@@ -1,6 +1,7 @@
 #include <blockwork/diagrams/paper_run.h>
 
 #include <blockwork/framework/atomic_file.h>
+#include <blockwork/framework/guarded_run.h>
 
 #include <signal.h>
 #include <unistd.h>
@@ -28,12 +29,6 @@ namespace blockwork::diagrams {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string FormatTime(double t) {
-  std::ostringstream s;
-  s << std::setprecision(6) << t;
-  return s.str();
-}
 }  // namespace
 
 // ---- Trace ------------------------------------------------------------------------
@@ -83,17 +78,6 @@ std::vector<std::string> TraceColumns() {
 // ---- run -----------------------------------------------------------------------------
 
 namespace {
-
-// "controller/observer.x3" for entry i of the whole continuous state.
-std::string StateName(const Diagram& d, int i) {
-  const auto& leaves = d.leaves();
-  for (size_t k = 0; k < leaves.size(); ++k) {
-    const int off = d.continuous_state_offset(*leaves[k]);
-    const int n = leaves[k]->num_continuous_states();
-    if (i >= off && i < off + n) return leaves[k]->path_name() + "." + leaves[k]->continuous_state_name(i - off);
-  }
-  return "state " + std::to_string(i);
-}
 
 // The column layout: for each trace column, (signal name, entry) or a derived value.
 struct ColumnSource {
@@ -161,57 +145,34 @@ RunResult RunClosedLoop(const ClosedLoopOptions& options, const RunOptions& run,
   ClosedLoop loop = BuildClosedLoop(options, registry);  // build errors are programming errors: they throw
 
   Simulator sim(*loop.diagram, loop.options.simulator);
-  std::string guard_reason;
   auto last_print = wall0;
   bool printed = false;
-  const double limit = run.state_limit;
   const double t_final = run.t_final;
   const std::string label = run.label.empty() ? loop.options.variant : run.label;
 
+  GuardedRunOptions guarded;
+  guarded.state_limit = run.state_limit;
   long steps = 0;  // the simulator's statistics are final only after AdvanceTo
-  sim.set_monitor([&](const Context& context) {
-    const double t = context.time();
+  guarded.monitor = [&](const Context& context) {
     ++steps;
-    const auto x = context.continuous_state();
-    for (int i = 0; i < x.size(); ++i) {
-      if (!std::isfinite(x(i)) || std::abs(x(i)) > limit) {
-        std::ostringstream why;
-        why << "diverged at t = " << FormatTime(t) << " s: " << StateName(*loop.diagram, i) << " = " << x(i)
-            << " (guard: finite and |x| <= " << limit << ")";
-        guard_reason = why.str();
-        return MonitorStatus::Stop(guard_reason);
-      }
-    }
     if (run.progress) {
       const auto now = Clock::now();
       if (now - wall0 > std::chrono::seconds(1) && now - last_print > std::chrono::milliseconds(500)) {
         last_print = now;
         printed = true;
-        *run.progress << "\r[" << label << "] t = " << std::fixed << std::setprecision(3) << t << " / "
-                      << t_final << " s, " << steps << " steps, "
+        *run.progress << "\r[" << label << "] t = " << std::fixed << std::setprecision(3) << context.time()
+                      << " / " << t_final << " s, " << steps << " steps, "
                       << std::chrono::duration<double>(now - wall0).count() << " s wall" << std::flush;
         run.progress->unsetf(std::ios::fixed);
       }
     }
     return MonitorStatus::Continue();
-  });
-
-  try {
-    sim.Initialize();
-    const SimulationResult r = sim.AdvanceTo(t_final);
-    result.t_reached = r.t_final;
-    if (r.stopped_early) {
-      result.diverged = true;
-      result.status = r.stop_reason.empty() ? "stopped at t = " + FormatTime(r.t_final) + " s" : r.stop_reason;
-    } else {
-      result.completed = true;
-      result.status = "completed";
-    }
-  } catch (const std::exception& e) {
-    result.diverged = true;
-    result.t_reached = sim.get_context().time();
-    result.status = "solver failure at t = " + FormatTime(result.t_reached) + " s: " + e.what();
-  }
+  };
+  const GuardedRunOutcome outcome = RunGuarded(sim, t_final, guarded);
+  result.t_reached = outcome.t_reached;
+  result.status = outcome.message;
+  result.completed = outcome.ending == GuardedRunOutcome::Ending::kCompleted;
+  result.diverged = !result.completed;
   result.stats = sim.stats();
   if (printed && run.progress) *run.progress << "\n";
   if (loop.logger) result.trace = AssembleTrace(loop, loop.logger->GetLog(sim.get_context()));

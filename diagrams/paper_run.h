@@ -36,8 +36,8 @@ std::vector<std::string> TraceColumns();
 /// How RunClosedLoop runs: the horizon, the divergence guard, progress output.
 struct RunOptions {
   double t_final{10.0};  ///< the end time [s]
-  /// Divergence guard: stop when a continuous state is not finite or its
-  /// magnitude exceeds this.
+  /// Divergence guard (framework/guarded_run.h): stop when a continuous
+  /// state is not finite or its magnitude exceeds this; 0: no guard.
   double state_limit{1e6};
   /// Progress line on this stream (nullptr: silent), shown only once the
   /// run has taken more than a second of wall time.
@@ -51,7 +51,8 @@ struct RunResult {
   bool completed{false};  ///< reached t_final
   bool diverged{false};   ///< stopped by the guard or by a solver failure
   double t_reached{0.0};  ///< the time the run ended at [s]
-  /// "completed", "diverged at t = ... s: ..." or "solver failure at t = ... s: ...".
+  /// "completed", or how the run ended early (GuardedRunOutcome::message):
+  /// "diverged at t = ... s: ...", "solver failure at t = ... s: ...".
   std::string status;
   SimulatorStats stats;   ///< the simulator's statistics at the end of the run
   double wall_s{0.0};     ///< wall time of build, simulation and trace assembly [s]
