@@ -5,6 +5,7 @@
 #pragma once
 
 #include <blockwork/diagrams/paper_closed_loop.h>
+#include <blockwork/framework/run_directory.h>
 
 #include <iosfwd>
 #include <string>
@@ -93,35 +94,11 @@ Metrics ComputeMetrics(const Trace& trace);
 
 // ---- run directories (docs/hardening.md, "Run directories") ----
 
-/// A run's id: "<UTC time>-<pid>-<8 hex digits>", e.g.
-/// "20261222T031900Z-12345-9f3a1c07"; carried by metrics.json ("run_id"),
-/// metrics.md, ablations.md and the completion marker.
-std::string NewRunId();
-
-/// The completion marker of a run directory, written last.
-constexpr const char* kRunMarker = "run.json";
-
-/// The SHA-256 of `bytes` as 64 lowercase hex digits.
-std::string Sha256Hex(const std::string& bytes);
-
-/// Prepares `dir` for a new run: removes the previous run's marker first,
-/// then every file it listed and every file a run of paper_reproduction
-/// writes (in `dir` and in `dir/VARIANT/` for each built-in variant:
-/// trace.csv, metrics.*, diagram*.dot/svg, ablations.*, `figures/figNN_*`
-/// and `figures/ablation_*` (PNG, SVG)),
-/// and temporaries of processes that are gone. Other files are left alone.
-void ClearRunDirectory(const std::string& dir);
-
-/// Writes `dir`/run.json, atomically: `run_id`, `program`, the UTC time, and
-/// each of `files` (paths relative to `dir`) with its size and SHA-256 as
-/// read back from disk. Throws when a file cannot be read.
-void WriteRunMarker(const std::string& dir, const std::string& run_id, const std::string& program,
-                    const std::vector<std::string>& files);
-
-/// "" when `dir` holds one complete run: a marker naming a run id, every
-/// file it lists as listed (size, SHA-256), every metrics.json naming the
-/// same id, and no file a run writes (nor a temporary) that it does not
-/// list. Otherwise what is wrong, e.g. "no completion marker 'run.json'".
-std::string CheckRunDirectory(const std::string& dir);
+/// What a run of paper_reproduction writes, for ClearRunDirectory and
+/// CheckRunDirectory (framework/run_directory.h): in the run directory and
+/// in `DIR/VARIANT/` for each built-in variant, trace.csv, metrics.*,
+/// diagram*.dot/svg, ablations.*, and in their `figures/` the figures
+/// `figNN_*` and `ablation_*` (PNG, SVG).
+const RunDirectoryLayout& PaperRunLayout();
 
 }  // namespace blockwork::diagrams

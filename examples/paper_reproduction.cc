@@ -32,27 +32,17 @@
 #include <blockwork/diagrams/paper_run.h>
 #include <blockwork/framework/atomic_file.h>
 #include <blockwork/framework/graphviz.h>
+#include <blockwork/framework/helper_program.h>
 
 #include <CLI/CLI.hpp>
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <time.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
-#include <chrono>
 #include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <optional>
@@ -251,160 +241,6 @@ std::string HelpFooter(const VariantRegistry& registry) {
   return s.str();
 }
 
-/// Creates the folder `path` and its missing parents (like mkdir -p).
-/// Throws naming the folder that could not be made and the OS reason.
-void MakeDirs(const std::string& path) {
-  auto fail = [](const std::string& folder, int err) {
-    throw Error("cannot create folder '" + folder + "' (" + std::strerror(err) + ")");
-  };
-  std::string p;
-  std::stringstream ss(path);
-  std::string part;
-  if (!path.empty() && path[0] == '/') p = "/";
-  while (std::getline(ss, part, '/')) {
-    if (part.empty()) continue;
-    p += part;
-    // An existing non-folder in the middle makes the next mkdir fail (ENOTDIR).
-    if (mkdir(p.c_str(), 0755) != 0 && errno != EEXIST) fail(p, errno);
-    p += "/";
-  }
-  struct stat st {};
-  if (stat(path.c_str(), &st) != 0) fail(path, errno);
-  if (!S_ISDIR(st.st_mode)) fail(path, EEXIST);
-}
-
-// ---- signals and helper programs ------------------------------------------------------
-//
-// SIGINT and SIGTERM end the program with 128 + the signal after removing
-// every temporary file in progress (RemovePendingTemporaries: unlink(2)
-// only, async-signal-safe); the run folder then has no run.json, so it does
-// not pass for complete. A signal that was ignored when the program started
-// (nohup, a background job of a non-interactive shell) stays ignored. While
-// gnuplot or dot runs, the two signals are blocked and taken by RunHelper,
-// which stops the helper, removes its output and exits the same way (no
-// shell: std::system would ignore SIGINT while it waits).
-
-sigset_t g_handled;  // the signals the handler took over (the others keep their disposition)
-
-extern "C" void OnSignal(int sig) {
-  RemovePendingTemporaries();
-  ::_exit(128 + sig);
-}
-
-void InstallSignalHandlers() {
-  sigemptyset(&g_handled);
-  for (int sig : {SIGINT, SIGTERM}) {
-    struct sigaction old {};
-    if (::sigaction(sig, nullptr, &old) != 0 || old.sa_handler == SIG_IGN) continue;
-    struct sigaction sa {};
-    sa.sa_handler = OnSignal;
-    sigemptyset(&sa.sa_mask);
-    sigaddset(&sa.sa_mask, SIGINT);  // one handler at a time
-    sigaddset(&sa.sa_mask, SIGTERM);
-    if (::sigaction(sig, &sa, nullptr) == 0) sigaddset(&g_handled, sig);
-  }
-}
-
-/// Blocks the handled signals for a short step that must not be cut (moving
-/// finished figures into place); one that arrives meanwhile is delivered,
-/// and ends the program, when the step is over.
-class SignalsBlocked {
- public:
-  SignalsBlocked() { ::sigprocmask(SIG_BLOCK, &g_handled, &old_); }
-  ~SignalsBlocked() { ::sigprocmask(SIG_SETMASK, &old_, nullptr); }
-  SignalsBlocked(const SignalsBlocked&) = delete;
-  SignalsBlocked& operator=(const SignalsBlocked&) = delete;
-
- private:
-  sigset_t old_;
-};
-
-/// The full path of program `name` on $PATH, or "".
-std::string FindProgram(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  std::stringstream dirs(path ? path : "/usr/bin:/bin");
-  for (std::string dir; std::getline(dirs, dir, ':');) {
-    const std::string candidate = (dir.empty() ? "." : dir) + "/" + name;
-    struct stat st {};
-    if (::stat(candidate.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(candidate.c_str(), X_OK) == 0)
-      return candidate;
-  }
-  return "";
-}
-
-/// A path as a helper program's argument: never read as an option.
-std::string Arg(const std::string& path) { return !path.empty() && path[0] == '-' ? "./" + path : path; }
-
-/// Runs `program` (a full path) with `args` in folder `cwd` ("": this one),
-/// with SIGINT/SIGTERM at their defaults, and returns its exit status (-1
-/// if it could not run or did not exit normally). A SIGINT or SIGTERM that
-/// arrives meanwhile (or is pending, blocked by the caller) stops the helper
-/// (SIGTERM, then SIGKILL after 2 s), calls `on_interrupt` (remove the
-/// helper's output), removes the pending temporaries and exits with 128 +
-/// the signal. The signal mask is the caller's again on return.
-int RunHelper(const std::string& program, const std::vector<std::string>& args, const std::string& cwd,
-              const std::function<void()>& on_interrupt) {
-  std::vector<std::string> all = {program};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  sigset_t old;
-  ::sigprocmask(SIG_BLOCK, &g_handled, &old);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    // The child: the signals this program handles at their defaults and
-    // not blocked (the caller may block them), stdin from /dev/null.
-    sigset_t mask = old;
-    for (int sig : {SIGINT, SIGTERM})
-      if (sigismember(&g_handled, sig)) {
-        ::signal(sig, SIG_DFL);
-        sigdelset(&mask, sig);
-      }
-    ::sigprocmask(SIG_SETMASK, &mask, nullptr);
-    const int null = ::open("/dev/null", O_RDONLY);
-    if (null >= 0) ::dup2(null, 0);
-    if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(126);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  bool done = pid < 0;
-  while (!done) {
-    const timespec tick{0, 20 * 1000 * 1000};
-    siginfo_t info{};
-    const int sig = ::sigtimedwait(&g_handled, &info, &tick);
-    if (sig == SIGINT || sig == SIGTERM) {
-      ::kill(pid, SIGTERM);
-      const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-      while (::waitpid(pid, &status, WNOHANG) == 0) {
-        if (std::chrono::steady_clock::now() > give_up) {
-          ::kill(pid, SIGKILL);
-          ::waitpid(pid, &status, 0);
-          break;
-        }
-        const timespec pause{0, 5 * 1000 * 1000};
-        ::nanosleep(&pause, nullptr);
-      }
-      if (on_interrupt) on_interrupt();
-      RemovePendingTemporaries();
-      ::_exit(128 + sig);
-    }
-    const pid_t r = ::waitpid(pid, &status, WNOHANG);
-    done = r == pid || (r < 0 && errno != EINTR);
-  }
-  ::sigprocmask(SIG_SETMASK, &old, nullptr);
-  if (pid < 0 || !WIFEXITED(status)) return -1;
-  return WEXITSTATUS(status);
-}
-
-/// `text` as a gnuplot single-quoted string ('' stands for one quote).
-std::string GnuplotString(const std::string& text) {
-  std::string q = "'";
-  for (char c : text) q += (c == '\'') ? std::string("''") : std::string(1, c);
-  return q + "'";
-}
-
 std::string Num(double v, int precision = 6) {
   if (std::isnan(v)) return "null";
   std::ostringstream s;
@@ -420,17 +256,6 @@ std::string Md(double v, int precision = 4) { return std::isnan(v) ? "n/a" : Num
 constexpr double kStroke = 0.10;     // 2 A_x [m]: "errors of end-point motion under 0.5 %"
 constexpr double kForceScale = 2.0;  // |a_f| [N]: "the relevant error is less than 0.1 %"
 constexpr double kDelta = 0.1;       // δ [N m/s]: "less than the predefined accuracy"
-
-std::string JsonString(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (c == '\n') out += "\\n";
-    else if (static_cast<unsigned char>(c) < 0x20) out += ' ';
-    else out += c;
-  }
-  return out + "\"";
-}
 
 std::string StatsJson(const ErrorStats& s) {
   return "{\"max_all\": " + Num(s.max_all) + ", \"rms_all\": " + Num(s.rms_all) + ", \"max_1_10\": " +
@@ -535,45 +360,16 @@ void Figures(const Args& a, const std::string& gp, const std::string& vars, cons
     std::cerr << "note: gnuplot not found; no figures (install gnuplot-nox)\n";
     return;
   }
-  MakeDirs(dir + "/figures");
-  // From the new folder to the last move, SIGINT/SIGTERM are blocked: while
-  // gnuplot runs RunHelper takes them (and removes the folder), after that
-  // they end the program once the folder is gone.
-  const SignalsBlocked hold;
-  // gnuplot writes into a new folder of its own, as its working directory
-  // (outdir='.': no path is spliced into the commands its scripts build);
-  // each finished figure is then renamed into place.
-  std::string folder = dir + "/figures/.tmp." + std::to_string(::getpid()) + ".XXXXXX";
-  if (::mkdtemp(folder.data()) == nullptr)
-    throw Error("cannot create a folder in '" + dir + "/figures' (" + std::strerror(errno) + ")");
-  const std::string tmp = folder;
-  auto remove_tmp = [tmp] {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-  };
+  // outdir='.': gnuplot runs in a folder of its own, so no path is spliced
+  // into the commands its scripts build.
   const std::string script = fs::absolute(a.scripts + "/" + gp).string();
-  const int rc = RunHelper(gnuplot, {"-e", vars + "outdir='.'", Arg(script)}, tmp, remove_tmp);
-  if (rc != 0) {
-    // A failed script may leave half-written files: keep none of them.
-    std::cerr << "warning: gnuplot exited with status " << rc << " (" << script << "); no figures kept\n";
-    remove_tmp();
-    return;
-  }
-  std::vector<std::string> names;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(tmp, ec))
-    if (e.is_regular_file() && (e.path().extension() == ".png" || e.path().extension() == ".svg"))
-      names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  for (const std::string& name : names) {
-    fs::rename(fs::path(tmp) / name, fs::path(dir) / "figures" / name, ec);
-    if (ec) {
-      std::cerr << "warning: moving " << name << " out of " << tmp << " failed (" << ec.message() << ")\n";
-      continue;
-    }
-    written.push_back(rel + "figures/" + name);
-  }
-  remove_tmp();
+  const GnuplotFigures figures =
+      MakeFiguresWithGnuplot(gnuplot, {"-e", vars + "outdir='.'", ProgramArgument(script)}, dir + "/figures");
+  if (figures.exit_status != 0)
+    std::cerr << "warning: gnuplot exited with status " << figures.exit_status << " (" << script
+              << "); no figures kept\n";
+  for (const std::string& problem : figures.problems) std::cerr << "warning: " << problem << "\n";
+  for (const std::string& name : figures.names) written.push_back(rel + "figures/" + name);
 }
 
 /// Runs `variant` and writes its files into `dir`, adding each (as `rel` +
@@ -591,7 +387,7 @@ VariantOutcome RunVariant(const Args& a, const VariantRegistry& registry, const 
   }
   if (a.observer_atol) o.observer_atol = *a.observer_atol;  // ...unless told otherwise
   if (a.integrator) o.simulator.integrator = *a.integrator;
-  MakeDirs(dir);
+  CreateFolders(dir);
 
   // Diagram views first: they do not depend on the run. The views leave
   // out the trace logger (o.log = false) so they show the loop itself:
@@ -612,12 +408,8 @@ VariantOutcome RunVariant(const Args& a, const VariantRegistry& registry, const 
     if (!dot.empty()) {
       for (const char* name : {"diagram", "diagram_overview"}) {
         const std::string base = dir + "/" + name;
-        // dot writes into a registered temporary beside the target (removed
-        // on a signal), renamed into place when it succeeded.
-        PendingTemporary svg(base + ".svg", "dot");
-        const int rc = RunHelper(dot, {"-Tsvg", "-o", Arg(svg.path()), Arg(base + ".dot")}, "", nullptr);
+        const int rc = WriteSvgWithDot(dot, base + ".dot", base + ".svg");
         if (rc == 0) {
-          svg.Commit();
           written.push_back(rel + name + ".svg");
           continue;
         }
@@ -731,7 +523,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (!a.check.empty()) {
-    const std::string problem = CheckRunDirectory(a.check);
+    const std::string problem = CheckRunDirectory(a.check, PaperRunLayout());
     if (!problem.empty()) {
       std::cerr << kProgram << ": " << a.check << " is not one complete run: " << problem << "\n";
       return 1;
@@ -739,12 +531,12 @@ int main(int argc, char** argv) {
     std::cout << a.check << ": one complete run (" << kRunMarker << ")\n";
     return 0;
   }
-  InstallSignalHandlers();
+  InstallTerminationHandlers();
   const std::string run_id = NewRunId();
   try {
-    MakeDirs(a.out);
+    CreateFolders(a.out);
     // One run per folder: the previous run's marker and files go first.
-    ClearRunDirectory(a.out);
+    ClearRunDirectory(a.out, PaperRunLayout());
     std::cerr << kProgram << ": run " << run_id << " into " << a.out << "/\n";
     std::vector<std::string> written;
     bool ok = true;

@@ -1,7 +1,7 @@
 // Output paths that would write where nobody asked: an empty or all-blank
 // path (an unset shell variable, a stray quote) is an error of the atomic
 // writer, and nothing is created in the working directory.
-#include "test_folders.h"
+#include "support/test_folders.h"
 #include "support/error_of.h"
 #include <blockwork/framework/atomic_file.h>
 #include <blockwork/framework/types.h>

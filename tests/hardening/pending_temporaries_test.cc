@@ -1,7 +1,7 @@
 // The registry of temporaries in progress (framework/atomic_file.h): what a
 // program's signal handler calls to leave no temporary file behind, and the
 // library's promise to install no signal handler itself.
-#include "test_folders.h"
+#include "support/test_folders.h"
 #include "support/error_of.h"
 #include <blockwork/framework/atomic_file.h>
 #include <blockwork/framework/types.h>

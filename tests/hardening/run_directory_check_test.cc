@@ -1,8 +1,9 @@
-// The run-directory functions of diagrams/paper_run.h in-process: the
-// completion marker lists every file (size, SHA-256) under the run's id, the
-// check refuses any folder that does not hold exactly one run, and a new
-// run's clearing removes the previous run's files and nothing else.
-#include "test_folders.h"
+// The run-directory functions (framework/run_directory.h) with
+// paper_reproduction's layout (PaperRunLayout), in-process: the completion
+// marker lists every file (size, SHA-256) under the run's id, the check
+// refuses any folder that does not hold exactly one run, and a new run's
+// clearing removes the previous run's files and nothing else.
+#include "support/test_folders.h"
 #include <blockwork/diagrams/paper_run.h>
 #include <blockwork/framework/atomic_file.h>
 
@@ -48,82 +49,57 @@ std::vector<std::string> MakeRun(const fs::path& dir, const std::string& id) {
   return files;
 }
 
-TEST(RunDirectoryCheck, Sha256MatchesTheStandardVectors) {
-  EXPECT_EQ(Sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-  EXPECT_EQ(Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-  EXPECT_EQ(Sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
-            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-  EXPECT_EQ(Sha256Hex(std::string(1000000, 'a')), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
-  // Every padding case around the 56- and 64-byte boundaries is consistent
-  // (a different input, a different digest).
-  std::set<std::string> seen;
-  for (int n = 50; n < 140; ++n) seen.insert(Sha256Hex(std::string(n, 'x')));
-  EXPECT_EQ(seen.size(), 90u);
-}
-
-TEST(RunDirectoryCheck, RunIdsAreUniqueAndNameTimeAndProcess) {
-  const std::string a = NewRunId(), b = NewRunId();
-  EXPECT_NE(a, b);
-  // <yyyymmdd>T<hhmmss>Z-<pid>-<8 hex digits>
-  const std::string pid = std::to_string(::getpid());
-  ASSERT_EQ(a.size(), 16 + 1 + pid.size() + 1 + 8) << a;
-  for (size_t i : {0, 1, 2, 3, 4, 5, 6, 7, 9, 10, 11, 12, 13, 14}) EXPECT_TRUE(std::isdigit(a[i])) << a;
-  EXPECT_EQ(a.substr(8, 1) + a.substr(15, 2), "TZ-") << a;
-  EXPECT_EQ(a.substr(17, pid.size() + 1), pid + "-") << a;
-  EXPECT_EQ(a.find_first_not_of("0123456789abcdef", 18 + pid.size()), std::string::npos) << a;
-}
-
 TEST(RunDirectoryCheck, AWholeRunPasses) {
   const fs::path dir = Fresh("whole");
   MakeRun(dir, "run-1");
-  EXPECT_EQ(CheckRunDirectory(dir.string()), "");
+  EXPECT_EQ(CheckRunDirectory(dir.string(), PaperRunLayout()), "");
   // A file the program never writes (a user's note, an image of theirs
   // beside the figures) does not matter.
   Put(dir / "notes.txt", "mine\n");
   Put(dir / "nominal" / "figures" / "sketch.png", "mine");
-  EXPECT_EQ(CheckRunDirectory(dir.string()), "");
+  EXPECT_EQ(CheckRunDirectory(dir.string(), PaperRunLayout()), "");
 }
 
 TEST(RunDirectoryCheck, EveryWayOfMixingRunsIsRefused) {
   const fs::path dir = Fresh("mixed");
-  EXPECT_THAT(CheckRunDirectory(dir.string()), StartsWith("no completion marker 'run.json'"));
+  EXPECT_THAT(CheckRunDirectory(dir.string(), PaperRunLayout()), StartsWith("no completion marker 'run.json'"));
   MakeRun(dir, "run-1");
   // A file rewritten by another run (same size, other bytes).
   Put(dir / "nominal" / "trace.csv", "t,x\n0,2\n");
-  EXPECT_THAT(CheckRunDirectory(dir.string()), HasSubstr("'nominal/trace.csv' is not the file run run-1 wrote"));
+  EXPECT_THAT(CheckRunDirectory(dir.string(), PaperRunLayout()), HasSubstr("'nominal/trace.csv' is not the file run run-1 wrote"));
   MakeRun(dir, "run-1");
   Put(dir / "nominal" / "trace.csv", "t,x\n0,1\n0.001,1\n");
-  EXPECT_THAT(CheckRunDirectory(dir.string()), HasSubstr("'nominal/trace.csv' has 16 bytes; run run-1 wrote 8"));
+  EXPECT_THAT(CheckRunDirectory(dir.string(), PaperRunLayout()), HasSubstr("'nominal/trace.csv' has 16 bytes; run run-1 wrote 8"));
   // A metrics.json of another run, listed as if it were this run's.
   std::vector<std::string> files = MakeRun(dir, "run-1");
   Put(dir / "no_observer" / "metrics.json", "{\n  \"run_id\": \"run-2\"\n}\n");
   WriteRunMarker(dir.string(), "run-1", "test", files);
-  EXPECT_THAT(CheckRunDirectory(dir.string()),
+  EXPECT_THAT(CheckRunDirectory(dir.string(), PaperRunLayout()),
               HasSubstr("'no_observer/metrics.json' is from run 'run-2', the marker names run run-1"));
   // A listed file gone.
   MakeRun(dir, "run-1");
   fs::remove(dir / "ablations.md");
-  EXPECT_THAT(CheckRunDirectory(dir.string()), HasSubstr("'ablations.md' of run run-1 is missing"));
+  EXPECT_THAT(CheckRunDirectory(dir.string(), PaperRunLayout()), HasSubstr("'ablations.md' of run run-1 is missing"));
   // A file a run writes, not listed (left by another run).
   MakeRun(dir, "run-1");
   Put(dir / "nominal" / "figures" / "fig05_force.svg", "<svg/>");
-  EXPECT_THAT(CheckRunDirectory(dir.string()), HasSubstr("'nominal/figures/fig05_force.svg' is not listed"));
+  EXPECT_THAT(CheckRunDirectory(dir.string(), PaperRunLayout()), HasSubstr("'nominal/figures/fig05_force.svg' is not listed"));
   fs::remove(dir / "nominal" / "figures" / "fig05_force.svg");
   Put(dir / "metrics.md", "# Metrics\n");
-  EXPECT_THAT(CheckRunDirectory(dir.string()), HasSubstr("'metrics.md' is not listed"));
+  EXPECT_THAT(CheckRunDirectory(dir.string(), PaperRunLayout()), HasSubstr("'metrics.md' is not listed"));
   fs::remove(dir / "metrics.md");
   // A temporary file: a run in progress, or one that was killed.
   Put(dir / "nominal" / ".trace.csv.tmp.123.456", "partial");
-  EXPECT_THAT(CheckRunDirectory(dir.string()), HasSubstr("'nominal/.trace.csv.tmp.123.456' is a temporary file"));
+  EXPECT_THAT(CheckRunDirectory(dir.string(), PaperRunLayout()), HasSubstr("'nominal/.trace.csv.tmp.123.456' is a temporary file"));
   fs::remove(dir / "nominal" / ".trace.csv.tmp.123.456");
-  EXPECT_EQ(CheckRunDirectory(dir.string()), "");
+  EXPECT_EQ(CheckRunDirectory(dir.string(), PaperRunLayout()), "");
   // A marker without an id, or listing a path outside the folder.
   Put(dir / "run.json", "{\n  \"files\": []\n}\n");
-  EXPECT_THAT(CheckRunDirectory(dir.string()), HasSubstr("'run.json' names no run id"));
+  EXPECT_THAT(CheckRunDirectory(dir.string(), PaperRunLayout()), HasSubstr("'run.json' names no run id"));
   Put(dir / "run.json",
       "{\n  \"run_id\": \"x\",\n  \"files\": [\n    {\"path\": \"../escape\", \"size\": 0, \"sha256\": \"" +
           std::string(64, '0') + "\"}\n  ]\n}\n");
-  EXPECT_THAT(CheckRunDirectory(dir.string()), HasSubstr("lists '../escape', outside the folder"));
+  EXPECT_THAT(CheckRunDirectory(dir.string(), PaperRunLayout()), HasSubstr("lists '../escape', outside the folder"));
 }
 
 TEST(RunDirectoryCheck, TheMarkerListsOnlyPlainPathsInsideTheFolder) {
@@ -150,11 +126,11 @@ TEST(RunDirectoryCheck, ClearingRemovesThePreviousRunAndNothingElse) {
   for (const std::string& f :
        std::vector<std::string>{"notes.txt", "nominal/my_analysis.py", "figures/README", "figures/logo.png", live})
     Put(dir / f, "keep");
-  ClearRunDirectory(dir.string());
+  ClearRunDirectory(dir.string(), PaperRunLayout());
   EXPECT_EQ(test::SortedEntries(dir, true), (std::vector<std::string>{live, "figures", "figures/README", "figures/logo.png", "nominal",
                                             "nominal/my_analysis.py", "notes.txt"}));
   // Twice is the same as once.
-  ClearRunDirectory(dir.string());
+  ClearRunDirectory(dir.string(), PaperRunLayout());
   EXPECT_TRUE(fs::exists(dir / "notes.txt"));
 }
 

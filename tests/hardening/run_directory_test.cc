@@ -10,7 +10,7 @@
 // The program is $BLOCKWORK_PAPER_REPRODUCTION, else
 // <build>/examples/paper_reproduction; the tests are skipped without it
 // (builds with examples off).
-#include "test_folders.h"
+#include "support/test_folders.h"
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

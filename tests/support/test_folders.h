@@ -1,4 +1,4 @@
-// Scratch folders of the hardening tests, under the build tree.
+// Scratch folders of the tests that write files, under the build tree.
 #pragma once
 
 #include <algorithm>
