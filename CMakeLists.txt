@@ -124,6 +124,16 @@ target_link_libraries(blockwork_io PUBLIC blockwork_robot PRIVATE yaml-cpp)
 target_compile_options(blockwork_io PRIVATE ${BLOCKWORK_WARNINGS})
 target_precompile_headers(blockwork_io REUSE_FROM blockwork_blocks)
 
+# The blockwork command (tools/; docs/diagram-files.md): the only place that
+# sees CLI11 (Debian libcli11-dev, header-only). Installed with the libraries.
+find_package(CLI11 CONFIG REQUIRED)
+file(GLOB BLOCKWORK_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cc)
+add_executable(blockwork ${BLOCKWORK_TOOL_SOURCES})
+target_link_libraries(blockwork PRIVATE blockwork::io CLI11::CLI11)
+target_compile_options(blockwork PRIVATE ${BLOCKWORK_WARNINGS})
+target_compile_definitions(blockwork PRIVATE BLOCKWORK_VERSION="${PROJECT_VERSION}")
+install(TARGETS blockwork RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 # ---- install + package config ----------------------------------------------
 include(cmake/Install.cmake OPTIONAL)
 

@@ -92,6 +92,8 @@ class PreparedRun {
   double t_final() const { return t_final_; }
   /// The built diagram (with the loggers of the file's log section).
   const Diagram& diagram() const { return *built_.diagram; }
+  /// The built diagram and its logged ports.
+  const BuiltDiagram& built() const { return built_; }
 
   /// Simulates to t_final (once; a second call throws) with the divergence
   /// guard when simulation.state_limit > 0, and evaluates the metrics.

@@ -55,6 +55,13 @@ foreach(area IN LISTS areas)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)
 endforeach()
 
+# tests/tools/ runs the built blockwork command, built with it.
+if(TARGET tools_tests)
+  target_compile_definitions(tools_tests PRIVATE BLOCKWORK_PROGRAM="$<TARGET_FILE:blockwork>")
+  target_link_libraries(tools_tests PRIVATE util)  # forkpty: a terminal for the progress bar
+  add_dependencies(tools_tests blockwork)
+endif()
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/extra.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/extra.cmake)
 endif()

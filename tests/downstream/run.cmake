@@ -5,6 +5,11 @@ execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK}
 if(r)
   message(FATAL_ERROR "cmake --install failed (${r})")
 endif()
+# The blockwork command is installed with the libraries and runs from the prefix.
+execute_process(COMMAND ${WORK}/prefix/bin/blockwork version RESULT_VARIABLE r OUTPUT_VARIABLE out)
+if(r OR NOT out MATCHES "^blockwork [0-9]+\\.[0-9]+\\.[0-9]+\n$")
+  message(FATAL_ERROR "the installed blockwork command failed (${r}): ${out}")
+endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/downstream -B ${WORK}/build
                         -DCMAKE_PREFIX_PATH=${WORK}/prefix -DCMAKE_BUILD_TYPE=Release ${EXTRA_FLAGS}
                 RESULT_VARIABLE r)

@@ -1,0 +1,35 @@
+// The progress bar of `blockwork run`: one line on a terminal, redrawn in
+// place, with the simulated time, the steps and the estimated time left.
+#pragma once
+
+#include <blockwork/io/run.h>
+
+#include <string>
+
+namespace blockwork::tools {
+
+/// The bar's text for `p`, `width` characters of bar:
+/// "t = 1.25 / 10 s [###-------------]  12%  340 steps  ETA 3 s".
+/// The ETA assumes the rest of the run goes at the pace so far; "ETA ?"
+/// before any time has passed.
+std::string FormatProgress(const io::RunProgress& p, int width = 24);
+
+/// Draws FormatProgress on stderr (carriage return, line erased after it)
+/// when stderr is a terminal; nothing otherwise (a pipe or a file gets no
+/// progress output).
+class ProgressBar {
+ public:
+  ProgressBar();
+  /// True when stderr is a terminal (isatty).
+  bool enabled() const { return enabled_; }
+  /// Redraws the line.
+  void Show(const io::RunProgress& p);
+  /// Erases the line, if one was drawn.
+  void Clear();
+
+ private:
+  bool enabled_{false};
+  bool drawn_{false};
+};
+
+}  // namespace blockwork::tools
