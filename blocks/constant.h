@@ -29,6 +29,9 @@ class Constant final : public LeafSystem {
   ParameterIndex value_parameter() const { return value_; }
   /// The output size n.
   int size() const { return size_; }
+  /// The value the block was built with (the "value" parameter of a default
+  /// context; a context may hold another).
+  const Vector& value() const { return default_numeric_parameter(value_); }
 
  private:
   int size_;

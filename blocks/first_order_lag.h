@@ -48,6 +48,11 @@ class FirstOrderLag final : public LeafSystem {
   int size() const { return size_; }
   /// Whether an initialization event sets x(t0) = u(t0).
   bool start_at_rest() const { return start_at_rest_; }
+  /// The time constants the block was built with (the "tau" parameter of a
+  /// default context; a context may hold others).
+  const Vector& tau() const { return default_numeric_parameter(tau_); }
+  /// The default x(t0) (size n), as built.
+  const Vector& initial_value() const { return default_continuous_state(); }
 
  private:
   void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;

@@ -36,6 +36,13 @@ class Gain final : public LeafSystem {
   ParameterIndex gain_parameter() const { return gain_; }
   /// True for the scalar form (y = k u).
   bool is_scalar() const { return scalar_; }
+  /// The gain the block was built with (a context may hold another), in
+  /// SetGain's shape: K (p x m), or the scalar form's k (1 x 1). A view.
+  Eigen::Map<const Matrix> default_gain() const {
+    const Vector& stored = default_numeric_parameter(gain_);  // column-major, as Matrix
+    return scalar_ ? Eigen::Map<const Matrix>(stored.data(), 1, 1)
+                   : Eigen::Map<const Matrix>(stored.data(), rows_, cols_);
+  }
   /// m, the size of u.
   int input_size() const { return cols_; }
   /// p, the size of y.

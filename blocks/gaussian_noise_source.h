@@ -60,6 +60,9 @@ class GaussianNoiseSource final : public LeafSystem {
   std::uint64_t seed() const { return seed_; }
   /// The output size n.
   int size() const { return size_; }
+  /// The standard deviations the block was built with (the "std" parameter
+  /// of a default context; a context may hold others).
+  const Vector& std_dev() const { return default_numeric_parameter(std_); }
 
   /// The standard normal z(seed, k, i) used for sample k, entry i.
   static double StandardNormal(std::uint64_t seed, std::uint64_t k, std::uint64_t i);

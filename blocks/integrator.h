@@ -31,6 +31,8 @@ class Integrator final : public LeafSystem {
   OutputPortIndex y() const { return y_; }
   /// The state size n.
   int size() const { return size_; }
+  /// The default x(t0) the block was built with (size n).
+  const Vector& initial_value() const { return default_continuous_state(); }
 
  private:
   void Init(const Vector& initial_value);

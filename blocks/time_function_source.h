@@ -47,6 +47,9 @@ class TimeFunctionSource final : public LeafSystem {
   OutputPortIndex y() const { return y_; }
   /// The output size n.
   int size() const { return size_; }
+  /// The writing form's f (empty for the returning form): a caller can ask
+  /// it for its target, as IsClock (blocks/sources/clock.h) does.
+  const WritingFunction& writing_function() const { return writing_; }
 
  private:
   void Init(std::vector<double> breakpoints);

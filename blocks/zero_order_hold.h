@@ -37,6 +37,8 @@ class ZeroOrderHold final : public LeafSystem {
   double period() const { return period_; }
   /// The first sample time [s].
   double offset() const { return offset_; }
+  /// The output before the first sample (size n), as built.
+  const Vector& initial_value() const { return default_discrete_state(); }
 
  private:
   void Init(const Vector& initial_value);

@@ -198,6 +198,13 @@ const std::string& LeafSystem::numeric_parameter_name(ParameterIndex index) cons
   return parameters_[index].name;
 }
 
+const Vector& LeafSystem::default_numeric_parameter(ParameterIndex index) const {
+  if (index < 0 || index >= num_numeric_parameters())
+    throw Error("default_numeric_parameter: system '" + path_name() + "' has no parameter with index " +
+                std::to_string(int(index)) + " (it has " + std::to_string(num_numeric_parameters()) + ")");
+  return parameters_[index].default_value;
+}
+
 ParameterIndex LeafSystem::GetParameterIndex(const std::string& name) const {
   std::vector<std::string> names;
   for (size_t i = 0; i < parameters_.size(); ++i) {

@@ -155,6 +155,19 @@ class LeafSystem : public System {
   /// Throws if `name` is not a valid system name (see System).
   explicit LeafSystem(std::string name);
 
+  // What the block was built with, for its own accessors (the initial value
+  // a saver writes, say); users read a default context instead.
+
+  /// The continuous state a default context starts with, as declared (empty
+  /// without continuous state).
+  const Vector& default_continuous_state() const { return default_xc_; }
+  /// The discrete state a default context starts with, as declared (empty
+  /// without discrete state).
+  const Vector& default_discrete_state() const { return default_xd_; }
+  /// The value numeric parameter `index` has in a default context, as
+  /// declared (a context may hold another); a bad index throws.
+  const Vector& default_numeric_parameter(ParameterIndex index) const;
+
   /// An input port; an empty name becomes "u<k>".
   InputPortIndex DeclareInputPort(std::string name, int size);
   /// An output port; an empty name becomes "y<k>". `feedthrough` says which

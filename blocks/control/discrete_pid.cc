@@ -87,6 +87,10 @@ DiscretePid::DiscretePid(double kp, double ki, double kd, int size, double perio
     : DiscretePid(block_checks::Repeated(kKind, name, kp, size), Vector::Constant(std::max(size, 0), ki),
                   Vector::Constant(std::max(size, 0), kd), period, name, std::move(options)) {}
 
+ConstVectorMap DiscretePid::initial_integral() const {
+  return ConstVectorMap(default_discrete_state().data() + kI * size_, size_);
+}
+
 Vector DiscretePid::integral(const Context& context) const {
   return block_checks::OwnContext(*this, context).discrete_state().segment(kI * size_, size_);
 }

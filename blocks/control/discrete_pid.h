@@ -127,6 +127,8 @@ class DiscretePid final : public LeafSystem {
   DiscretePidAntiWindup anti_windup() const { return anti_windup_; }
   /// The vector size n.
   int size() const { return size_; }
+  /// I_0 (size n), as built.
+  ConstVectorMap initial_integral() const;
   /// The integral term I_k (the state after the last tick) of `context`
   /// (this block's context or a root context holding it).
   Vector integral(const Context& context) const;

@@ -91,6 +91,8 @@ class PidController final : public LeafSystem {
   bool zero_crossings() const { return zero_crossings_; }
   /// The vector size n.
   int size() const { return size_; }
+  /// The default I(t0) (size n), as built.
+  ConstVectorMap initial_integral() const { return ConstVectorMap(default_continuous_state().data(), size_); }
   /// The unsaturated control u_i = kp e + I + D of entry i in `context`
   /// (this block's context or a root context holding it).
   double unsaturated(const Context& context, int i) const;

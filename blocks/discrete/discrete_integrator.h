@@ -89,6 +89,8 @@ class DiscreteIntegrator final : public LeafSystem {
   const Vector& upper() const { return upper_; }
   /// The vector size n.
   int size() const { return size_; }
+  /// y before and at the first tick (size n), as built.
+  ConstVectorMap initial_value() const { return ConstVectorMap(default_discrete_state().data(), size_); }
 
  private:
   void CalcY(const Context& context, VectorRef y) const;

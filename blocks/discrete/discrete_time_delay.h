@@ -52,6 +52,11 @@ class DiscreteTimeDelay final : public LeafSystem {
   int delay_steps() const { return steps_; }
   /// The vector size n.
   int size() const { return size_; }
+  /// The past samples the block starts with, size * delay_steps entries,
+  /// oldest first (the full form of the constructor's initial_history).
+  ConstVectorMap initial_history() const {
+    return ConstVectorMap(default_discrete_state().data() + size_, size_ * steps_);
+  }
 
  private:
   void CalcY(const Context& context, VectorRef y) const;

@@ -51,6 +51,8 @@ class UnitDelay final : public LeafSystem {
   double offset() const { return offset_; }
   /// The vector size n.
   int size() const { return size_; }
+  /// The output until the second tick (size n), as built.
+  ConstVectorMap initial_value() const { return ConstVectorMap(default_discrete_state().data(), size_); }
 
  private:
   void Init(const Vector& initial_value);

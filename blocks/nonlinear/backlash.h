@@ -61,6 +61,8 @@ class Backlash final : public LeafSystem {
   const Vector& width() const { return width_; }
   /// Whether the block declares its witnesses on engagement.
   bool zero_crossings() const { return zero_crossings_; }
+  /// y(t0) before u pushes it (size n), as built.
+  const Vector& initial_output() const { return default_discrete_state(); }
 
  private:
   void CalcY(const Context& context, VectorRef y) const;

@@ -60,6 +60,8 @@ class MinMax final : public LeafSystem {
   MinMaxFunction function() const { return function_; }
   /// The number of inputs.
   int num_inputs() const { return static_cast<int>(inputs_.size()); }
+  /// The size of each input.
+  int size() const { return size_; }
   /// Whether the block declares its witnesses on the lead.
   bool zero_crossings() const { return zero_crossings_; }
 

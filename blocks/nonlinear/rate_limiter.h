@@ -65,6 +65,8 @@ class RateLimiter final : public LeafSystem {
   const Vector& tau() const { return tau_; }
   /// Whether the block declares its witnesses on the rate limits.
   bool zero_crossings() const { return zero_crossings_; }
+  /// The default y(t0) (size n), as built.
+  const Vector& initial_value() const { return default_continuous_state(); }
 
  private:
   void DoCalcTimeDerivatives(const Context& context, VectorRef derivatives) const override;

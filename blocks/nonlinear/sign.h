@@ -28,6 +28,8 @@ class Sign final : public LeafSystem {
   OutputPortIndex y() const { return y_; }
   /// Whether the block declares its witnesses at u_i = 0.
   bool zero_crossings() const { return zero_crossings_; }
+  /// The size n of u and y.
+  int size() const { return get_input_port(u_).size(); }
 
  private:
   void CalcY(const Context& context, VectorRef y) const;

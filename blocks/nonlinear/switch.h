@@ -69,6 +69,10 @@ class Switch final : public LeafSystem {
   double threshold() const { return threshold_; }
   /// Whether the block declares its witnesses on the control.
   bool zero_crossings() const { return zero_crossings_; }
+  /// The size of u0, u1 and y.
+  int size() const { return get_input_port(u0_).size(); }
+  /// The size of the control: 1 (one choice for all entries) or size().
+  int control_size() const { return get_input_port(control_).size(); }
 
  private:
   void CalcY(const Context& context, VectorRef y) const;

@@ -23,4 +23,10 @@ namespace blockwork {
 /// Clock). Throws blockwork::Error for an invalid name.
 std::unique_ptr<TimeFunctionSource> MakeClock(std::string name = "clock");
 
+/// True when `source` is a clock that MakeClock made (its writing function
+/// is the clock's own, its size 1, no breakpoints): how the registry's
+/// `clock` type tells a clock, which it can save, from any other
+/// TimeFunctionSource, whose function it cannot.
+bool IsClock(const TimeFunctionSource& source);
+
 }  // namespace blockwork

@@ -100,6 +100,10 @@ class TrajectorySource final : public LeafSystem {
   Interpolation interpolation() const { return options_.interpolation; }
   /// The cubic's end condition (not used by linear and pchip).
   EndCondition end_condition() const { return options_.end_condition; }
+  /// The clamped cubic's dy/dt at t_0 (size n); empty otherwise.
+  const Vector& start_slope() const { return options_.start_slope; }
+  /// The clamped cubic's dy/dt at t_m (size n); empty otherwise.
+  const Vector& end_slope() const { return options_.end_slope; }
   /// The slopes dy/dt at the knots, n x (m + 1), of the cubic and pchip
   /// interpolants (at an inner knot both pieces have it); for linear, the
   /// slope of the piece that starts at each knot, and 0 at t_m.
