@@ -161,6 +161,10 @@ std::vector<double> MatrixParameter(const Matrix& m) {
   return v;
 }
 
+std::vector<double> VectorParameter(const Eigen::Ref<const Vector>& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
 const std::string& BlockArguments::string(const std::string& key) const {
   auto it = strings_.find(key);
   if (it == strings_.end()) Fail(key, "is missing");
@@ -437,92 +441,225 @@ std::unique_ptr<System> MakeLogger(const BlockArguments& a) {
   return std::make_unique<SignalLogger>(size, a.scalar("period"), a.scalar("offset", 0.0), a.name());
 }
 
+// ---- their savers: every parameter the factory reads back, explicitly
+
+// A parameter that is a list of integers (sizes).
+std::vector<double> Integers(const std::vector<int>& v) { return std::vector<double>(v.begin(), v.end()); }
+
+void SaveConstant(const Constant& b, BlockRecipe& r) { r.numbers["value"] = VectorParameter(b.value()); }
+
+void SaveGain(const Gain& g, BlockRecipe& r) {
+  if (g.is_scalar()) {
+    r.numbers["k"] = {g.default_gain()(0, 0)};
+    r.numbers["size"] = {double(g.input_size())};
+  } else {
+    r.numbers["matrix"] = MatrixParameter(g.default_gain());
+  }
+}
+
+void SaveAdder(const Adder& b, BlockRecipe& r) {
+  // "signs" says all that "num_inputs" would (and excludes it).
+  r.numbers["size"] = {double(b.size())};
+  r.strings["signs"] = b.signs();
+}
+
+void SaveIntegrator(const Integrator& b, BlockRecipe& r) {
+  r.numbers["size"] = {double(b.size())};
+  r.numbers["initial_value"] = VectorParameter(b.initial_value());
+}
+
+void SaveMux(const Mux& b, BlockRecipe& r) { r.numbers["input_sizes"] = Integers(b.input_sizes()); }
+
+void SaveDemux(const Demux& b, BlockRecipe& r) {
+  r.numbers["output_sizes"] = Integers(b.output_sizes());
+  r.numbers["input_size"] = {double(b.input_size())};
+}
+
+// "lower", "upper" and "size" of a range block (Saturation, RangeStop).
+template <class Block>
+void SaveLimits(const Block& b, BlockRecipe& r) {
+  r.numbers["lower"] = VectorParameter(b.lower());
+  r.numbers["upper"] = VectorParameter(b.upper());
+  r.numbers["size"] = {double(b.lower().size())};
+}
+
+void SaveSaturation(const Saturation& b, BlockRecipe& r) {
+  SaveLimits(b, r);
+  r.numbers["zero_crossings"] = {b.zero_crossings() ? 1.0 : 0.0};
+}
+
+void SaveZoh(const ZeroOrderHold& b, BlockRecipe& r) {
+  r.numbers["period"] = {b.period()};
+  r.numbers["offset"] = {b.offset()};
+  r.numbers["size"] = {double(b.initial_value().size())};
+  r.numbers["initial_value"] = VectorParameter(b.initial_value());
+}
+
+void SaveNoise(const GaussianNoiseSource& b, BlockRecipe& r) {
+  // The registry's seed is a double: integers up to 2^53 only (BlockArguments::unsigned_integer).
+  constexpr std::uint64_t kMaxSeed = std::uint64_t(1) << 53;
+  if (b.seed() > kMaxSeed) {
+    throw Error("BlockRegistry::Save: block '" + b.path_name() + "' (gaussian_noise) cannot be saved: its seed " +
+                std::to_string(b.seed()) + " exceeds 2^53, the largest the parameter 'seed' (a double) holds exactly");
+  }
+  r.numbers["std"] = VectorParameter(b.std_dev());
+  r.numbers["period"] = {b.period()};
+  r.numbers["seed"] = {double(b.seed())};
+  r.numbers["offset"] = {b.offset()};
+  r.numbers["size"] = {double(b.size())};
+}
+
+void SaveLag(const FirstOrderLag& b, BlockRecipe& r) {
+  r.numbers["tau"] = VectorParameter(b.tau());
+  r.numbers["size"] = {double(b.size())};
+  r.numbers["initial_value"] = VectorParameter(b.initial_value());
+  r.numbers["start_at_rest"] = {b.start_at_rest() ? 1.0 : 0.0};
+}
+
+void SaveProduct(const Product& b, BlockRecipe& r) { r.numbers["size"] = {double(b.size())}; }
+
+void SaveLogger(const SignalLogger& b, BlockRecipe& r) {
+  r.numbers["size"] = {double(b.size())};
+  if (b.per_step()) return;  // no period (and so no offset): every step
+  r.numbers["period"] = {b.period()};
+  r.numbers["offset"] = {b.offset()};
+}
+
 }  // namespace
 
 BlockRegistry BlockRegistry::WithPrimitiveBlocks() {
   BlockRegistry r;
-  r.Register("constant", {"y = value",
-                          {Req("value", "the output vector")},
-                          [](const BlockArguments& a) -> std::unique_ptr<System> {
-                            return std::make_unique<Constant>(a.vector("value"), a.name());
-                          },
-                          {{"value", {1}}}});
+  r.Register(
+      "constant",
+      BlockType::SavedAs<Constant>(
+          {"y = value",
+           {Req("value", "the output vector")},
+           [](const BlockArguments& a) -> std::unique_ptr<System> {
+             return std::make_unique<Constant>(a.vector("value"), a.name());
+           },
+           {{"value", {1}}}},
+          SaveConstant));
   const BlockType gain = {"y = K u (matrix) or y = k u (scalar)",
                           {Opt("k", "scalar gain"), Opt("size", "vector size for 'k' (default 1)"),
                            OptMatrix("matrix", "matrix gain K")},
                           MakeGain,
                           {{"k", {1}}}};
-  r.Register("gain", gain);
-  // Drake's name for the same block: an alias, not a second class.
+  r.Register("gain", BlockType::SavedAs<Gain>(gain, SaveGain));
+  // Drake's name for the same block: an alias, not a second class (so no
+  // saver: a Gain is saved as "gain").
   r.Register("matrix_gain", gain);
-  r.Register("adder", {"y = sum of signed inputs u0, u1, ...",
-                       {Req("size", "size of each input and of the output"),
-                        OptString("signs", "one '+' or '-' per input, e.g. \"+-\""),
-                        Opt("num_inputs", "number of inputs, all '+' (instead of 'signs')")},
-                       MakeAdder,
-                       {{"size", {1}}},
-                       {{"signs", "+-"}}});
-  r.Register("integrator", {"dx/dt = u, y = x",
-                            {Opt("size", "state size"), Opt("initial_value", "x(t0) (default zeros)")},
-                            MakeIntegrator,
-                            {{"size", {1}}}});
-  r.Register("mux", {"y = [u0; u1; ...]",
-                     {Req("input_sizes", "size of each input")},
-                     [](const BlockArguments& a) -> std::unique_ptr<System> {
-                       return std::make_unique<Mux>(a.integers("input_sizes"), a.name());
-                     },
-                     {{"input_sizes", {1, 2}}}});
-  r.Register("demux", {"splits u into y0, y1, ...",
-                       {Req("output_sizes", "size of each output"),
-                        Opt("input_size", "size of u (default: sum of output_sizes)")},
-                       MakeDemux,
-                       {{"output_sizes", {1, 2}}}});
-  r.Register("saturation", {"y = min(max(u, lower), upper)",
-                            {Req("lower", "lower limits"), Req("upper", "upper limits"),
-                             Opt("size", "size, when the limits are single numbers"),
-                             Opt("zero_crossings", "1 (default): witnesses where u reaches a finite limit")},
-                            [](const BlockArguments& a) -> std::unique_ptr<System> {
-                              const auto [lower, upper] = Limits(a);
-                              return std::make_unique<Saturation>(lower, upper, a.name(),
-                                                                  a.flag("zero_crossings", true));
-                            },
-                            {{"lower", {-1}}, {"upper", {1}}}});
-  r.Register("range_stop", {"ends the run when an entry of u leaves [lower, upper] (the crossing is located)",
-                            {Req("lower", "lower limits (-inf: none)"), Req("upper", "upper limits (inf: none)"),
-                             Opt("size", "size, when the limits are single numbers")},
-                            [](const BlockArguments& a) -> std::unique_ptr<System> {
-                              const auto [lower, upper] = Limits(a);
-                              return std::make_unique<RangeStop>(lower, upper, a.name());
-                            },
-                            {{"lower", {-1}}, {"upper", {1}}}});
-  r.Register("zero_order_hold", {"samples u at offset + k*period and holds it",
-                                 {Req("period", "sample period > 0"), Opt("offset", "first sample time (default 0)"),
-                                  Opt("size", "size"), Opt("initial_value", "output before the first sample")},
-                                 MakeZoh,
-                                 {{"period", {0.1}}, {"size", {1}}}});
-  r.Register("gaussian_noise", {"i.i.d. Gaussian samples at a period, zero-order held",
-                                {Req("std", "standard deviations"), Req("period", "sample period > 0"),
-                                 Opt("seed", "integer seed (default 0)"), Opt("offset", "first sample time"),
-                                 Opt("size", "size, when 'std' is a single number")},
-                                MakeNoise,
-                                {{"std", {1}}, {"period", {0.1}}}});
-  r.Register("first_order_lag", {"dx/dt = (u - x)/tau, y = x",
-                                 {Req("tau", "time constants > 0"), Opt("size", "size, when 'tau' is a single number"),
-                                  Opt("initial_value", "x(t0) (default zeros)"),
-                                  Opt("start_at_rest", "1: start at x(t0) = u(t0)")},
-                                 MakeLag,
-                                 {{"tau", {1}}}});
-  r.Register("product", {"y = u0 .* u1",
-                         {Req("size", "size of each input and of the output")},
-                         [](const BlockArguments& a) -> std::unique_ptr<System> {
-                           return std::make_unique<Product>(a.integer("size"), a.name());
-                         },
-                         {{"size", {1}}}});
-  r.Register("signal_logger", {"records (t, u) every step, or at offset + k*period",
-                               {Req("size", "input size"), Opt("period", "log period (default: every step)"),
-                                Opt("offset", "first log time (default 0)")},
-                               MakeLogger,
-                               {{"size", {1}}}});
+  r.Register(
+      "adder",
+      BlockType::SavedAs<Adder>(
+          {"y = sum of signed inputs u0, u1, ...",
+           {Req("size", "size of each input and of the output"),
+            OptString("signs", "one '+' or '-' per input, e.g. \"+-\""),
+            Opt("num_inputs", "number of inputs, all '+' (instead of 'signs')")},
+           MakeAdder,
+           {{"size", {1}}},
+           {{"signs", "+-"}}},
+          SaveAdder));
+  r.Register(
+      "integrator",
+      BlockType::SavedAs<Integrator>(
+          {"dx/dt = u, y = x",
+           {Opt("size", "state size"), Opt("initial_value", "x(t0) (default zeros)")},
+           MakeIntegrator,
+           {{"size", {1}}}},
+          SaveIntegrator));
+  r.Register(
+      "mux",
+      BlockType::SavedAs<Mux>(
+          {"y = [u0; u1; ...]",
+           {Req("input_sizes", "size of each input")},
+           [](const BlockArguments& a) -> std::unique_ptr<System> {
+             return std::make_unique<Mux>(a.integers("input_sizes"), a.name());
+           },
+           {{"input_sizes", {1, 2}}}},
+          SaveMux));
+  r.Register(
+      "demux",
+      BlockType::SavedAs<Demux>(
+          {"splits u into y0, y1, ...",
+           {Req("output_sizes", "size of each output"),
+            Opt("input_size", "size of u (default: sum of output_sizes)")},
+           MakeDemux,
+           {{"output_sizes", {1, 2}}}},
+          SaveDemux));
+  r.Register(
+      "saturation",
+      BlockType::SavedAs<Saturation>(
+          {"y = min(max(u, lower), upper)",
+           {Req("lower", "lower limits"), Req("upper", "upper limits"),
+            Opt("size", "size, when the limits are single numbers"),
+            Opt("zero_crossings", "1 (default): witnesses where u reaches a finite limit")},
+           [](const BlockArguments& a) -> std::unique_ptr<System> {
+             const auto [lower, upper] = Limits(a);
+             return std::make_unique<Saturation>(lower, upper, a.name(),
+                                                 a.flag("zero_crossings", true));
+           },
+           {{"lower", {-1}}, {"upper", {1}}}},
+          SaveSaturation));
+  r.Register(
+      "range_stop",
+      BlockType::SavedAs<RangeStop>(
+          {"ends the run when an entry of u leaves [lower, upper] (the crossing is located)",
+           {Req("lower", "lower limits (-inf: none)"), Req("upper", "upper limits (inf: none)"),
+            Opt("size", "size, when the limits are single numbers")},
+           [](const BlockArguments& a) -> std::unique_ptr<System> {
+             const auto [lower, upper] = Limits(a);
+             return std::make_unique<RangeStop>(lower, upper, a.name());
+           },
+           {{"lower", {-1}}, {"upper", {1}}}},
+          SaveLimits<RangeStop>));
+  r.Register(
+      "zero_order_hold",
+      BlockType::SavedAs<ZeroOrderHold>(
+          {"samples u at offset + k*period and holds it",
+           {Req("period", "sample period > 0"), Opt("offset", "first sample time (default 0)"),
+            Opt("size", "size"), Opt("initial_value", "output before the first sample")},
+           MakeZoh,
+           {{"period", {0.1}}, {"size", {1}}}},
+          SaveZoh));
+  r.Register(
+      "gaussian_noise",
+      BlockType::SavedAs<GaussianNoiseSource>(
+          {"i.i.d. Gaussian samples at a period, zero-order held",
+           {Req("std", "standard deviations"), Req("period", "sample period > 0"),
+            Opt("seed", "integer seed (default 0)"), Opt("offset", "first sample time"),
+            Opt("size", "size, when 'std' is a single number")},
+           MakeNoise,
+           {{"std", {1}}, {"period", {0.1}}}},
+          SaveNoise));
+  r.Register(
+      "first_order_lag",
+      BlockType::SavedAs<FirstOrderLag>(
+          {"dx/dt = (u - x)/tau, y = x",
+           {Req("tau", "time constants > 0"), Opt("size", "size, when 'tau' is a single number"),
+            Opt("initial_value", "x(t0) (default zeros)"),
+            Opt("start_at_rest", "1: start at x(t0) = u(t0)")},
+           MakeLag,
+           {{"tau", {1}}}},
+          SaveLag));
+  r.Register(
+      "product",
+      BlockType::SavedAs<Product>(
+          {"y = u0 .* u1",
+           {Req("size", "size of each input and of the output")},
+           [](const BlockArguments& a) -> std::unique_ptr<System> {
+             return std::make_unique<Product>(a.integer("size"), a.name());
+           },
+           {{"size", {1}}}},
+          SaveProduct));
+  r.Register(
+      "signal_logger",
+      BlockType::SavedAs<SignalLogger>(
+          {"records (t, u) every step, or at offset + k*period",
+           {Req("size", "input size"), Opt("period", "log period (default: every step)"),
+            Opt("offset", "first log time (default 0)")},
+           MakeLogger,
+           {{"size", {1}}}},
+          SaveLogger));
   internal::RegisterLibraryBlocks(r);
   return r;
 }

@@ -22,6 +22,15 @@
 // BlockRegistry::Register); the robot blocks with RegisterRobotBlockTypes
 // (blocks/robot/robot_block_types.h).
 //
+// Saving goes the other way: BlockRegistry::Save(block) writes the recipe
+// (type and parameters) that Make rebuilds the block from, computing the
+// same bits, whether the registry or a C++ constructor made it. Each type
+// declares the C++ class it makes and a saver (BlockType::SavedAs); every
+// type registered here and by RegisterRobotBlockTypes has one (the alias
+// matrix_gain saves as gain). What no parameter can express is an error
+// naming the block: a TimeFunctionSource other than a clock (its function of
+// time), a noise seed beyond 2^53; a class no type makes cannot be saved.
+//
 // The default registry is a function-local static: a registry of factories
 // is static configuration, not simulation state. Register at start-up,
 // before any concurrent use (registration is not synchronized).
@@ -112,6 +121,8 @@ class BlockArguments {
 
 /// The ParameterMap value of a matrix parameter: {rows, cols, M row by row}.
 std::vector<double> MatrixParameter(const Matrix& m);
+/// The ParameterMap value of a vector parameter: its entries, in order (for savers).
+std::vector<double> VectorParameter(const Eigen::Ref<const Vector>& v);
 
 /// Makes a block from checked arguments; may throw blockwork::Error (through
 /// BlockArguments' accessors or the block's own constructor).

@@ -51,44 +51,91 @@ std::unique_ptr<System> MakeDiscreteIntegrator(const BlockArguments& a) {
   return std::make_unique<DiscreteIntegrator>(gain, a.scalar("period"), a.name(), options);
 }
 
+// ---- their savers: every parameter the factory reads back, explicitly
+
+// "period", "offset" and "size" of a sampled block.
+template <class Block>
+void SaveTiming(const Block& b, BlockRecipe& r) {
+  r.numbers["period"] = {b.period()};
+  r.numbers["offset"] = {b.offset()};
+  r.numbers["size"] = {double(b.size())};
+}
+
+void SaveUnitDelay(const UnitDelay& b, BlockRecipe& r) {
+  SaveTiming(b, r);
+  r.numbers["initial_value"] = VectorParameter(b.initial_value());
+}
+
+void SaveTimeDelay(const DiscreteTimeDelay& b, BlockRecipe& r) {
+  SaveTiming(b, r);
+  r.numbers["delay_steps"] = {double(b.delay_steps())};
+  r.numbers["initial_history"] = VectorParameter(b.initial_history());  // every past sample
+}
+
+void SaveDerivative(const DiscreteDerivative& b, BlockRecipe& r) {
+  SaveTiming(b, r);
+  r.numbers["suppress_initial_transient"] = {b.suppress_initial_transient() ? 1.0 : 0.0};
+}
+
+void SaveDiscreteIntegrator(const DiscreteIntegrator& b, BlockRecipe& r) {
+  SaveTiming(b, r);
+  r.numbers["gain"] = VectorParameter(b.gain());
+  r.strings["method"] = to_string(b.method());
+  r.numbers["initial_value"] = VectorParameter(b.initial_value());
+  r.numbers["lower"] = VectorParameter(b.lower());
+  r.numbers["upper"] = VectorParameter(b.upper());
+}
+
 }  // namespace
 
 void RegisterDiscreteBlocks(BlockRegistry& registry) {
-  registry.Register("unit_delay", {"y = u one period ago: u(t_{k-1}) on [t_k, t_{k+1})",
-                                   {Spec::Required("period", "sample period > 0"),
-                                    Spec::Optional("offset", "first tick (default 0)"),
-                                    Spec::Optional("size", "size (default 1, or that of 'initial_value')"),
-                                    Spec::Optional("initial_value", "output until the second tick (default zeros)")},
-                                   MakeUnitDelay,
-                                   {{"period", {0.1}}}});
-  registry.Register("discrete_time_delay",
-                    {"y = u N periods ago: u(t_{k-N}) on [t_k, t_{k+1})",
-                     {Spec::Required("period", "sample period > 0"),
-                      Spec::Required("delay_steps", "delay N in periods, an integer >= 1"),
-                      Spec::Optional("size", "size (default 1)"), Spec::Optional("offset", "first tick (default 0)"),
-                      Spec::Optional("initial_history",
-                                     "past samples: size entries (every one) or size*N, oldest first (default zeros)")},
-                     MakeTimeDelay,
-                     {{"period", {0.1}}, {"delay_steps", {3}}}});
-  registry.Register("discrete_derivative",
-                    {"y = (u(t_k) - u(t_{k-1}))/period, held on [t_k, t_{k+1})",
-                     {Spec::Required("period", "sample period > 0"), Spec::Optional("size", "size (default 1)"),
-                      Spec::Optional("offset", "first tick (default 0)"),
-                      Spec::Optional("suppress_initial_transient", "1 (default): y = 0 until u is sampled twice")},
-                     MakeDerivative,
-                     {{"period", {0.1}}}});
+  registry.Register(
+      "unit_delay",
+      BlockType::SavedAs<UnitDelay>(
+          {"y = u one period ago: u(t_{k-1}) on [t_k, t_{k+1})",
+           {Spec::Required("period", "sample period > 0"),
+            Spec::Optional("offset", "first tick (default 0)"),
+            Spec::Optional("size", "size (default 1, or that of 'initial_value')"),
+            Spec::Optional("initial_value", "output until the second tick (default zeros)")},
+           MakeUnitDelay,
+           {{"period", {0.1}}}},
+          SaveUnitDelay));
+  registry.Register(
+      "discrete_time_delay",
+      BlockType::SavedAs<DiscreteTimeDelay>(
+          {"y = u N periods ago: u(t_{k-N}) on [t_k, t_{k+1})",
+           {Spec::Required("period", "sample period > 0"),
+            Spec::Required("delay_steps", "delay N in periods, an integer >= 1"),
+            Spec::Optional("size", "size (default 1)"), Spec::Optional("offset", "first tick (default 0)"),
+            Spec::Optional("initial_history",
+                           "past samples: size entries (every one) or size*N, oldest first (default zeros)")},
+           MakeTimeDelay,
+           {{"period", {0.1}}, {"delay_steps", {3}}}},
+          SaveTimeDelay));
+  registry.Register(
+      "discrete_derivative",
+      BlockType::SavedAs<DiscreteDerivative>(
+          {"y = (u(t_k) - u(t_{k-1}))/period, held on [t_k, t_{k+1})",
+           {Spec::Required("period", "sample period > 0"), Spec::Optional("size", "size (default 1)"),
+            Spec::Optional("offset", "first tick (default 0)"),
+            Spec::Optional("suppress_initial_transient", "1 (default): y = 0 until u is sampled twice")},
+           MakeDerivative,
+           {{"period", {0.1}}}},
+          SaveDerivative));
   registry.Register(
       "discrete_integrator",
-      {"y_k = sat(y_{k-1} + gain*period*u by forward_euler, backward_euler or trapezoidal), held",
-       {Spec::Required("period", "sample period > 0"), Spec::Optional("gain", "gains K (default 1)"),
-        Spec::Optional("size", "size, when the vectors are single numbers"),
-        Spec::Optional("offset", "first tick (default 0)"),
-        Spec::OptionalString("method", "forward_euler (default), backward_euler or trapezoidal"),
-        Spec::Optional("initial_value", "y before and at the first tick (default zeros)"),
-        Spec::Optional("lower", "lower output limits (default none)"),
-        Spec::Optional("upper", "upper output limits (default none)")},
-       MakeDiscreteIntegrator,
-       {{"period", {0.1}}}});
+      BlockType::SavedAs<DiscreteIntegrator>(
+          {"y_k = sat(y_{k-1} + gain*period*u by forward_euler, backward_euler or trapezoidal), held",
+           {Spec::Required("period", "sample period > 0"), Spec::Optional("gain", "gains K (default 1)"),
+            Spec::Optional("size", "size, when the vectors are single numbers"),
+            Spec::Optional("offset", "first tick (default 0)"),
+            Spec::OptionalString("method", "forward_euler (default), backward_euler or trapezoidal"),
+            Spec::Optional("initial_value", "y before and at the first tick (default zeros)"),
+            Spec::Optional("lower", "lower output limits (default none)"),
+            Spec::Optional("upper", "upper output limits (default none)")},
+           MakeDiscreteIntegrator,
+           {{"period", {0.1}}}},
+          SaveDiscreteIntegrator));
 }
 
 }  // namespace blockwork::internal

@@ -54,38 +54,73 @@ std::vector<Spec> StateSpaceSpecs(bool affine) {
 // dx/dt = -x + u, y = x: Describe lists the ports of this example.
 ParameterMap StateSpaceExample() { return {{"A", {1, 1, -1}}, {"B", {1, 1, 1}}, {"C", {1, 1, 1}}}; }
 
+// The saver of a state-space entry: A, B, C, x0 (and f0 for an affine one)
+// when there is a state, D, y0 (affine) and the period. A static map (n = 0)
+// has only D (and y0): its factory takes A, B, C together or not at all.
+void SaveStateSpace(const internal::AffineSystemBase& b, bool affine, BlockRecipe& r) {
+  if (b.state_size() > 0) {
+    r.numbers["A"] = MatrixParameter(b.A());
+    r.numbers["B"] = MatrixParameter(b.B());
+    r.numbers["C"] = MatrixParameter(b.C());
+    r.numbers["x0"] = VectorParameter(b.x0());
+    if (affine) r.numbers["f0"] = VectorParameter(b.f0());
+  }
+  r.numbers["D"] = MatrixParameter(b.D());
+  if (affine) r.numbers["y0"] = VectorParameter(b.y0());
+  r.numbers["period"] = {b.period()};
+}
+
+void SaveLinear(const LinearSystem& b, BlockRecipe& r) { SaveStateSpace(b, false, r); }
+void SaveAffine(const AffineSystem& b, BlockRecipe& r) { SaveStateSpace(b, true, r); }
+
+void SaveTransferFunction(const TransferFunction& b, BlockRecipe& r) {
+  // Normalized (den[0] = 1, num padded): the factory normalizes them to the same bits.
+  r.numbers["num"] = VectorParameter(b.num());
+  r.numbers["den"] = VectorParameter(b.den());
+  r.numbers["period"] = {b.period()};
+}
+
 }  // namespace
 
 void RegisterLinearBlocks(BlockRegistry& registry) {
-  registry.Register("linear_system",
-                    {"dx/dt = A x + B u (or x[k+1] = A x[k] + B u[k] with 'period'), y = C x + D u",
-                     StateSpaceSpecs(false),
-                     [](const BlockArguments& a) -> std::unique_ptr<System> {
-                       const AffineMatrices m = StateSpace(a);
-                       return std::make_unique<LinearSystem>(m.A, m.B, m.C, m.D, a.scalar("period", 0.0), a.name(),
-                                                             OptionalVector(a, "x0"));
-                     },
-                     StateSpaceExample()});
-  registry.Register("affine_system",
-                    {"dx/dt = A x + B u + f0 (or x[k+1] = ... with 'period'), y = C x + D u + y0",
-                     StateSpaceSpecs(true),
-                     [](const BlockArguments& a) -> std::unique_ptr<System> {
-                       const AffineMatrices m = StateSpace(a);
-                       return std::make_unique<AffineSystem>(m.A, m.B, OptionalVector(a, "f0"), m.C, m.D,
-                                                             OptionalVector(a, "y0"), a.scalar("period", 0.0),
-                                                             a.name(), OptionalVector(a, "x0"));
-                     },
-                     StateSpaceExample()});
-  registry.Register("transfer_function",
-                    {"y = num(s)/den(s) u (or num(z)/den(z) with 'period'), SISO and proper",
-                     {Spec::Required("num", "numerator coefficients, descending powers"),
-                      Spec::Required("den", "denominator coefficients, descending powers, leading one non-zero"),
-                      Spec::Optional("period", "sample period > 0: discrete in z (absent or 0: continuous in s)")},
-                     [](const BlockArguments& a) -> std::unique_ptr<System> {
-                       return std::make_unique<TransferFunction>(a.vector("num"), a.vector("den"),
-                                                                 a.scalar("period", 0.0), a.name());
-                     },
-                     {{"num", {1}}, {"den", {1, 1}}}});
+  registry.Register(
+      "linear_system",
+      BlockType::SavedAs<LinearSystem>(
+          {"dx/dt = A x + B u (or x[k+1] = A x[k] + B u[k] with 'period'), y = C x + D u",
+           StateSpaceSpecs(false),
+           [](const BlockArguments& a) -> std::unique_ptr<System> {
+             const AffineMatrices m = StateSpace(a);
+             return std::make_unique<LinearSystem>(m.A, m.B, m.C, m.D, a.scalar("period", 0.0), a.name(),
+                                                   OptionalVector(a, "x0"));
+           },
+           StateSpaceExample()},
+          SaveLinear));
+  registry.Register(
+      "affine_system",
+      BlockType::SavedAs<AffineSystem>(
+          {"dx/dt = A x + B u + f0 (or x[k+1] = ... with 'period'), y = C x + D u + y0",
+           StateSpaceSpecs(true),
+           [](const BlockArguments& a) -> std::unique_ptr<System> {
+             const AffineMatrices m = StateSpace(a);
+             return std::make_unique<AffineSystem>(m.A, m.B, OptionalVector(a, "f0"), m.C, m.D,
+                                                   OptionalVector(a, "y0"), a.scalar("period", 0.0),
+                                                   a.name(), OptionalVector(a, "x0"));
+           },
+           StateSpaceExample()},
+          SaveAffine));
+  registry.Register(
+      "transfer_function",
+      BlockType::SavedAs<TransferFunction>(
+          {"y = num(s)/den(s) u (or num(z)/den(z) with 'period'), SISO and proper",
+           {Spec::Required("num", "numerator coefficients, descending powers"),
+            Spec::Required("den", "denominator coefficients, descending powers, leading one non-zero"),
+            Spec::Optional("period", "sample period > 0: discrete in z (absent or 0: continuous in s)")},
+           [](const BlockArguments& a) -> std::unique_ptr<System> {
+             return std::make_unique<TransferFunction>(a.vector("num"), a.vector("den"),
+                                                       a.scalar("period", 0.0), a.name());
+           },
+           {{"num", {1}}, {"den", {1, 1}}}},
+          SaveTransferFunction));
 }
 
 }  // namespace blockwork::internal

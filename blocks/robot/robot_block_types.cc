@@ -25,7 +25,9 @@ namespace {
 
 using Kind = BlockParameterSpec::Kind;
 
-// ---- one field of a Params struct: its kind, its default as text, how to read it
+// ---- one field of a Params struct: its kind, its default as text, how to read
+// it from the parameters and how to write it into a recipe (which reads back
+// to the same value)
 
 Kind KindOf(double) { return Kind::kNumbers; }
 Kind KindOf(int) { return Kind::kNumbers; }
@@ -43,7 +45,9 @@ std::string Text(const Eigen::Matrix<double, N, 1>& v) {
   for (int i = 0; i < N; ++i) out += (i ? ", " : "") + Text(v[i]);
   return out + "]";
 }
-std::string Text(SignMode m) { return m == SignMode::kExact ? "\"exact\"" : "\"tanh\""; }
+// The registry's name of a sign mode, as Read accepts it.
+const char* Name(SignMode m) { return m == SignMode::kExact ? "exact" : "tanh"; }
+std::string Text(SignMode m) { return std::string("\"") + Name(m) + "\""; }
 
 // An absent key keeps the struct's default.
 void Read(const BlockArguments& a, const std::string& key, double& x) { x = a.scalar(key, x); }
@@ -58,50 +62,69 @@ void Read(const BlockArguments& a, const std::string& key, Vec5& v) {
 void Read(const BlockArguments& a, const std::string& key, SignMode& m) {
   if (!a.has(key)) return;
   const std::string& s = a.string(key);
-  if (s == "exact") {
+  if (s == Name(SignMode::kExact)) {
     m = SignMode::kExact;
-  } else if (s == "tanh") {
+  } else if (s == Name(SignMode::kTanh)) {
     m = SignMode::kTanh;
   } else {
-    a.Fail(key, "is \"" + s + "\"; valid values: " + QuoteList({"exact", "tanh"}));
+    a.Fail(key, "is \"" + s + "\"; valid values: " + QuoteList({Name(SignMode::kExact), Name(SignMode::kTanh)}));
   }
 }
 
+// Every number exactly: Read gives back the same bits.
+void Write(BlockRecipe& r, const std::string& key, double x) { r.numbers[key] = {x}; }
+void Write(BlockRecipe& r, const std::string& key, int x) { r.numbers[key] = {static_cast<double>(x)}; }
+void Write(BlockRecipe& r, const std::string& key, bool x) { r.numbers[key] = {x ? 1.0 : 0.0}; }
+template <int N>
+void Write(BlockRecipe& r, const std::string& key, const Eigen::Matrix<double, N, 1>& v) {
+  r.numbers[key] = VectorParameter(v);
+}
+void Write(BlockRecipe& r, const std::string& key, SignMode m) { r.strings[key] = Name(m); }
+
 // The parameters of one Params struct P, each bound to its field, so the
-// declared list, the defaults shown by Describe and what the factory reads
-// cannot drift apart.
+// declared list, the defaults shown by Describe, what the factory reads and
+// what the saver writes cannot drift apart.
 template <class P>
 class ParamsTable {
  public:
   using Reader = std::function<void(const BlockArguments&, P&)>;
+  /// Writes a parameter from a block's params() so that its Reader gives it back.
+  using Writer = std::function<void(const P&, BlockRecipe&)>;
 
   /// A field of P; the description gets " (default <value>)" appended.
   template <class T>
   ParamsTable& Add(const std::string& key, const std::string& description, T P::*field) {
-    return Bind(key, description, [field](P& p) -> T& { return p.*field; });
+    // Generic: reads a P& (the factory), writes from a const P& (the saver).
+    return Bind(key, description, [field](auto& p) -> auto& { return p.*field; });
   }
   /// A field of P's ArmGeometry member.
   template <class T>
   ParamsTable& Add(const std::string& key, const std::string& description, ArmGeometry P::*geometry,
                    T ArmGeometry::*field) {
-    return Bind(key, description, [geometry, field](P& p) -> T& { return (p.*geometry).*field; });
+    return Bind(key, description, [geometry, field](auto& p) -> auto& { return (p.*geometry).*field; });
   }
-  /// A parameter with its own reader and description (no default appended).
-  ParamsTable& AddCustom(BlockParameterSpec spec, Reader read) {
+  /// A parameter with its own reader, writer and description (no default appended).
+  ParamsTable& AddCustom(BlockParameterSpec spec, Reader read, Writer write) {
     specs_.push_back(std::move(spec));
     readers_.push_back(std::move(read));
+    writers_.push_back(std::move(write));
     return *this;
   }
 
-  /// The type: P from its defaults and the given parameters, then Block(P, name).
+  /// The type: P from its defaults and the given parameters, then Block(P,
+  /// name); saved by every writer from the block's params().
   template <class Block>
   BlockType Type(std::string description) const {
     const std::vector<Reader> readers = readers_;
-    return {std::move(description), specs_, [readers](const BlockArguments& a) -> std::unique_ptr<System> {
-              P p;
-              for (const Reader& read : readers) read(a, p);
-              return std::make_unique<Block>(std::move(p), a.name());
-            }};
+    const std::vector<Writer> writers = writers_;
+    BlockType type = {std::move(description), specs_, [readers](const BlockArguments& a) -> std::unique_ptr<System> {
+                        P p;
+                        for (const Reader& read : readers) read(a, p);
+                        return std::make_unique<Block>(std::move(p), a.name());
+                      }};
+    return BlockType::SavedAs<Block>(std::move(type), [writers](const Block& block, BlockRecipe& r) {
+      for (const Writer& write : writers) write(block.params(), r);
+    });
   }
 
  private:
@@ -111,11 +134,13 @@ class ParamsTable {
     const auto& value = get(defaults);
     specs_.push_back({key, KindOf(value), false, description + " (default " + Text(value) + ")"});
     readers_.push_back([key, get](const BlockArguments& a, P& p) { Read(a, key, get(p)); });
+    writers_.push_back([key, get](const P& p, BlockRecipe& r) { Write(r, key, get(p)); });
     return *this;
   }
 
   std::vector<BlockParameterSpec> specs_;
   std::vector<Reader> readers_;
+  std::vector<Writer> writers_;
 };
 
 // m1, m2, l1, l2, g0 of an ArmGeometry member; `whose` says which model it is.
@@ -205,6 +230,11 @@ BlockType RigidControllerType() {
                      a.Fail("p_hat0", "has " + std::to_string(v.size()) + " numbers; expected 5");
                    }
                    p.p_hat0 = Eigen::Map<const Vector>(v.data(), 5);
+                 },
+                 [](const P& p, BlockRecipe& r) {
+                   // Written only when given: absent, p_hat(0) is p_hat0_scale * p, which the saved
+                   // p_hat0_scale and geometry fix, so the rebuilt params() equal the saved ones.
+                   if (p.p_hat0.size() != 0) r.numbers["p_hat0"] = VectorParameter(p.p_hat0);
                  });
   return t.Type<RigidSubsystemController>(
       "adaptive hybrid sliding controller of the links: tau_md from q, qd, the reference, F_n, Ft_hat; "

@@ -19,6 +19,11 @@
 // takes exactly 5. sign_mode is the string "exact" or "tanh". Range checks
 // stay in each Params::Validate, so those errors name the block as usual.
 //
+// Each type also saves its block (BlockRegistry::Save): the same table that
+// reads every field writes it from the block's params(), exactly; p_hat0 is
+// written only when the block was given one (absent, p_hat0_scale * p), so
+// the rebuilt block's params() equal the saved one's.
+//
 // RegisterRobotBlockTypes is idempotent (types already present are left
 // alone). Call it at start-up, before concurrent use: registration is not
 // synchronized (see block_registry.h).

@@ -73,50 +73,122 @@ std::unique_ptr<System> MakeTrajectory(const BlockArguments& a) {
   if (a.has("end_slope")) options.end_slope = a.vector("end_slope", n);
   return std::make_unique<TrajectorySource>(a.vector("knots"), values, std::move(options), a.name());
 }
+// ---- their savers: every parameter the factory reads back, explicitly
+
+void SaveStep(const Step& b, BlockRecipe& r) {
+  r.numbers["step_time"] = {b.step_time()};
+  r.numbers["initial_value"] = VectorParameter(b.initial_value());
+  r.numbers["final_value"] = VectorParameter(b.final_value());
+  r.numbers["size"] = {double(b.size())};
+}
+
+void SaveRamp(const Ramp& b, BlockRecipe& r) {
+  r.numbers["slope"] = VectorParameter(b.slope());
+  r.numbers["start_time"] = {b.start_time()};
+  r.numbers["initial_output"] = VectorParameter(b.initial_output());
+  r.numbers["size"] = {double(b.size())};
+}
+
+void SavePulse(const PulseGenerator& b, BlockRecipe& r) {
+  r.numbers["amplitude"] = VectorParameter(b.amplitude());
+  r.numbers["period"] = VectorParameter(b.period());
+  r.numbers["pulse_width"] = VectorParameter(b.pulse_width());
+  r.numbers["phase_delay"] = VectorParameter(b.phase_delay());
+  r.numbers["size"] = {double(b.size())};
+}
+
+void SaveSine(const Sine& b, BlockRecipe& r) {
+  r.numbers["amplitude"] = VectorParameter(b.amplitude());
+  r.numbers["frequency"] = VectorParameter(b.frequency());
+  r.numbers["phase"] = VectorParameter(b.phase());
+  r.numbers["bias"] = VectorParameter(b.bias());
+  r.numbers["size"] = {double(b.size())};
+}
+
+// The clock type makes TimeFunctionSources, so it is the saver of that
+// class: of a clock (nothing to write), and of no other, whose function of
+// time no parameter can express.
+void SaveClock(const TimeFunctionSource& b, BlockRecipe&) {
+  if (IsClock(b)) return;
+  throw Error("BlockRegistry::Save: block '" + b.path_name() +
+              "' (TimeFunctionSource) cannot be saved: its output is a C++ function of time (std::function) that no "
+              "parameter can express; only a clock (MakeClock) is saved, as type 'clock'");
+}
+
+void SaveTrajectory(const TrajectorySource& b, BlockRecipe& r) {
+  r.numbers["knots"] = b.knots();
+  r.numbers["values"] = MatrixParameter(b.values());
+  r.strings["interpolation"] = TrajectorySource::to_string(b.interpolation());
+  r.strings["end_condition"] = TrajectorySource::to_string(b.end_condition());
+  // The slopes belong to the clamped cubic only (the factory rejects them otherwise).
+  if (b.start_slope().size() > 0) r.numbers["start_slope"] = VectorParameter(b.start_slope());
+  if (b.end_slope().size() > 0) r.numbers["end_slope"] = VectorParameter(b.end_slope());
+}
+
 }  // namespace
 
 void RegisterSourceBlocks(BlockRegistry& registry) {
-  registry.Register("step", {"y = initial_value for t < step_time, final_value from step_time on",
-                             {Spec::Optional("step_time", "switching time, a time breakpoint (default 1)"),
-                              Spec::Optional("initial_value", "output before step_time (default 0)"),
-                              Spec::Optional("final_value", "output from step_time on (default 1)"),
-                              SizeSpec("the values")},
-                             MakeStep});
-  registry.Register("ramp", {"y = initial_output + slope * max(0, t - start_time)",
-                             {Spec::Optional("slope", "dy/dt after start_time (default 1)"),
-                              Spec::Optional("start_time", "time the ramp starts, a time breakpoint (default 0)"),
-                              Spec::Optional("initial_output", "output up to start_time (default 0)"),
-                              SizeSpec("slope and initial_output")},
-                             MakeRamp});
+  registry.Register(
+      "step",
+      BlockType::SavedAs<Step>(
+          {"y = initial_value for t < step_time, final_value from step_time on",
+           {Spec::Optional("step_time", "switching time, a time breakpoint (default 1)"),
+            Spec::Optional("initial_value", "output before step_time (default 0)"),
+            Spec::Optional("final_value", "output from step_time on (default 1)"),
+            SizeSpec("the values")},
+           MakeStep},
+          SaveStep));
+  registry.Register(
+      "ramp",
+      BlockType::SavedAs<Ramp>(
+          {"y = initial_output + slope * max(0, t - start_time)",
+           {Spec::Optional("slope", "dy/dt after start_time (default 1)"),
+            Spec::Optional("start_time", "time the ramp starts, a time breakpoint (default 0)"),
+            Spec::Optional("initial_output", "output up to start_time (default 0)"),
+            SizeSpec("slope and initial_output")},
+           MakeRamp},
+          SaveRamp));
   registry.Register(
       "pulse_generator",
-      {"y = amplitude during the first pulse_width of each period from phase_delay on, else 0",
-       {Spec::Optional("amplitude", "level of the pulse (default 1)"),
-        Spec::Optional("period", "period > 0 [s] (default 1)"),
-        Spec::Optional("pulse_width", "fraction of the period the pulse is high, in (0, 1) (default 0.5)"),
-        Spec::Optional("phase_delay", "first rising edge >= 0 [s] (default 0)"),
-        SizeSpec("the parameters")},
-       MakePulse});
-  registry.Register("sine", {"y = amplitude sin(frequency t + phase) + bias, with ydot and yddot",
-                             {Spec::Optional("amplitude", "amplitude (default 1)"),
-                              Spec::Optional("frequency", "angular frequency [rad/s] (default 1)"),
-                              Spec::Optional("phase", "phase [rad] (default 0)"),
-                              Spec::Optional("bias", "offset added (default 0)"), SizeSpec("the parameters")},
-                             MakeSine});
-  registry.Register("clock", {"y = t (a time function source)",
-                              {},
-                              [](const BlockArguments& a) -> std::unique_ptr<System> { return MakeClock(a.name()); }});
+      BlockType::SavedAs<PulseGenerator>(
+          {"y = amplitude during the first pulse_width of each period from phase_delay on, else 0",
+           {Spec::Optional("amplitude", "level of the pulse (default 1)"),
+            Spec::Optional("period", "period > 0 [s] (default 1)"),
+            Spec::Optional("pulse_width", "fraction of the period the pulse is high, in (0, 1) (default 0.5)"),
+            Spec::Optional("phase_delay", "first rising edge >= 0 [s] (default 0)"),
+            SizeSpec("the parameters")},
+           MakePulse},
+          SavePulse));
+  registry.Register(
+      "sine",
+      BlockType::SavedAs<Sine>(
+          {"y = amplitude sin(frequency t + phase) + bias, with ydot and yddot",
+           {Spec::Optional("amplitude", "amplitude (default 1)"),
+            Spec::Optional("frequency", "angular frequency [rad/s] (default 1)"),
+            Spec::Optional("phase", "phase [rad] (default 0)"),
+            Spec::Optional("bias", "offset added (default 0)"), SizeSpec("the parameters")},
+           MakeSine},
+          SaveSine));
+  registry.Register(
+      "clock",
+      BlockType::SavedAs<TimeFunctionSource>(
+          {"y = t (a time function source)",
+           {},
+           [](const BlockArguments& a) -> std::unique_ptr<System> { return MakeClock(a.name()); }},
+          SaveClock));
   registry.Register(
       "trajectory_source",
-      {"y(t) interpolating values at knots (linear, cubic or pchip), with ydot and yddot",
-       {Spec::Required("knots", "knot times t_0 < ... < t_m, m + 1 >= 2, time breakpoints"),
-        Spec::RequiredMatrix("values", "n x (m + 1) matrix, column j the value at t_j"),
-        Spec::OptionalString("interpolation", "'linear' (default), 'cubic' or 'pchip'"),
-        Spec::OptionalString("end_condition", "cubic only: 'not_a_knot' (default), 'clamped' or 'natural'"),
-        Spec::Optional("start_slope", "clamped cubic only: dy/dt at t_0 (size n, or one number)"),
-        Spec::Optional("end_slope", "clamped cubic only: dy/dt at t_m (size n, or one number)")},
-       MakeTrajectory,
-       {{"knots", {0, 1}}, {"values", {1, 2, 0, 1}}}});
+      BlockType::SavedAs<TrajectorySource>(
+          {"y(t) interpolating values at knots (linear, cubic or pchip), with ydot and yddot",
+           {Spec::Required("knots", "knot times t_0 < ... < t_m, m + 1 >= 2, time breakpoints"),
+            Spec::RequiredMatrix("values", "n x (m + 1) matrix, column j the value at t_j"),
+            Spec::OptionalString("interpolation", "'linear' (default), 'cubic' or 'pchip'"),
+            Spec::OptionalString("end_condition", "cubic only: 'not_a_knot' (default), 'clamped' or 'natural'"),
+            Spec::Optional("start_slope", "clamped cubic only: dy/dt at t_0 (size n, or one number)"),
+            Spec::Optional("end_slope", "clamped cubic only: dy/dt at t_m (size n, or one number)")},
+           MakeTrajectory,
+           {{"knots", {0, 1}}, {"values", {1, 2, 0, 1}}}},
+          SaveTrajectory));
 }
 
 }  // namespace blockwork::internal
