@@ -11,9 +11,10 @@ namespace blockwork::io {
 std::string FormatNumber(double x);
 
 /// Parses the whole of `text` as a double: decimal or scientific notation,
-/// an optional sign, or an infinity (inf, .inf, Inf, .INF, with a sign).
-/// Throws blockwork::Error "<what>: ..." for NaN, text that is not a number,
-/// trailing characters, or a finite value out of the double range.
+/// an optional sign, or an infinity (inf, .inf, infinity in any case, with a
+/// sign). Throws blockwork::Error "<what>: ..." for NaN (in any spelling),
+/// text that is not a number, trailing characters, or a value out of the
+/// double range (too large, or so small that it would round to 0).
 double ParseNumber(const std::string& text, const std::string& what);
 
 }  // namespace blockwork::io
