@@ -4,9 +4,9 @@
 // Why not YAML::Node: a node there cannot tell a quoted "1" from a plain 1,
 // hides aliases (an alias bomb expands into billions of nodes as soon as it
 // is walked) and duplicate keys. Here aliases and anchors are refused with
-// their position, a duplicate key is an error, the node count is capped
-// (kMaxYamlNodes) and every yaml-cpp exception becomes a blockwork::Error
-// "file:line:column: ...". Internal to io/.
+// their position, a duplicate key is an error, the node count and depth are
+// capped (kMaxYamlNodes, kMaxYamlDepth) and every yaml-cpp exception becomes
+// a blockwork::Error "file:line:column: ...". Internal to io/.
 #pragma once
 
 #include <blockwork/framework/types.h>
@@ -31,6 +31,14 @@ struct SourcePosition {
 inline constexpr long kMaxYamlNodes = 2'000'000;
 /// Bytes one diagram file may have.
 inline constexpr long kMaxYamlBytes = 64L << 20;
+/// Nesting yaml-cpp itself refuses (YAML::DeepRecursion at this depth, since
+/// 0.7; older versions recurse without a limit).
+inline constexpr int kYamlCppDepthLimit = 500;
+/// Levels of YAML nesting one document may have (the root is level 1; a
+/// map's keys and values are one level below it). Checked on each node as
+/// it is read, below yaml-cpp's limit, so the node too deep is named at its
+/// own position and no yaml-cpp recursion goes deeper than this.
+inline constexpr int kMaxYamlDepth = 400;
 
 /// One node of a YAML document.
 struct YamlNode {
@@ -59,7 +67,7 @@ struct YamlNode {
 /// Parses one YAML document (an empty text gives a null node). Throws
 /// blockwork::Error "file:line:column: ..." for a syntax error, an alias or
 /// anchor, a duplicate map key, a non-scalar map key, more than one
-/// document, nesting deeper than yaml-cpp allows, or more than kMaxYamlNodes nodes.
+/// document, nesting deeper than kMaxYamlDepth, or more than kMaxYamlNodes nodes.
 YamlNode ParseYaml(const std::string& text, const std::string& file);
 
 /// Throws blockwork::Error("<where>: <what>").
