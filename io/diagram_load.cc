@@ -57,36 +57,39 @@ using Kind = BlockParameterSpec::Kind;
 
 // ---- closest names, for "did you mean" ----------------------------------------------
 
+// Edits from a to b: insertions, deletions, substitutions and swaps of two
+// neighbours ("gian" is one edit from "gain").
 std::size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
   for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   }
-  return row[b.size()];
+  return d[a.size()][b.size()];
 }
 
-// "; did you mean 'gain', 'gains'?" for up to three names within a few edits, or "".
+// " (did you mean 'gain', 'gains'?)" for up to three names within a few
+// edits (about one per three characters, and fewer than the name has) or
+// starting with `wrong`, or "".
 std::string Closest(const std::string& wrong, const std::vector<std::string>& valid) {
+  if (wrong.size() > static_cast<std::size_t>(limits::kMaxNameLength)) return "";
   std::vector<std::pair<std::size_t, std::string>> near;
-  const std::size_t limit = std::max<std::size_t>(2, wrong.size() / 3);
+  const std::size_t limit = std::max<std::size_t>(1, wrong.size() / 3);
   for (const std::string& v : valid) {
     const std::size_t d = EditDistance(wrong, v);
     const bool prefix = wrong.size() >= 3 && v.compare(0, wrong.size(), wrong) == 0;
-    if (d <= limit || prefix) near.emplace_back(prefix ? 0 : d, v);
+    if ((d <= limit && d < wrong.size()) || prefix) near.emplace_back(prefix ? 0 : d, v);
   }
   std::stable_sort(near.begin(), near.end(),
                    [](const auto& x, const auto& y) { return x.first < y.first; });
   if (near.empty()) return "";
   std::vector<std::string> names;
   for (std::size_t k = 0; k < near.size() && k < 3; ++k) names.push_back(near[k].second);
-  return "; did you mean " + QuoteList(names) + "?";
+  return " (did you mean " + QuoteList(names) + "?)";
 }
 
 // ---- node accessors -----------------------------------------------------------------
@@ -119,7 +122,7 @@ std::string Text(const YamlNode& n, const std::string& what) {
 
 double Number(const YamlNode& n, const std::string& what) {
   if (!n.is_scalar()) FailAt(n.where, what + " must be a number, not " + n.Describe());
-  if (n.quoted) FailAt(n.where, what + " must be a number, not the quoted text \"" + n.value + "\"");
+  if (n.quoted) FailAt(n.where, what + " must be a number, not the text \"" + n.value + "\" (quoted or tagged values are text)");
   try {
     return ParseNumber(n.value, what);
   } catch (const Error& e) {
@@ -151,14 +154,16 @@ bool Flag(const YamlNode& n, const std::string& what) {
 
 std::vector<double> Numbers(const YamlNode& n, const std::string& what) {
   if (n.is_scalar()) return {Number(n, what)};
-  Expect(n, YamlNode::Kind::kSequence, what);
+  if (!n.is_sequence()) FailAt(n.where, what + " must be a number or a list of numbers, not " + n.Describe());
   if (static_cast<long>(n.items.size()) > limits::kMaxVectorSize) {
     FailAt(n.where, what + " has " + std::to_string(n.items.size()) + " entries; at most " +
                         std::to_string(limits::kMaxVectorSize));
   }
   std::vector<double> out;
   out.reserve(n.items.size());
-  for (std::size_t i = 0; i < n.items.size(); ++i) out.push_back(Number(n.items[i], what + "[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < n.items.size(); ++i) {
+    out.push_back(Number(n.items[i], "entry [" + std::to_string(i) + "] of " + what));
+  }
   return out;
 }
 
@@ -166,17 +171,19 @@ std::vector<double> Numbers(const YamlNode& n, const std::string& what) {
 std::vector<double> MatrixNumbers(const YamlNode& n, const std::string& what) {
   if (!n.is_map()) FailAt(n.where, what + " is a matrix: write {rows: R, cols: C, data: [row-major entries]}, not " + n.Describe());
   CheckKeys(n, {"rows", "cols", "data"}, what);
-  const YamlNode* rows = n.Find("rows");
-  const YamlNode* cols = n.Find("cols");
-  const YamlNode* data = n.Find("data");
-  if (!rows || !cols || !data) FailAt(n.where, what + " needs rows, cols and data");
-  const long r = Integer(*rows, what + ".rows", 1, limits::kMaxVectorSize);
-  const long c = Integer(*cols, what + ".cols", 1, limits::kMaxVectorSize);
+  for (const char* key : {"rows", "cols", "data"}) {
+    if (!n.Find(key)) {
+      FailAt(n.where, what + " has no '" + key + "': a matrix is written {rows: R, cols: C, data: [row-major entries]}");
+    }
+  }
+  const YamlNode& data = *n.Find("data");
+  const long r = Integer(*n.Find("rows"), "'rows' of " + what, 1, limits::kMaxVectorSize);
+  const long c = Integer(*n.Find("cols"), "'cols' of " + what, 1, limits::kMaxVectorSize);
   if (r * c > limits::kMaxVectorSize) FailAt(n.where, what + " has more than " + std::to_string(limits::kMaxVectorSize) + " entries");
-  std::vector<double> entries = Numbers(*data, what + ".data");
+  std::vector<double> entries = Numbers(data, "'data' of " + what);
   if (static_cast<long>(entries.size()) != r * c) {
-    FailAt(data->where, what + ".data has " + std::to_string(entries.size()) + " entries; rows * cols = " +
-                            std::to_string(r * c));
+    FailAt(data.where, "'data' of " + what + " has " + std::to_string(entries.size()) + " entries; expected rows * cols = " +
+                           std::to_string(r) + " * " + std::to_string(c) + " = " + std::to_string(r * c));
   }
   std::vector<double> out{static_cast<double>(r), static_cast<double>(c)};
   out.insert(out.end(), entries.begin(), entries.end());
@@ -185,19 +192,20 @@ std::vector<double> MatrixNumbers(const YamlNode& n, const std::string& what) {
 
 // ---- files ------------------------------------------------------------------------------
 
-std::string ReadFile(const std::string& path, const SourcePosition& named_at) {
+// `role` names the file in messages: "diagram file", "base file", "include file".
+std::string ReadFile(const std::string& path, const SourcePosition& named_at, const std::string& role) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
-    FailAt(named_at, "cannot read '" + path + "': " +
+    FailAt(named_at, "cannot read " + role + " '" + path + "': " +
                          (std::filesystem::exists(path, ec) ? "not a regular file" : "no such file"));
   }
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && static_cast<long>(size) > kMaxYamlBytes) {
-    FailAt(named_at, "'" + path + "' has " + std::to_string(size) + " bytes; at most " +
+    FailAt(named_at, role + " '" + path + "' has " + std::to_string(size) + " bytes; at most " +
                          std::to_string(kMaxYamlBytes) + " are read");
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) FailAt(named_at, "cannot read '" + path + "'");
+  if (!in) FailAt(named_at, "cannot read " + role + " '" + path + "'");
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
@@ -218,41 +226,53 @@ class Reader {
  public:
   explicit Reader(const BlockRegistry& registry) : registry_(registry) {}
 
-  DiagramFile ReadFile(const std::string& path, const SourcePosition& named_at) {
-    const std::string text = io::ReadFile(path, named_at);
-    return ReadText(text, path);
-  }
-
-  DiagramFile ReadText(const std::string& text, const std::string& file) {
-    Enter(file);
-    const YamlNode root = ParseYaml(text, file);
-    DiagramFile out = ReadRoot(root, file);
+  // Reads the file at `path`, named at `named_at` (the `base:` or `include:`
+  // entry; the path alone for the file loaded) as a `role` ("base file", ...).
+  DiagramFile ReadFile(const std::string& path, const SourcePosition& named_at, const std::string& role) {
+    Enter(path, named_at, role);
+    const std::string text = io::ReadFile(path, named_at, role);
+    DiagramFile out = ReadRoot(ParseYaml(text, path), path);
     Leave();
     return out;
   }
 
+  DiagramFile ReadText(const std::string& text, const std::string& file) {
+    Enter(file, {file}, "diagram file");
+    DiagramFile out = ReadRoot(ParseYaml(text, file), file);
+    Leave();
+    return out;
+  }
+
+  /// Every file read so far, in the order they were opened.
+  const std::vector<std::string>& files_read() const { return files_read_; }
+
  private:
-  // The chain of files being read (bases and includes), for cycles and depth.
-  void Enter(const std::string& file) {
-    if (file.front() != '<') {
+  // The chain of files being read (bases and includes), for cycles and
+  // depth: a file may not (indirectly) include itself, and the chain is as
+  // deep as the framework nests diagrams (an include chain nests that deep).
+  void Enter(const std::string& file, const SourcePosition& named_at, const std::string& role) {
+    std::string key = file;
+    if (!file.empty() && file.front() != '<') {
       std::error_code ec;
-      const std::string key = std::filesystem::weakly_canonical(file, ec).string();
-      for (const std::string& open : chain_) {
-        if (open == key) {
-          std::string cycle;
-          for (const std::string& f : chain_names_) cycle += f + " -> ";
-          throw Error(file + ": include cycle: " + cycle + file);
-        }
+      const std::filesystem::path canonical = std::filesystem::weakly_canonical(file, ec);
+      if (!ec) key = canonical.string();
+    }
+    for (const std::string& open : chain_) {
+      if (open == key) {
+        std::string cycle;
+        for (const std::string& f : chain_names_) cycle += f + " -> ";
+        FailAt(named_at, role + " '" + file + "' is already being read: the files name each other in a cycle: " +
+                             cycle + file);
       }
-      chain_.push_back(key);
-    } else {
-      chain_.push_back(file);
     }
+    if (static_cast<int>(chain_.size()) >= limits::kMaxDiagramDepth) {
+      FailAt(named_at, role + " '" + file + "' would be file " + std::to_string(chain_.size() + 1) +
+                           " of a chain of base and include files; at most " +
+                           std::to_string(limits::kMaxDiagramDepth) +
+                           " (limits::kMaxDiagramDepth, the framework's nesting limit)");
+    }
+    chain_.push_back(key);
     chain_names_.push_back(file);
-    if (static_cast<int>(chain_.size()) > limits::kMaxDiagramDepth) {
-      throw Error(file + ": base and include chain deeper than " + std::to_string(limits::kMaxDiagramDepth) +
-                  " files (the framework's nesting limit): depth " + std::to_string(chain_.size()));
-    }
     files_read_.push_back(file);
   }
   void Leave() {
@@ -272,8 +292,8 @@ class Reader {
                 "a variant file (one with 'base')");
       CheckVersion(root);
       const std::string base_path = Resolve(Text(*base, "base"), file);
-      out = ReadFile(base_path, base->where);
-      if (const YamlNode* n = root.Find("name")) out.diagram.name = Name(*n, "name");
+      out = ReadFile(base_path, base->where, "base file");
+      if (const YamlNode* n = root.Find("name")) out.diagram.name = Name(*n, "diagram");
       ApplyEdits(root, out.diagram);
     } else {
       CheckKeys(root, {"blockwork", "name", "blocks", "connections", "inputs", "outputs", "set", "simulation", "log",
@@ -291,7 +311,6 @@ class Reader {
       Expect(*n, YamlNode::Kind::kMap, "set");
       for (int k = 0; k < n->map_size(); ++k) SetFromNode(out, n->key(k), n->value_at(k));
     }
-    out.files_read = files_read_;
     return out;
   }
 
@@ -303,10 +322,11 @@ class Reader {
     }
   }
 
-  std::string Name(const YamlNode& n, const std::string& what) {
-    const std::string name = Text(n, what);
+  // A name of a `kind` of thing ("block", "diagram", "metric"), checked by the framework's name rule.
+  std::string Name(const YamlNode& n, const std::string& kind) {
+    const std::string name = Text(n, kind + " name");
     try {
-      CheckName(name, what);
+      CheckName(name, kind);
     } catch (const Error& e) {
       FailAt(n.where, e.what());
     }
@@ -316,13 +336,16 @@ class Reader {
   DiagramDescription ReadDiagram(const YamlNode& map, const std::string& file, const std::string& what) {
     DiagramDescription d;
     d.where = map.where;
-    if (const YamlNode* n = map.Find("name")) d.name = Name(*n, "name");
+    if (const YamlNode* n = map.Find("name")) d.name = Name(*n, "diagram");
     const YamlNode* blocks = map.Find("blocks");
     if (!blocks) FailAt(map.where, what + " has no 'blocks' list");
     Expect(*blocks, YamlNode::Kind::kSequence, "blocks");
     for (const YamlNode& b : blocks->items) {
       BlockDescription block = ReadBlock(b, file);
-      if (d.FindBlock(block.name)) FailAt(b.where, "duplicate block name '" + block.name + "' in " + what);
+      if (const BlockDescription* first = d.FindBlock(block.name)) {
+        FailAt(b.where, "duplicate block name '" + block.name + "' in " + what + " (the first is at " +
+                            first->where.ToString() + "); names within one diagram must differ");
+      }
       d.blocks.push_back(std::move(block));
     }
     if (const YamlNode* n = map.Find("connections")) ReadConnections(*n, d.connections);
@@ -344,7 +367,7 @@ class Reader {
     block.where = b.where;
     const YamlNode* name = b.Find("name");
     if (!name) FailAt(b.where, "a block needs a 'name'");
-    block.name = Name(*name, "a block's name");
+    block.name = Name(*name, "block");
     const YamlNode* type = b.Find("type");
     const YamlNode* inline_diagram = b.Find("diagram");
     const YamlNode* include = b.Find("include");
@@ -356,7 +379,7 @@ class Reader {
       block.type = Text(*type, "a block's type");
       if (!registry_.Has(block.type)) {
         FailAt(type->where, "unknown block type '" + block.type + "'" + Closest(block.type, registry_.type_names()) +
-                                " (`blockwork blocks` lists every type)");
+                                "; `blockwork blocks` lists every type");
       }
       if (const YamlNode* p = b.Find("parameters")) ReadParameters(*p, block);
       CheckRequired(block);
@@ -368,8 +391,8 @@ class Reader {
         block.diagram = std::make_unique<DiagramDescription>(ReadDiagram(*inline_diagram, file, "diagram '" + block.name + "'"));
       } else {
         block.include = Text(*include, "include");
-        const DiagramFile inner = ReadFile(Resolve(block.include, file), include->where);
-        block.diagram = std::make_unique<DiagramDescription>(inner.diagram);
+        DiagramFile inner = ReadFile(Resolve(block.include, file), include->where, "include file");
+        block.diagram = std::make_unique<DiagramDescription>(std::move(inner.diagram));
       }
       block.diagram->name = block.name;
     }
@@ -420,19 +443,20 @@ class Reader {
       if (indices.size() != 2) FailAt(key_where, what + " is a matrix: index it as [row][column]");
       const long rows = static_cast<long>(numbers[0]), cols = static_cast<long>(numbers[1]);
       if (indices[0] >= rows || indices[1] >= cols) {
-        FailAt(key_where, what + ": entry [" + std::to_string(indices[0]) + "][" + std::to_string(indices[1]) +
-                              "] is outside its " + std::to_string(rows) + " x " + std::to_string(cols));
+        FailAt(key_where, what + " has no entry [" + std::to_string(indices[0]) + "][" + std::to_string(indices[1]) +
+                              "]: it is " + std::to_string(rows) + " x " + std::to_string(cols) + " (indices start at 0)");
       }
       flat = 2 + indices[0] * cols + indices[1];
     } else {
       if (indices.size() != 1) FailAt(key_where, what + " is a vector: index it as [i]");
       if (indices[0] >= static_cast<long>(numbers.size())) {
-        FailAt(key_where, what + ": entry [" + std::to_string(indices[0]) + "] is outside its " +
-                              std::to_string(numbers.size()) + " entries");
+        FailAt(key_where, what + " has no entry [" + std::to_string(indices[0]) + "]: it has " +
+                              std::to_string(numbers.size()) + (numbers.size() == 1 ? " entry" : " entries") +
+                              " (indices start at 0)");
       }
       flat = indices[0];
     }
-    numbers[flat] = Number(value, what + " entry");
+    numbers[flat] = Number(value, "entry " + Path{{}, "", indices}.ToString() + " of " + what);
   }
 
  private:
@@ -446,9 +470,19 @@ class Reader {
     }
   }
 
+  // A diagram's own connections join two of its direct children.
   void ReadConnections(const YamlNode& n, std::vector<ConnectionDescription>& out) {
     Expect(n, YamlNode::Kind::kSequence, "connections");
-    for (const YamlNode& c : n.items) out.push_back(ReadConnection(c));
+    for (const YamlNode& c : n.items) {
+      ConnectionDescription connection = ReadConnection(c);
+      for (const std::string* end : {&connection.from, &connection.to}) {
+        if (ParsePath(*end).blocks.size() != 1) {
+          FailAt(c.where, "in connection '" + connection.from + " -> " + connection.to + "': '" + *end +
+                              "' must be a port of a block of this diagram: block.port");
+        }
+      }
+      out.push_back(std::move(connection));
+    }
   }
 
  public:
@@ -484,12 +518,13 @@ class Reader {
     const YamlNode* to = e.Find("to");
     if (!to) FailAt(e.where, "an exported input needs 'to' (the inner input port, or a list of them)");
     if (to->is_scalar()) {
-      in.to.push_back(PortRef(*to));
+      in.to.push_back(ChildPort(*to));
     } else {
-      Expect(*to, YamlNode::Kind::kSequence, "to");
-      for (const YamlNode& t : to->items) in.to.push_back(PortRef(t));
+      Expect(*to, YamlNode::Kind::kSequence, "an exported input's 'to'");
+      if (to->items.empty()) FailAt(to->where, "an exported input's 'to' lists no input port");
+      for (const YamlNode& t : to->items) in.to.push_back(ChildPort(t));
     }
-    in.name = e.Find("name") ? Name(*e.Find("name"), "an exported input's name") : ParsePath(in.to.front()).member;
+    in.name = e.Find("name") ? Name(*e.Find("name"), "exported input") : ParsePath(in.to.front()).member;
     return in;
   }
 
@@ -500,8 +535,8 @@ class Reader {
     out.where = e.where;
     const YamlNode* from = e.Find("from");
     if (!from) FailAt(e.where, "an exported output needs 'from' (the inner output port)");
-    out.from = PortRef(*from);
-    out.name = e.Find("name") ? Name(*e.Find("name"), "an exported output's name") : ParsePath(out.from).member;
+    out.from = ChildPort(*from);
+    out.name = e.Find("name") ? Name(*e.Find("name"), "exported output") : ParsePath(out.from).member;
     return out;
   }
 
@@ -513,6 +548,13 @@ class Reader {
     } catch (const Error& e) {
       FailAt(n.where, e.what());
     }
+    return text;
+  }
+
+  // "block.port" of a block of the diagram being read.
+  static std::string ChildPort(const YamlNode& n) {
+    const std::string text = PortRef(n);
+    if (ParsePath(text).blocks.size() != 1) FailAt(n.where, "'" + text + "' must be a port of a block of this diagram: block.port");
     return text;
   }
 
@@ -712,6 +754,7 @@ class Reader {
     } else {
       targets.push_back(to);
     }
+    if (targets.empty()) FailAt(to->where, "an export_inputs entry's 'to' lists no input port");
     for (const YamlNode* t : targets) in.to.push_back(Relative(*t, p.blocks));
     AddExportedInput(d, std::move(in), item.where);
   }
@@ -894,7 +937,7 @@ class Reader {
       const YamlNode* kind = m.Find("kind");
       const YamlNode* of = m.Find("of");
       if (!name || !kind || !of) FailAt(m.where, "a metric needs 'name', 'kind' and 'of'");
-      d.name = Name(*name, "a metric's name");
+      d.name = Name(*name, "metric");
       const std::string k = Text(*kind, "kind");
       const std::vector<std::string> kinds{"max", "min", "max_abs", "rms", "final"};
       if (k == "max") d.kind = MetricDescription::Kind::kMax;
@@ -946,14 +989,17 @@ class Reader {
 DiagramFile LoadDiagramFile(const std::string& path, const std::vector<ParameterSetting>& settings,
                             const BlockRegistry& registry) {
   Reader reader(registry);
-  DiagramFile file = reader.ReadFile(path, {path});
+  DiagramFile file = reader.ReadFile(path, {path}, "diagram file");
+  file.files_read = reader.files_read();
   for (const ParameterSetting& s : settings) SetParameter(file, s, registry);
   return file;
 }
 
 DiagramFile ParseDiagramFile(const std::string& text, const std::string& name, const BlockRegistry& registry) {
   Reader reader(registry);
-  return reader.ReadText(text, name);
+  DiagramFile file = reader.ReadText(text, name);
+  file.files_read = reader.files_read();
+  return file;
 }
 
 void SetParameter(DiagramFile& file, const ParameterSetting& setting, const BlockRegistry& registry,
