@@ -74,9 +74,11 @@ void ResolveAll(const DiagramDescription& d, const std::string& prefix, std::vec
 }
 
 // Annotates an algebraic-loop message ("... has an algebraic loop: a.y -> b.u
-// -> b.y -> a.u -> a.y. Every ...") with the file position of each
-// connection on the cycle.
-std::string AnnotateLoop(const std::string& message, const DiagramDescription& d) {
+// -> b.y -> a.u -> a.y. Every ...") with one line per step around the cycle:
+// a block's output reading its input, or a connection with its file
+// position. `where` becomes the position of the first connection on the
+// cycle (unchanged when the message is not a loop's).
+std::string AnnotateLoop(const std::string& message, const DiagramDescription& d, SourcePosition& where) {
   const std::string marker = "has an algebraic loop: ";
   const std::size_t start = message.find(marker);
   if (start == std::string::npos) return message;
@@ -98,22 +100,29 @@ std::string AnnotateLoop(const std::string& message, const DiagramDescription& d
     return dot == std::string::npos ? LeafPort{s, ""} : LeafPort{s.substr(0, dot), s.substr(dot + 1)};
   };
   std::string out;
+  bool located = false;
   for (std::size_t k = 0; k + 1 < ports.size(); ++k) {
     const LeafPort a = split(ports[k]), b = split(ports[k + 1]);
-    std::string connection;
-    if (a.leaf != b.leaf) {
+    std::string step;
+    if (a.leaf == b.leaf) {
+      step = " (block '" + a.leaf + "': output " + b.port + " reads input " + a.port + " directly)";
+    } else {
       for (const ResolvedConnection& r : all) {
         if (std::find(r.from.begin(), r.from.end(), a) != r.from.end() &&
             std::find(r.to.begin(), r.to.end(), b) != r.to.end()) {
-          connection = " (connection '" + r.connection->from + " -> " + r.connection->to + "' at " +
-                       r.connection->where.ToString() + ")";
+          step = " (connection '" + r.connection->from + " -> " + r.connection->to + "' at " +
+                 r.connection->where.ToString() + ")";
+          if (!located) where = r.connection->where;
+          located = true;
           break;
         }
       }
     }
-    out += "\n  " + ports[k] + " -> " + ports[k + 1] + connection;
+    out += "\n  " + ports[k] + " -> " + ports[k + 1] + step;
   }
-  return message.substr(0, stop + 1) + " Around the cycle:" + out + message.substr(stop + 1);
+  std::string rest = message.substr(stop + 1);
+  if (!rest.empty() && rest.front() == ' ') rest.erase(0, 1);
+  return message.substr(0, stop + 1) + " Around the cycle:" + out + "\n" + rest;
 }
 
 class Builder {
@@ -192,7 +201,9 @@ class Builder {
     try {
       return builder.Build();
     } catch (const Error& e) {
-      FailAt(d.where, AnnotateLoop(e.what(), d));
+      SourcePosition where = d.where;
+      const std::string message = AnnotateLoop(e.what(), d, where);
+      FailAt(where, message);
     }
   }
 
