@@ -381,6 +381,16 @@ TEST(DiagramFileErrors, ConnectionNotWrittenWithAnArrow) {
   EXPECT_EQ(connection("[a.y, a.u]"), "bad.yaml:5:5: a connection must be a single value, not a list");
 }
 
+TEST(DiagramFileErrors, ExportsNameAPortOfAChildBlock) {
+  auto with = [](const char* exports) {
+    return LoadError(Lines({"name: d", "blocks:", "  - {name: a, type: gain, parameters: {k: 1}}", exports}));
+  };
+  // Without a name, the input's name would come from its first target.
+  EXPECT_EQ(with("inputs: [{to: []}]"), "bad.yaml:4:15: an exported input's 'to' lists no input port");
+  EXPECT_EQ(with("inputs: [{name: u, to: []}]"), "bad.yaml:4:24: an exported input's 'to' lists no input port");
+  EXPECT_EQ(with("outputs: [{from: x/a.y}]"), "bad.yaml:4:18: 'x/a.y' must be a port of a block of this diagram: block.port");
+}
+
 // ---- files -----------------------------------------------------------------------------
 
 TEST(DiagramFileErrors, MissingIncludeOrBaseFile) {
