@@ -48,6 +48,8 @@ class TreeBuilder final : public YAML::EventHandler {
     if (!roots_.empty()) return std::move(roots_.front());
     return YamlNode{};
   }
+  // The innermost container still open (where a syntax error is), or nullptr.
+  const YamlNode* innermost_open() const { return open_.empty() ? nullptr : open_.back(); }
 
   void OnDocumentStart(const YAML::Mark& mark) override {
     if (documents_++ > 0) FailAt(Where(mark), "a diagram file holds one YAML document; this is a second one");
@@ -160,12 +162,6 @@ class TreeBuilder final : public YAML::EventHandler {
     }
   }
   void Close() { open_.pop_back(); }
-
- public:
-  /// The innermost container still open (a syntax error inside it), or nullptr.
-  const YamlNode* innermost_open() const { return open_.empty() ? nullptr : open_.back(); }
-
- private:
 
   const std::string& text_;
   std::string file_;
