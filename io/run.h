@@ -84,6 +84,7 @@ class PreparedRun {
   /// non-finite end time, and the Simulator's errors for invalid settings.
   PreparedRun(const DiagramFile& file, RunSettings settings = {},
               const BlockRegistry& registry = StandardBlockRegistry());
+  /// Frees the diagram and the simulator.
   ~PreparedRun();
   PreparedRun(const PreparedRun&) = delete;
   PreparedRun& operator=(const PreparedRun&) = delete;
