@@ -4,6 +4,7 @@
 // against the exact solution of an integrator of a constant.
 #include "support/test_folders.h"
 
+#include <blockwork/framework/helper_program.h>
 #include <blockwork/framework/run_directory.h>
 #include <blockwork/io/diagram_file.h>
 #include <blockwork/io/run_directory.h>
@@ -324,7 +325,7 @@ TEST(BlockworkCommands, GraphBlocksSaveAndVersion) {
   EXPECT_THAT(dot.out, Not(HasSubstr("log_0")));  // the loggers are not drawn
   EXPECT_EQ(Blockwork(dir, {"graph", "ramp.yaml", "--out", "g.dot"}).status, 0);
   EXPECT_EQ(Read(dir / "g.dot"), dot.out);
-  if (::access("/usr/bin/dot", X_OK) == 0) {
+  if (!FindProgram("dot").empty()) {
     const Result svg = Blockwork(dir, {"graph", "ramp.yaml", "--format", "svg"});
     EXPECT_EQ(svg.status, 0) << svg.err;
     EXPECT_THAT(svg.out, StartsWith("<?xml"));
