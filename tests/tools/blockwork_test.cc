@@ -316,6 +316,24 @@ TEST(BlockworkCommands, CheckListsBlocksStatesPortsAndFeedthrough) {
   EXPECT_EQ(test::SortedEntries(dir), (std::vector<std::string>{"growth.yaml", "ramp.yaml"}));  // nothing written
 }
 
+// Every shipped file checks (the paper's loop and its variants, base: and all).
+TEST(BlockworkCommands, TheShippedDiagramFilesCheck) {
+  const fs::path dir = Folder("shipped");
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(BLOCKWORK_SOURCE_DIR) / "diagrams" / "paper")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++files;
+    const Result r = Blockwork(dir, {"check", e.path().string()});
+    EXPECT_EQ(r.status, 0) << e.path() << "\n" << r.err;
+    EXPECT_THAT(r.out, HasSubstr(": valid\ndiagram '")) << e.path();
+    if (e.path().filename() == "nominal.yaml") {
+      EXPECT_THAT(r.out, HasSubstr("  controller/observer: sliding_observer\n"));
+      EXPECT_THAT(r.out, HasSubstr("end time 10 s"));
+    }
+  }
+  EXPECT_GE(files, 2);
+}
+
 TEST(BlockworkCommands, GraphBlocksSaveAndVersion) {
   const fs::path dir = Folder("commands");
   const Result dot = Blockwork(dir, {"graph", "ramp.yaml"});
