@@ -161,7 +161,8 @@ class Builder {
     DiagramBuilder builder(name);
     for (const BlockDescription& b : d.blocks) {
       if (b.is_diagram()) {
-        builder.AddSystem(BuildOne(*b.diagram, path + b.name + "/", b.name));
+        std::unique_ptr<Diagram> child = BuildOne(*b.diagram, path + b.name + "/", b.name);
+        Add(builder, std::move(child), b);
         continue;
       }
       std::unique_ptr<System> block;
@@ -172,7 +173,7 @@ class Builder {
         auto at = b.parameter_where.find(key);
         FailAt(at != b.parameter_where.end() ? at->second : b.where, e.what());
       }
-      builder.AddSystem(std::move(block));
+      Add(builder, std::move(block), b);
     }
     for (const ConnectionDescription& c : d.connections) {
       try {
@@ -204,6 +205,16 @@ class Builder {
       SourcePosition where = d.where;
       const std::string message = AnnotateLoop(e.what(), d, where);
       FailAt(where, message);
+    }
+  }
+
+  // AddSystem refuses the block that takes the diagram past a size limit
+  // (framework/limits.h): named at the block's entry.
+  static void Add(DiagramBuilder& builder, std::unique_ptr<System> system, const BlockDescription& b) {
+    try {
+      builder.AddSystem(std::move(system));
+    } catch (const Error& e) {
+      FailAt(b.where, e.what());
     }
   }
 

@@ -8,9 +8,9 @@
 // -rss_limit_mb (a size no cap of framework/limits.h or io/yaml_tree.h stops).
 //
 // Files: relative `include:` and `base:` paths resolve in the current
-// folder, which scripts/test.sh makes a fresh temporary folder holding only
+// folder, which scripts/fuzz.sh makes a fresh temporary folder holding only
 // copies of tests/fuzz/files/ (a sub-diagram, a base file, a file that
-// includes itself). An input whose include or base path is absolute or
+// includes itself) and of the paper's files (diagrams/paper/). An input whose include or base path is absolute or
 // climbs out with ".." is skipped, so the fuzzer never reads a file of the
 // machine (a device or a /proc file could block).
 //
