@@ -20,6 +20,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -30,6 +31,13 @@
 #include <vector>
 
 namespace blockwork::bench {
+
+/// The q-quantile (0 <= q <= 1) of `v`, nearest rank (for paired measurements).
+inline double Quantile(std::vector<double> v, double q) {
+  const size_t k = static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
 
 inline double ToNanoseconds(double value, benchmark::TimeUnit unit) {
   switch (unit) {

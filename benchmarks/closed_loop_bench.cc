@@ -106,12 +106,6 @@ void BM_RhsDiagram(benchmark::State& state) {
 BENCHMARK(BM_RhsFlat)->Name("RHS/flat")->MinTime(0.3);
 BENCHMARK(BM_RhsDiagram)->Name("RHS/diagram")->MinTime(0.3);
 
-/// The q-quantile (0 <= q <= 1) of `v`, nearest rank.
-double Quantile(std::vector<double> v, double q) {
-  const size_t k = static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-  return v[k];
-}
 
 void BM_RhsPaired(benchmark::State& state) {
   const diagrams::ClosedLoop loop = NominalLoop();

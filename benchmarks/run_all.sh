@@ -9,7 +9,7 @@ ROOT=$(dirname "$HERE")
 BUILD=${1:-$ROOT/build-bench}
 OUT=${2:-$BUILD/perf}
 mkdir -p "$OUT"
-PROGRAMS="framework_overhead scale vanderpol closed_loop"
+PROGRAMS="framework_overhead scale vanderpol closed_loop diagram_file"
 # All of them, or the figure (which reads three) would be drawn from
 # missing data over the committed one.
 for p in $PROGRAMS; do

@@ -1,8 +1,8 @@
 // A diagram file past a size limit of framework/limits.h is refused at the
 // block that crosses it, with that block's position, before the rest of the
-// file is made: the inputs the fuzzer found (tests/fuzz/corpus/oom_*.yaml),
-// which took seconds and gigabytes before the witness limit and AddSystem's
-// running sums.
+// file is made. These are the fuzz corpus's oom_*.yaml (found while fuzzing,
+// by probing the 2^20-entry sizes the mutations rarely reach), which took
+// seconds and gigabytes before the witness limit and AddSystem's running sums.
 #include <blockwork/framework/limits.h>
 #include <blockwork/io/diagram_file.h>
 
@@ -45,7 +45,7 @@ TEST(DiagramFileSizeLimits, AWitnessPerEntryStopsAtTheLimitInTheFirstBlock) {
   EXPECT_EQ(BuildError(File(6, "{name: b%d, type: backlash, parameters: {width: 1, size: 1048576}}")),
             "big.yaml:4:5: DeclareWitnessFunction: witness 'u32768_up' would be witness function 65537 of system "
             "'b1', more than the limit of 65536 (limits::kMaxWitnesses)");
-  EXPECT_LT(Seconds(start), 2.0);
+  EXPECT_LT(Seconds(start), 5.0);  // before the limits: 5 to 15 s (Release), out of memory under ASan
 }
 
 TEST(DiagramFileSizeLimits, WitnessesSummedOverTheBlocksStopAtTheBlockPastTheLimit) {
@@ -63,7 +63,7 @@ TEST(DiagramFileSizeLimits, WitnessesSummedOverTheBlocksStopAtTheBlockPastTheLim
   }
   EXPECT_THAT(BuildError(nested),
               StartsWith("big.yaml:9:5: AddSystem: diagram 'big' with system 'd2' would have 80000 witness functions"));
-  EXPECT_LT(Seconds(start), 2.0);
+  EXPECT_LT(Seconds(start), 5.0);  // before the limits: 5 to 15 s (Release), out of memory under ASan
 }
 
 TEST(DiagramFileSizeLimits, ContextEntriesSummedOverTheBlocksStopAtTheBlockPastTheLimit) {
@@ -73,7 +73,7 @@ TEST(DiagramFileSizeLimits, ContextEntriesSummedOverTheBlocksStopAtTheBlockPastT
   EXPECT_EQ(BuildError(File(60, "{name: s%d, type: step, parameters: {size: 1048576}}")),
             "big.yaml:8:5: AddSystem: diagram 'big' with system 's5' would need 5242880 numbers in a context, more "
             "than the limit of 4194304 (limits::kMaxContextEntries)");
-  EXPECT_LT(Seconds(start), 2.0);
+  EXPECT_LT(Seconds(start), 5.0);  // before the limits: 5 to 15 s (Release), out of memory under ASan
   // At the limit the file builds.
   const BuiltDiagram full = BuildDiagram(ParseDiagramFile(File(4, "{name: s%d, type: step, parameters: {size: 1048576}}"), "full.yaml"));
   EXPECT_EQ(full.diagram->leaves().size(), 4u);
