@@ -40,7 +40,7 @@ const BlockRegistry& StandardBlockRegistry();
 /// One block of a diagram: a registered type with its parameters, or a
 /// nested diagram (written inline or by `include:`).
 struct BlockDescription {
-  std::string name;
+  std::string name;            ///< the block's name in its diagram
   std::string type;            ///< the registered type; empty for a nested diagram
   ParameterMap numbers;        ///< numeric and matrix parameters, as the registry takes them
   StringParameterMap strings;  ///< string parameters
@@ -49,12 +49,18 @@ struct BlockDescription {
   SourcePosition where;        ///< the block's entry
   std::map<std::string, SourcePosition> parameter_where;  ///< each parameter's value
 
+  /// An empty description.
   BlockDescription() = default;
+  /// A deep copy (the nested diagram included).
   BlockDescription(const BlockDescription& other);
+  /// A deep copy (the nested diagram included).
   BlockDescription& operator=(const BlockDescription& other);
+  /// Moves, the nested diagram with it.
   BlockDescription(BlockDescription&&) = default;
+  /// Moves, the nested diagram with it.
   BlockDescription& operator=(BlockDescription&&) = default;
   ~BlockDescription();
+  /// True for a nested diagram, false for a registered type.
   bool is_diagram() const { return diagram != nullptr; }
 };
 
@@ -62,34 +68,35 @@ struct BlockDescription {
 struct ConnectionDescription {
   std::string from;  ///< "block.port" of an output
   std::string to;    ///< "block.port" of an input
-  SourcePosition where;
+  SourcePosition where;  ///< the connection's entry
 };
 
 /// A diagram input feeding one or more child inputs.
 struct ExportedInputDescription {
-  std::string name;
+  std::string name;             ///< the diagram's input port name
   std::vector<std::string> to;  ///< "block.port" of each child input it feeds
-  SourcePosition where;
+  SourcePosition where;         ///< the export's entry
 };
 
 /// A diagram output showing one child output.
 struct ExportedOutputDescription {
-  std::string name;
+  std::string name;  ///< the diagram's output port name
   std::string from;  ///< "block.port" of the child output
-  SourcePosition where;
+  SourcePosition where;  ///< the export's entry
 };
 
 /// A diagram: blocks in order (file order is leaf order), connections in
 /// order, exports in port order.
 struct DiagramDescription {
-  std::string name;
-  std::vector<BlockDescription> blocks;
-  std::vector<ConnectionDescription> connections;
-  std::vector<ExportedInputDescription> inputs;
-  std::vector<ExportedOutputDescription> outputs;
-  SourcePosition where;
+  std::string name;                               ///< the diagram's name
+  std::vector<BlockDescription> blocks;           ///< in leaf order
+  std::vector<ConnectionDescription> connections; ///< between direct children, in order
+  std::vector<ExportedInputDescription> inputs;   ///< the diagram's inputs, in port order
+  std::vector<ExportedOutputDescription> outputs; ///< the diagram's outputs, in port order
+  SourcePosition where;                           ///< the diagram's map in the file
   /// The block called `name`, or nullptr.
   BlockDescription* FindBlock(const std::string& name);
+  /// The block called `name`, or nullptr.
   const BlockDescription* FindBlock(const std::string& name) const;
 };
 
@@ -102,39 +109,50 @@ struct SimulationDescription {
   double state_limit{0.0};
   /// Continuous initial state by path (a leaf or sub-diagram), in file order.
   std::vector<std::pair<std::string, Vector>> initial_state;
-  SourcePosition where;
+  SourcePosition where;  ///< the `simulation:` map
 };
 
 /// The `log:` section: ports by path, sampled at one period.
 struct LogDescription {
   double period{0.0};              ///< [s]; > 0 when ports are logged
   std::vector<std::string> ports;  ///< output ports by path ("robot_environment.q", "controller/observer.x1_hat")
-  std::vector<SourcePosition> port_where;
-  SourcePosition where;
+  std::vector<SourcePosition> port_where;  ///< each port's entry
+  SourcePosition where;                    ///< the `log:` map
 };
 
 /// One entry of `metrics:` (docs/diagram-files.md, "Metrics").
 struct MetricDescription {
-  enum class Kind { kMax, kMin, kMaxAbs, kRms, kFinal };
-  enum class Components { kMax, kEach };  ///< the max over the components, or one value per component
-  std::string name;
-  Kind kind{Kind::kMaxAbs};
+  /// What the metric computes over the window (docs/diagram-files.md, "Metrics").
+  enum class Kind {
+    kMax,     ///< the largest value
+    kMin,     ///< the smallest value
+    kMaxAbs,  ///< the largest magnitude
+    kRms,     ///< the root mean square of the samples
+    kFinal    ///< the last sample in the window
+  };
+  /// How components combine.
+  enum class Components {
+    kMax,  ///< one value: the max over the components' values
+    kEach  ///< one value per component, named "<name>[i]"
+  };
+  std::string name;          ///< the metric's name (a valid name)
+  Kind kind{Kind::kMaxAbs};  ///< what it computes
   std::string of;        ///< a logged port by path, optionally one entry ("robot_environment.x[0]")
   std::string minus;     ///< empty, or a logged port or entry subtracted from `of`
   double t_begin{-std::numeric_limits<double>::infinity()};  ///< window start [s]
   double t_end{std::numeric_limits<double>::infinity()};     ///< window end [s]
-  Components components{Components::kMax};
-  SourcePosition where;
+  Components components{Components::kMax};  ///< how components combine
+  SourcePosition where;                      ///< the metric's entry
 };
 /// "max", "min", "max_abs", "rms", "final".
 std::string to_string(MetricDescription::Kind kind);
 
 /// A whole file: the diagram (the root), its settings, log and metrics.
 struct DiagramFile {
-  DiagramDescription diagram;
-  SimulationDescription simulation;
-  LogDescription log;
-  std::vector<MetricDescription> metrics;
+  DiagramDescription diagram;              ///< the root diagram
+  SimulationDescription simulation;        ///< the `simulation:` section
+  LogDescription log;                      ///< the `log:` section
+  std::vector<MetricDescription> metrics;  ///< the `metrics:` section, in order
   std::string path;                     ///< the file it was loaded from ("" for text)
   std::vector<std::string> files_read;  ///< every file read: this one, its bases, its includes
 };
@@ -164,13 +182,13 @@ void SetParameter(DiagramFile& file, const ParameterSetting& setting, const Bloc
 /// One logged port of a built diagram.
 struct LoggedPort {
   std::string path;              ///< as in the file: "robot_environment.q"
-  int size{0};
+  int size{0};                          ///< the port's size
   const SignalLogger* logger{nullptr};  ///< the logger that samples it, inside `diagram`
 };
 
 /// A built diagram with the loggers its `log:` section added.
 struct BuiltDiagram {
-  std::unique_ptr<Diagram> diagram;
+  std::unique_ptr<Diagram> diagram;  ///< the built root diagram
   std::vector<LoggedPort> logged;  ///< in the order of log.ports
 };
 

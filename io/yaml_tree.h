@@ -42,21 +42,32 @@ inline constexpr int kMaxYamlDepth = 400;
 
 /// One node of a YAML document.
 struct YamlNode {
-  enum class Kind { kNull, kScalar, kSequence, kMap };
-  Kind kind{Kind::kNull};
+  /// What the node is.
+  enum class Kind {
+    kNull,      ///< nothing (`~`, or an empty value)
+    kScalar,    ///< a single value
+    kSequence,  ///< a list
+    kMap        ///< a map
+  };
+  Kind kind{Kind::kNull};  ///< what the node is
   std::string value;   ///< a scalar's text
   bool quoted{false};  ///< a scalar written in quotes (or with a tag): text, never a number
-  SourcePosition where;
+  SourcePosition where;  ///< where the node starts
   std::vector<YamlNode> items;  ///< a sequence's items; a map's keys and values, alternating
 
+  /// True for a null node.
   bool is_null() const { return kind == Kind::kNull; }
+  /// True for a scalar.
   bool is_scalar() const { return kind == Kind::kScalar; }
+  /// True for a list.
   bool is_sequence() const { return kind == Kind::kSequence; }
+  /// True for a map.
   bool is_map() const { return kind == Kind::kMap; }
   /// A map's number of entries.
   int map_size() const { return static_cast<int>(items.size() / 2); }
-  /// A map's k-th key and value.
+  /// A map's k-th key.
   const YamlNode& key(int k) const { return items[2 * k]; }
+  /// A map's k-th value.
   const YamlNode& value_at(int k) const { return items[2 * k + 1]; }
   /// A map's value for a scalar key `name`, or nullptr.
   const YamlNode* Find(const std::string& name) const;

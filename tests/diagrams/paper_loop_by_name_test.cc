@@ -481,8 +481,8 @@ TEST_F(PaperLoopByName, SameDerivativesAndOutputsBitForBit) {
     fs.Initialize();
     auto nc = ns.get_context().Clone();
     auto fc = fs.get_context().Clone();
-    // 25 states and their derivatives, and the 66 output entries of the 12 leaves.
-    EXPECT_EQ(ExpectSameLeafNumbers(nested(), *nc, flat(), *fc, "t = 0"), 2 * 25 + 66);
+    // 25 states and their derivatives, and the 68 output entries of the 12 leaves (the arm's 10 ports).
+    EXPECT_EQ(ExpectSameLeafNumbers(nested(), *nc, flat(), *fc, "t = 0"), 2 * 25 + 68);
   }
   ASSERT_EQ(nested_end().time(), kTFinal);
   auto fc = flat().CreateDefaultContext();

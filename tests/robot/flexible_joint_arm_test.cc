@@ -39,8 +39,8 @@ TEST(FlexibleJointArmTest, PortsAndStateAreAsSpecified) {
   ASSERT_EQ(arm.num_input_ports(), 2);
   EXPECT_EQ(arm.get_input_port("u").size(), 2);
   EXPECT_EQ(arm.get_input_port("F_s").size(), 2);
-  const char* outputs[] = {"q", "qd", "qdd", "theta", "thetad", "tau_j", "x", "xd", "xdd"};
-  ASSERT_EQ(arm.num_output_ports(), 9);
+  const char* outputs[] = {"q", "qd", "qdd", "theta", "thetad", "tau_j", "x", "xd", "xdd", "tau_j_dot"};
+  ASSERT_EQ(arm.num_output_ports(), 10);
   for (const char* name : outputs) EXPECT_EQ(arm.get_output_port(name).size(), 2) << name;
 }
 
@@ -249,6 +249,27 @@ TEST(FlexibleJointArmTest, EvaluationDoesNotAllocate) {
   });
   EXPECT_EQ(n, 0);
   EXPECT_GT(xdot.norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace blockwork::robot
+
+namespace blockwork::robot {
+namespace {
+
+TEST(FlexibleJointArmTest, TauJDotIsTheSpringRate) {
+  FlexibleJointArmParams p;
+  p.Kj = Vec2(120.0, 80.0);
+  p.qd0 = Vec2(0.3, -0.2);
+  p.thetad0 = Vec2(1.1, 0.5);
+  FlexibleJointArm arm(p);
+  auto context = arm.CreateDefaultContext();
+  Vector out(2);
+  arm.CalcOutput(*context, arm.get_output_port("tau_j_dot").index(), out);
+  // τ̇_j = K_j (θ̇ − q̇): 120 (1.1 − 0.3), 80 (0.5 + 0.2).
+  EXPECT_EQ(out(0), 120.0 * (1.1 - 0.3));
+  EXPECT_EQ(out(1), 80.0 * (0.5 - (-0.2)));
+  EXPECT_TRUE(arm.get_output_port("tau_j_dot").feedthrough().empty());
 }
 
 }  // namespace
