@@ -3,9 +3,9 @@
 // the same ending and message. And their metrics equal the C++ run's.
 #include <blockwork/diagrams/paper_closed_loop.h>
 #include <blockwork/diagrams/paper_run.h>
-#include <blockwork/framework/guarded_run.h>
 #include <blockwork/io/diagram_file.h>
 #include <blockwork/io/numbers.h>
+#include <blockwork/io/run.h>
 
 #include <gtest/gtest.h>
 
@@ -38,30 +38,27 @@ const std::vector<std::pair<std::string, std::string>> kColumns = {
     {"contact", "robot_environment.contact[0]"}};
 
 struct FileRun {
-  GuardedRunOutcome outcome;
-  long steps{0};
+  io::RunResult result;
   std::map<std::string, std::vector<double>> columns;  // "port[i]" -> samples
-  std::vector<double> t;
 };
 
 FileRun RunFile(const std::string& variant, double t_final) {
   const io::DiagramFile file = io::LoadDiagramFile(kFolder + variant + ".yaml");
-  const io::BuiltDiagram built = io::BuildDiagram(file);
-  Simulator sim(*built.diagram, file.simulation.config);
-  GuardedRunOptions guard;
-  guard.state_limit = file.simulation.state_limit;
-  FileRun run;
-  run.outcome = RunGuarded(sim, t_final, guard);
-  run.steps = sim.stats().steps;
-  for (const io::LoggedPort& p : built.logged) {
-    const SignalLog& log = p.logger->GetLog(sim.get_context());
-    run.t = log.times();
-    for (int i = 0; i < p.size; ++i) {
-      std::vector<double>& column = run.columns[p.path + "[" + std::to_string(i) + "]"];
-      for (int k = 0; k < log.num_samples(); ++k) column.push_back(log.value(k)[i]);
-    }
+  io::RunSettings settings;
+  settings.t_final = t_final;
+  FileRun run{io::RunDiagramFile(file, settings), {}};
+  for (const io::LoggedData::Signal& s : run.result.logged.signals) {
+    for (int i = 0; i < s.size(); ++i) run.columns[s.path + "[" + std::to_string(i) + "]"] = s.columns[i];
   }
   return run;
+}
+
+double Metric(const io::RunResult& r, const std::string& name) {
+  for (const io::MetricValue& m : r.metrics) {
+    if (m.name == name) return m.value;
+  }
+  ADD_FAILURE() << "no metric " << name;
+  return 0.0;
 }
 
 // The trace as CSV text over the columns both runs have (NaN in the C++
@@ -89,13 +86,16 @@ TEST_P(PaperFile, RunsBitIdenticallyToTheCppBuild) {
   const diagrams::RunResult cpp = diagrams::RunClosedLoop(options, run_options);
   const FileRun file = RunFile(variant, t_final);
 
-  EXPECT_EQ(file.steps, cpp.stats.steps);
-  EXPECT_EQ(file.outcome.t_reached, cpp.t_reached);
-  EXPECT_EQ(file.outcome.message, cpp.status);
+  const io::RunResult& r = file.result;
+  EXPECT_EQ(r.stats.steps, cpp.stats.steps);
+  EXPECT_EQ(r.stats.rhs_evals, cpp.stats.rhs_evals);
+  EXPECT_EQ(r.t_reached, cpp.t_reached);
+  EXPECT_EQ(r.status == io::RunStatus::kCompleted ? "completed" : r.reason, cpp.status);
+  const std::vector<double>& file_t = r.logged.times;
   // Same samples: the trace rows against the file's logged columns.
   std::vector<double> t;
   for (const auto& row : cpp.trace.rows) t.push_back(row[cpp.trace.column("t")]);
-  ASSERT_EQ(file.t, t);
+  ASSERT_EQ(file_t, t);
   std::vector<std::vector<double>> cpp_columns;
   std::vector<const std::vector<double>*> file_columns;
   int compared = 0;
@@ -116,7 +116,18 @@ TEST_P(PaperFile, RunsBitIdenticallyToTheCppBuild) {
   std::vector<const std::vector<double>*> cpp_pointers;
   for (const auto& c : cpp_columns) cpp_pointers.push_back(&c);
   EXPECT_GE(compared, 19);
-  EXPECT_EQ(Csv(file.t, file_columns), Csv(t, cpp_pointers)) << variant;
+  EXPECT_EQ(Csv(file_t, file_columns), Csv(t, cpp_pointers)) << variant;
+
+  // The file's metrics are the C++ run's (docs/model.md §10), where it has the signals.
+  if (cpp.completed && t_final == 10.0) {
+    const diagrams::Metrics m = diagrams::ComputeMetrics(cpp.trace);
+    EXPECT_EQ(Metric(r, "x_error_max"), m.x_err.max_1_10);
+    EXPECT_NEAR(Metric(r, "x_error_rms"), m.x_err.rms_1_10, 1e-12 * m.x_err.rms_1_10);
+    EXPECT_EQ(Metric(r, "force_error_max"), m.force_err.max_1_10);
+    EXPECT_NEAR(Metric(r, "force_error_rms"), m.force_err.rms_1_10, 1e-12 * m.force_err.rms_1_10);
+    if (m.tau_dot_err.available) EXPECT_EQ(Metric(r, "tau_dot_error_max"), m.tau_dot_err.max_1_10);
+    EXPECT_EQ(Metric(r, "max_abs_u_1_10"), m.max_abs_u_1_10);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryVariant, PaperFile,
