@@ -288,7 +288,7 @@ class Reader {
     if (base) {
       CheckKeys(root, {"blockwork", "base", "name", "remove", "disconnect", "unexport_inputs", "unexport_outputs",
                        "add", "connect", "export_inputs", "export_outputs", "repoint_outputs", "set", "simulation",
-                       "log", "metrics", "remove_metrics", "view"},
+                       "log", "metrics", "remove_metrics"},
                 "a variant file (one with 'base')");
       CheckVersion(root);
       const std::string base_path = Resolve(Text(*base, "base"), file);
@@ -297,7 +297,7 @@ class Reader {
       ApplyEdits(root, out.diagram);
     } else {
       CheckKeys(root, {"blockwork", "name", "blocks", "connections", "inputs", "outputs", "set", "simulation", "log",
-                       "metrics", "view"},
+                       "metrics"},
                 "a diagram file");
       CheckVersion(root);
       out.diagram = ReadDiagram(root, file, "the diagram");

@@ -74,3 +74,75 @@ TEST(DiagramFile, SavedDiagramReloadsEqual) {
 
 }  // namespace
 }  // namespace blockwork::io
+
+#include <blockwork/io/run.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace blockwork::io {
+namespace {
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The complete example of docs/diagram-files.md runs and gives the closed form.
+TEST(DiagramFile, TheDocumentedExampleRuns) {
+  const std::string doc = ReadText(std::string(BLOCKWORK_SOURCE_DIR) + "/docs/diagram-files.md");
+  const std::size_t start = doc.find("```yaml\n");
+  ASSERT_NE(start, std::string::npos);
+  const std::size_t end = doc.find("```", start + 8);
+  const DiagramFile file = ParseDiagramFile(doc.substr(start + 8, end - start - 8), "diagram-files.md");
+  const RunResult r = RunDiagramFile(file);
+  ASSERT_EQ(r.status, RunStatus::kCompleted) << r.reason;
+  const LoggedData::Signal* y = r.logged.Find("plant.y");
+  ASSERT_NE(y, nullptr);
+  ASSERT_EQ(r.logged.times.size(), 7u);
+  for (std::size_t k = 0; k < r.logged.times.size(); ++k) {
+    // initial_state overrides the integrator's 0.5: x(0) = 0.25.
+    const double x = 2.0 / 3.0 + (0.25 - 2.0 / 3.0) * std::exp(-3.0 * r.logged.times[k]);
+    EXPECT_NEAR(y->columns[0][k], x, 1e-8);
+  }
+  ASSERT_EQ(r.metrics.size(), 2u);
+  EXPECT_NEAR(r.metrics[0].value, 2.0 / 3.0 + (0.25 - 2.0 / 3.0) * std::exp(-4.5), 1e-8);
+  // y − a.y = y − 3 y = −2 y, largest in magnitude at t = 1.5 (y rises toward 2/3).
+  EXPECT_NEAR(r.metrics[1].value, 2.0 * r.metrics[0].value, 1e-12);
+}
+
+// A variant file edits its base in the builder's order: removed blocks and
+// their connections go, added ones are appended, `set` changes parameters.
+TEST(DiagramFile, AVariantEditsItsBase) {
+  const std::string dir = ::testing::TempDir() + "/variant_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/base.yaml") << kLag;
+  std::ofstream(dir + "/variant.yaml") << R"(
+base: base.yaml
+remove: [source]
+add:
+  - {name: source, type: constant, parameters: {value: 4}}
+  - {name: plant/b, type: gain, parameters: {k: 1}}
+connect: ["source.y -> plant.u", "plant/x.y -> plant/b.u"]
+set: {plant/a.k: 2, plant/x.initial_value: [1]}
+)";
+  const DiagramFile v = LoadDiagramFile(dir + "/variant.yaml");
+  ASSERT_EQ(v.diagram.blocks.size(), 2u);
+  EXPECT_EQ(v.diagram.blocks[0].name, "plant");  // kept, then the re-added source
+  EXPECT_EQ(v.diagram.blocks[1].name, "source");
+  EXPECT_EQ(v.diagram.blocks[1].numbers.at("value"), std::vector<double>{4});
+  EXPECT_EQ(v.diagram.blocks[0].diagram->blocks.back().name, "b");
+  EXPECT_EQ(v.diagram.blocks[0].diagram->FindBlock("a")->numbers.at("k"), std::vector<double>{2});
+  ASSERT_EQ(v.diagram.connections.size(), 1u);
+  EXPECT_EQ(v.files_read.size(), 2u);
+  // x' = -2 x + 4 from 1: x(1.5) = 2 - e^{-3}.
+  const RunResult r = RunDiagramFile(v);
+  ASSERT_EQ(r.status, RunStatus::kCompleted) << r.reason;
+  EXPECT_NEAR(r.logged.Find("plant.y")->columns[0].back(), 2.0 - std::exp(-3.0), 1e-8);
+}
+
+}  // namespace
+}  // namespace blockwork::io
