@@ -120,7 +120,8 @@ file(GLOB BLOCKWORK_IO_SOURCES CONFIGURE_DEPENDS io/*.cc)
 add_library(blockwork_io ${BLOCKWORK_IO_SOURCES})
 add_library(blockwork::io ALIAS blockwork_io)
 set_target_properties(blockwork_io PROPERTIES EXPORT_NAME io OUTPUT_NAME blockwork_io)
-target_link_libraries(blockwork_io PUBLIC blockwork_robot PRIVATE yaml-cpp)
+find_package(Threads REQUIRED)    # io/deep_stack.cc: the loader's own deep-stack thread
+target_link_libraries(blockwork_io PUBLIC blockwork_robot Threads::Threads PRIVATE yaml-cpp)
 target_compile_options(blockwork_io PRIVATE ${BLOCKWORK_WARNINGS})
 target_precompile_headers(blockwork_io REUSE_FROM blockwork_blocks)
 

@@ -3,6 +3,7 @@
 
 #include <blockwork/blocks/robot/robot_block_types.h>
 #include <blockwork/framework/diagram_builder.h>
+#include <blockwork/io/deep_stack.h>
 #include <blockwork/io/path.h>
 
 #include <algorithm>
@@ -251,8 +252,12 @@ BuiltDiagram BuildDiagram(const DiagramFile& file, const BlockRegistry& registry
     const Path p = ParsePath(file.log.ports[k]);
     if (p.blocks.empty()) FailAt(file.log.where, "log: '" + file.log.ports[k] + "' names no block");
   }
-  Builder builder(file, registry);
-  return builder.Build();
+  BuiltDiagram built;
+  internal::RunOnDeepStack([&] {
+    Builder builder(file, registry);
+    built = builder.Build();
+  });
+  return built;
 }
 
 }  // namespace blockwork::io

@@ -3,6 +3,7 @@
 #include <blockwork/io/diagram_file.h>
 
 #include <blockwork/framework/limits.h>
+#include <blockwork/io/deep_stack.h>
 #include <blockwork/io/numbers.h>
 #include <blockwork/io/path.h>
 
@@ -1014,17 +1015,23 @@ class Reader {
 
 DiagramFile LoadDiagramFile(const std::string& path, const std::vector<ParameterSetting>& settings,
                             const BlockRegistry& registry) {
-  Reader reader(registry);
-  DiagramFile file = reader.ReadFile(path, {path}, "diagram file");
-  file.files_read = reader.files_read();
+  DiagramFile file;
+  internal::RunOnDeepStack([&] {
+    Reader reader(registry);
+    file = reader.ReadFile(path, {path}, "diagram file");
+    file.files_read = reader.files_read();
+  });
   for (const ParameterSetting& s : settings) SetParameter(file, s, registry);
   return file;
 }
 
 DiagramFile ParseDiagramFile(const std::string& text, const std::string& name, const BlockRegistry& registry) {
-  Reader reader(registry);
-  DiagramFile file = reader.ReadText(text, name);
-  file.files_read = reader.files_read();
+  DiagramFile file;
+  internal::RunOnDeepStack([&] {
+    Reader reader(registry);
+    file = reader.ReadText(text, name);
+    file.files_read = reader.files_read();
+  });
   return file;
 }
 
