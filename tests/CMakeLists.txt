@@ -52,7 +52,14 @@ foreach(area IN LISTS areas)
   else()
     target_precompile_headers(${name} REUSE_FROM framework_tests)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)
+  # paper_files: ten 10 s paper runs, twice each, whose point is bit equality
+  # with the C++ build (67 s under ASan+UBSan); the loader they read is
+  # sanitized by io_tests and the fuzz run, the paper runs by diagrams_tests.
+  if(area STREQUAL "paper_files")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 LABELS no_sanitizer)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)
+  endif()
 endforeach()
 
 # tests/tools/ runs the built blockwork command, built with it.
