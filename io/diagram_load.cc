@@ -3,6 +3,7 @@
 #include <blockwork/io/diagram_file.h>
 
 #include <blockwork/framework/limits.h>
+#include <blockwork/io/deep_stack.h>
 #include <blockwork/io/numbers.h>
 #include <blockwork/io/path.h>
 
@@ -288,7 +289,7 @@ class Reader {
     if (base) {
       CheckKeys(root, {"blockwork", "base", "name", "remove", "disconnect", "unexport_inputs", "unexport_outputs",
                        "add", "connect", "export_inputs", "export_outputs", "repoint_outputs", "set", "simulation",
-                       "log", "metrics", "remove_metrics", "view"},
+                       "log", "metrics", "remove_metrics"},
                 "a variant file (one with 'base')");
       CheckVersion(root);
       const std::string base_path = Resolve(Text(*base, "base"), file);
@@ -297,7 +298,7 @@ class Reader {
       ApplyEdits(root, out.diagram);
     } else {
       CheckKeys(root, {"blockwork", "name", "blocks", "connections", "inputs", "outputs", "set", "simulation", "log",
-                       "metrics", "view"},
+                       "metrics"},
                 "a diagram file");
       CheckVersion(root);
       out.diagram = ReadDiagram(root, file, "the diagram");
@@ -1016,17 +1017,23 @@ class Reader {
 
 DiagramFile LoadDiagramFile(const std::string& path, const std::vector<ParameterSetting>& settings,
                             const BlockRegistry& registry) {
-  Reader reader(registry);
-  DiagramFile file = reader.ReadFile(path, {path}, "diagram file");
-  file.files_read = reader.files_read();
+  DiagramFile file;
+  internal::RunOnDeepStack([&] {
+    Reader reader(registry);
+    file = reader.ReadFile(path, {path}, "diagram file");
+    file.files_read = reader.files_read();
+  });
   for (const ParameterSetting& s : settings) SetParameter(file, s, registry);
   return file;
 }
 
 DiagramFile ParseDiagramFile(const std::string& text, const std::string& name, const BlockRegistry& registry) {
-  Reader reader(registry);
-  DiagramFile file = reader.ReadText(text, name);
-  file.files_read = reader.files_read();
+  DiagramFile file;
+  internal::RunOnDeepStack([&] {
+    Reader reader(registry);
+    file = reader.ReadText(text, name);
+    file.files_read = reader.files_read();
+  });
   return file;
 }
 
