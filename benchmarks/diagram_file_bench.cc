@@ -77,9 +77,11 @@ std::string PaperFileOrSkip(benchmark::State& state) {
   }
 }
 
-double ThreadCpuNs() {
+// Process CPU time: the loader and the builder run on a thread of their own
+// (io/deep_stack.h), whose time a thread clock would miss.
+double CpuNs() {
   timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return 1e9 * static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec);
 }
 
@@ -102,19 +104,19 @@ void PaperPaired(benchmark::State& state, bool simulate_the_file) {
   long steps = 0;
   int leaves = 0;
   auto simulate = [&] {
-    const double start = ThreadCpuNs();
+    const double start = CpuNs();
     Simulator sim(simulated, config);
     sim.AdvanceTo(t_final);
     steps = sim.stats().steps;
-    return ThreadCpuNs() - start;
+    return CpuNs() - start;
   };
   auto load = [&] {
-    const double start = ThreadCpuNs();
+    const double start = CpuNs();
     for (int k = 0; k < kLoads; ++k) {
       const io::BuiltDiagram b = io::BuildDiagram(io::LoadDiagramFile(path));
       leaves = static_cast<int>(b.diagram->leaves().size());
     }
-    return (ThreadCpuNs() - start) / kLoads;
+    return (CpuNs() - start) / kLoads;
   };
   bool simulate_first = true;
   for (auto _ : state) {
@@ -260,13 +262,13 @@ void BM_LoadFile(benchmark::State& state) {
 }
 
 BENCHMARK_TEMPLATE(BM_BuildInCpp, ChainInCpp)->Name("Chain/baseline")->Arg(1000)->Arg(10000)
-    ->Unit(benchmark::kMillisecond)->MinTime(0.5);
+    ->Unit(benchmark::kMillisecond)->MinTime(0.5)->MeasureProcessCPUTime();
 BENCHMARK_TEMPLATE(BM_LoadFile, ChainFile, ChainInCpp)->Name("Chain/file")->Arg(1000)->Arg(10000)
-    ->Unit(benchmark::kMillisecond)->MinTime(0.5);
+    ->Unit(benchmark::kMillisecond)->MinTime(0.5)->MeasureProcessCPUTime();
 BENCHMARK_TEMPLATE(BM_BuildInCpp, TreeInCpp)->Name("Tree/baseline")->Arg(10000)
-    ->Unit(benchmark::kMillisecond)->MinTime(0.5);
+    ->Unit(benchmark::kMillisecond)->MinTime(0.5)->MeasureProcessCPUTime();
 BENCHMARK_TEMPLATE(BM_LoadFile, TreeFile, TreeInCpp)->Name("Tree/file")->Arg(10000)
-    ->Unit(benchmark::kMillisecond)->MinTime(0.5);
+    ->Unit(benchmark::kMillisecond)->MinTime(0.5)->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace blockwork::bench

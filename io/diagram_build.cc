@@ -264,10 +264,27 @@ BuiltDiagram BuildDiagram(const DiagramFile& file, const BlockRegistry& registry
     if (p.blocks.empty()) FailAt(file.log.where, "log: '" + file.log.ports[k] + "' names no block");
   }
   BuiltDiagram built;
-  internal::RunOnDeepStack([&] {
+  auto build = [&] {
     Builder builder(file, registry);
     built = builder.Build();
-  });
+  };
+  // The builder recurses once per nested diagram: on the caller's stack up
+  // to internal::kInPlaceNesting levels, deeper on the deep stack.
+  int depth = 0;
+  std::vector<std::pair<const DiagramDescription*, int>> open{{&file.diagram, 1}};
+  while (!open.empty() && depth <= internal::kInPlaceNesting) {
+    const auto [d, level] = open.back();
+    open.pop_back();
+    depth = std::max(depth, level);
+    for (const BlockDescription& b : d->blocks) {
+      if (b.is_diagram()) open.emplace_back(b.diagram.get(), level + 1);
+    }
+  }
+  if (depth <= internal::kInPlaceNesting) {
+    build();
+  } else {
+    internal::RunOnDeepStack(build);
+  }
   return built;
 }
 

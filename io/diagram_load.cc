@@ -225,7 +225,9 @@ std::string Resolve(const std::string& relative, const std::string& including_fi
 
 class Reader {
  public:
-  explicit Reader(const BlockRegistry& registry) : registry_(registry) {}
+  // `in_place`: run on the caller's stack, which holds kInPlaceNesting
+  // levels; deeper input throws internal::NeedsDeepStack.
+  explicit Reader(const BlockRegistry& registry, bool in_place = false) : registry_(registry), in_place_(in_place) {}
 
   // Reads the file at `path`, named at `named_at` (the `base:` or `include:`
   // entry; the path alone for the file loaded) as a `role` ("base file", ...).
@@ -266,6 +268,7 @@ class Reader {
                              cycle + file);
       }
     }
+    if (in_place_ && static_cast<int>(chain_.size()) >= internal::kInPlaceNesting) throw internal::NeedsDeepStack{};
     if (static_cast<int>(chain_.size()) >= limits::kMaxDiagramDepth) {
       FailAt(named_at, role + " '" + file + "' would be file " + std::to_string(chain_.size() + 1) +
                            " of a chain of base and include files; at most " +
@@ -401,7 +404,9 @@ class Reader {
       if (inline_diagram) {
         Expect(*inline_diagram, YamlNode::Kind::kMap, "diagram");
         CheckKeys(*inline_diagram, {"blocks", "connections", "inputs", "outputs"}, "an inline diagram");
+        if (in_place_ && ++inline_depth_ > internal::kInPlaceNesting) throw internal::NeedsDeepStack{};
         block.diagram = std::make_unique<DiagramDescription>(ReadDiagram(*inline_diagram, file, "diagram '" + block.name + "'"));
+        --inline_depth_;
       } else {
         block.include = Text(*include, "include");
         DiagramFile inner = ReadFile(Resolve(block.include, file), include->where, "include file");
@@ -1009,17 +1014,30 @@ class Reader {
   }
 
   const BlockRegistry& registry_;
+  const bool in_place_;
+  int inline_depth_{0};  // inline diagrams being read, one inside the other
   std::vector<std::string> chain_, chain_names_;
   std::vector<std::string> files_read_;
 };
+
+// Runs read(in_place) on the caller's stack, and again on the deep stack
+// when the input nests deeper than that holds (a read has no side effects).
+template <class Read>
+void ReadInPlaceOrDeep(Read&& read) {
+  try {
+    read(true);
+  } catch (const internal::NeedsDeepStack&) {
+    internal::RunOnDeepStack([&] { read(false); });
+  }
+}
 
 }  // namespace
 
 DiagramFile LoadDiagramFile(const std::string& path, const std::vector<ParameterSetting>& settings,
                             const BlockRegistry& registry) {
   DiagramFile file;
-  internal::RunOnDeepStack([&] {
-    Reader reader(registry);
+  ReadInPlaceOrDeep([&](bool in_place) {
+    Reader reader(registry, in_place);
     file = reader.ReadFile(path, {path}, "diagram file");
     file.files_read = reader.files_read();
   });
@@ -1029,8 +1047,8 @@ DiagramFile LoadDiagramFile(const std::string& path, const std::vector<Parameter
 
 DiagramFile ParseDiagramFile(const std::string& text, const std::string& name, const BlockRegistry& registry) {
   DiagramFile file;
-  internal::RunOnDeepStack([&] {
-    Reader reader(registry);
+  ReadInPlaceOrDeep([&](bool in_place) {
+    Reader reader(registry, in_place);
     file = reader.ReadText(text, name);
     file.files_read = reader.files_read();
   });
