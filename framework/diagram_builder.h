@@ -51,7 +51,11 @@ class DiagramBuilder {
   const std::string& name() const { return name_; }
 
   // ---- adding and wiring ----------------------------------------------------
-  /// Takes ownership; the name must be unique in this builder.
+  /// Takes ownership; the name must be unique in this builder. Throws when
+  /// the systems added (and not removed) would need more than
+  /// limits::kMaxContextEntries numbers in a context or have more than
+  /// limits::kMaxWitnesses witness functions: Build would refuse them, and
+  /// a builder fed from a file stops at the first such system.
   template <class S>
   S* AddSystem(std::unique_ptr<S> system) {
     S* raw = system.get();
