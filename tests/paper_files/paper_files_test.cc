@@ -125,7 +125,9 @@ TEST_P(PaperFile, RunsBitIdenticallyToTheCppBuild) {
     EXPECT_NEAR(Metric(r, "x_error_rms"), m.x_err.rms_1_10, 1e-12 * m.x_err.rms_1_10);
     EXPECT_EQ(Metric(r, "force_error_max"), m.force_err.max_1_10);
     EXPECT_NEAR(Metric(r, "force_error_rms"), m.force_err.rms_1_10, 1e-12 * m.force_err.rms_1_10);
-    if (m.tau_dot_err.available) EXPECT_EQ(Metric(r, "tau_dot_error_max"), m.tau_dot_err.max_1_10);
+    if (m.tau_dot_err.available) {
+      EXPECT_EQ(Metric(r, "tau_dot_error_max"), m.tau_dot_err.max_1_10);
+    }
     EXPECT_EQ(Metric(r, "max_abs_u_1_10"), m.max_abs_u_1_10);
   }
 }
