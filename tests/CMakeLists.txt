@@ -20,6 +20,11 @@ foreach(area IN LISTS areas)
      OR area STREQUAL "fuzz")
     continue()
   endif()
+  # paper_files runs only in the Release build (label no_sanitizer, below):
+  # the sanitized builds do not compile it either.
+  if(area STREQUAL "paper_files" AND (BLOCKWORK_SANITIZE OR BLOCKWORK_SANITIZE_THREAD))
+    continue()
+  endif()
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cc)
   if(NOT sources)
     continue()
