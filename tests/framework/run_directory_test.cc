@@ -33,13 +33,6 @@ void Put(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
 }
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // A program that writes out.csv and metrics.json, and figures/*.png.
 RunDirectoryLayout Layout() {
   RunDirectoryLayout l;
@@ -79,13 +72,13 @@ TEST(RunDirectory, TheMarkerCarriesTheStatusAndTheCheckUsesTheLayout) {
   Put(dir / "metrics.json", "{\n  \"run_id\": \"r1\"\n}\n");
   Put(dir / "figures" / "x.png", "PNG");
   WriteRunMarker(dir.string(), "r1", "prog", {"out.csv", "metrics.json", "figures/x.png"}, "failed");
-  const std::string marker = Read(dir / kRunMarker);
+  const std::string marker = test::ReadFileText(dir / kRunMarker);
   EXPECT_THAT(marker, StartsWith("{\n  \"run_id\": \"r1\",\n  \"program\": \"prog\",\n  \"status\": \"failed\",\n"));
   EXPECT_THAT(marker, HasSubstr("{\"path\": \"out.csv\", \"size\": 4, \"sha256\": \"" + Sha256Hex("t\n0\n") + "\"}"));
   EXPECT_EQ(CheckRunDirectory(dir.string(), Layout()), "");
   // Without a status the key is left out.
   WriteRunMarker(dir.string(), "r1", "prog", {"out.csv"});
-  EXPECT_THAT(Read(dir / kRunMarker), ::testing::Not(HasSubstr("status")));
+  EXPECT_THAT(test::ReadFileText(dir / kRunMarker), ::testing::Not(HasSubstr("status")));
   // The layout's files and figures must be listed; other files need not be.
   EXPECT_THAT(CheckRunDirectory(dir.string(), Layout()), HasSubstr("'metrics.json' is not listed"));
   WriteRunMarker(dir.string(), "r1", "prog", {"out.csv", "metrics.json"});

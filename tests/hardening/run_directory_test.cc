@@ -52,13 +52,6 @@ std::string Program() {
       GTEST_SKIP() << Program() << " is not built (set BLOCKWORK_PAPER_REPRODUCTION to run these tests)"; \
   } while (0)
 
-std::string Read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // <build>/hardening_run_directory/<test>/: out/ is the run directory, log.txt
 // the program's stdout and stderr (outside the run directory).
 struct Workspace {
@@ -236,7 +229,7 @@ void Interrupt(int sig, const std::string& name, const std::vector<std::string>&
   if (temp.empty()) {
     const Exit e = WaitFor(pid, 1);
     FAIL() << "no " << prefix << "* appeared in " << (w.out / watched) << " (" << e.Describe() << "); log:\n"
-           << Read(w.log);
+           << blockwork::test::ReadFileText(w.log);
   }
   ASSERT_EQ(::kill(pid, sig), 0);
   const bool still_there = fs::exists(w.out / watched / temp);
@@ -244,7 +237,7 @@ void Interrupt(int sig, const std::string& name, const std::vector<std::string>&
   std::cout << "[ note ] " << temp << (still_there ? " still existed" : " was already gone")
             << " right after kill(); " << e.Describe() << "\n";
   EXPECT_TRUE(e.exited && e.code == 128 + sig)
-      << "expected exit status " << 128 + sig << ", got: " << e.Describe() << "; log:\n" << Read(w.log);
+      << "expected exit status " << 128 + sig << ", got: " << e.Describe() << "; log:\n" << blockwork::test::ReadFileText(w.log);
   EXPECT_THAT(Temporaries(w.out), IsEmpty());
   EXPECT_FALSE(fs::exists(w.out / "run.json")) << "an interrupted run has a completion marker";
   if (!watched.empty()) {
@@ -284,8 +277,8 @@ TEST(RunDirectory, SecondRunKilledWhileSimulatingLeavesNothingOfTheFirstThatSays
   REQUIRE_PROGRAM();
   const Workspace w("second_run_killed");
   Exit e = WaitFor(Spawn({"--out", w.out.string(), "--no-figures", "--t-final", "0.05"}, w.log), 120);
-  ASSERT_TRUE(e.exited && e.code == 0) << e.Describe() << "; log:\n" << Read(w.log);
-  ASSERT_THAT(Read(w.out / "metrics.json"), HasSubstr("\"status\": \"completed\""));
+  ASSERT_TRUE(e.exited && e.code == 0) << e.Describe() << "; log:\n" << blockwork::test::ReadFileText(w.log);
+  ASSERT_THAT(blockwork::test::ReadFileText(w.out / "metrics.json"), HasSubstr("\"status\": \"completed\""));
 
   // The second run: its diagram files are written before it simulates (for
   // a long time); it is killed once the last of them is in place.
@@ -299,19 +292,19 @@ TEST(RunDirectory, SecondRunKilledWhileSimulatingLeavesNothingOfTheFirstThatSays
       watch.WaitFor(IN_MOVED_TO, [&](const std::string& n) { return n == last_view; }, 300, pid);
   if (seen.empty()) {
     e = WaitFor(pid, 1);
-    FAIL() << "the second run wrote no " << last_view << " (" << e.Describe() << "); log:\n" << Read(w.log);
+    FAIL() << "the second run wrote no " << last_view << " (" << e.Describe() << "); log:\n" << blockwork::test::ReadFileText(w.log);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // well into the simulation
   ASSERT_EQ(::kill(pid, SIGTERM), 0);
   e = WaitFor(pid, 60);
   EXPECT_TRUE(e.exited && e.code == 128 + SIGTERM)
-      << "expected exit status " << 128 + SIGTERM << ", got: " << e.Describe() << "; log:\n" << Read(w.log);
+      << "expected exit status " << 128 + SIGTERM << ", got: " << e.Describe() << "; log:\n" << blockwork::test::ReadFileText(w.log);
   EXPECT_TRUE(fs::exists(w.out / "diagram.dot"));
   // Nothing of the first run beside the second run's diagram files, least of
   // all its metrics saying "completed", and no completion marker.
   for (const char* old : {"metrics.json", "metrics.md", "trace.csv", "run.json"})
     EXPECT_FALSE(fs::exists(w.out / old)) << old << " is left in a folder whose run was killed:\n"
-                                          << Read(w.out / old).substr(0, 300);
+                                          << blockwork::test::ReadFileText(w.out / old).substr(0, 300);
   EXPECT_THAT(Temporaries(w.out), IsEmpty());
 }
 
@@ -319,14 +312,14 @@ TEST(RunDirectory, CompleteRunHasAMarkerNamingItsIdAndEveryFile) {
   REQUIRE_PROGRAM();
   const Workspace w("complete_run");
   const Exit e = WaitFor(Spawn({"--out", w.out.string(), "--no-figures", "--t-final", "0.05"}, w.log), 120);
-  ASSERT_TRUE(e.exited && e.code == 0) << e.Describe() << "; log:\n" << Read(w.log);
+  ASSERT_TRUE(e.exited && e.code == 0) << e.Describe() << "; log:\n" << blockwork::test::ReadFileText(w.log);
   ASSERT_TRUE(fs::exists(w.out / "run.json")) << "no completion marker";
-  const std::string marker = Read(w.out / "run.json");
+  const std::string marker = blockwork::test::ReadFileText(w.out / "run.json");
   const std::string id = JsonString(marker, "run_id");
   ASSERT_FALSE(id.empty()) << marker;
-  EXPECT_EQ(JsonString(Read(w.out / "metrics.json"), "run_id"), id);
-  EXPECT_THAT(Read(w.out / "metrics.md"), HasSubstr(id));
-  EXPECT_THAT(Read(w.log), HasSubstr(id));  // the id is printed
+  EXPECT_EQ(JsonString(blockwork::test::ReadFileText(w.out / "metrics.json"), "run_id"), id);
+  EXPECT_THAT(blockwork::test::ReadFileText(w.out / "metrics.md"), HasSubstr(id));
+  EXPECT_THAT(blockwork::test::ReadFileText(w.log), HasSubstr(id));  // the id is printed
   // Every file of the folder but the marker is listed, with its size and
   // SHA-256 (checked with sha256sum when it is installed).
   const bool have_sha256sum = std::system("command -v sha256sum > /dev/null 2>&1") == 0;
@@ -341,7 +334,7 @@ TEST(RunDirectory, CompleteRunHasAMarkerNamingItsIdAndEveryFile) {
     if (have_sha256sum) {
       const std::string sum = (w.root / "sum.txt").string();
       ASSERT_EQ(std::system(("sha256sum '" + file.string() + "' > '" + sum + "'").c_str()), 0);
-      EXPECT_EQ(Read(sum).substr(0, 64), entry.sha256) << path;
+      EXPECT_EQ(blockwork::test::ReadFileText(sum).substr(0, 64), entry.sha256) << path;
     }
   }
   std::vector<std::string> present;

@@ -77,6 +77,8 @@ TEST(DiagramFile, SavedDiagramReloadsEqual) {
 
 #include <blockwork/io/run.h>
 
+#include "support/test_folders.h"
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -84,16 +86,9 @@ TEST(DiagramFile, SavedDiagramReloadsEqual) {
 namespace blockwork::io {
 namespace {
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // The complete example of docs/diagram-files.md runs and gives the closed form.
 TEST(DiagramFile, TheDocumentedExampleRuns) {
-  const std::string doc = ReadText(std::string(BLOCKWORK_SOURCE_DIR) + "/docs/diagram-files.md");
+  const std::string doc = test::ReadFileText(std::string(BLOCKWORK_SOURCE_DIR) + "/docs/diagram-files.md");
   const std::size_t start = doc.find("```yaml\n");
   ASSERT_NE(start, std::string::npos);
   const std::size_t end = doc.find("```", start + 8);

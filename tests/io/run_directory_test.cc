@@ -23,13 +23,6 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // x' = 1.5, x(0) = 0.5 (x = 0.5 + 1.5 t), logged at 0.5 s with its rate.
 const char* kRamp = R"(
 name: ramp
@@ -71,7 +64,7 @@ TEST(RunDirectoryFiles, ACompletedRunWritesEveryFileUnderOneMarker) {
   EXPECT_EQ(CheckRunDirectory(dir.string(), DiagramRunLayout()), "");
 
   // The trace: the exact line at t = 0, 0.5, 1 (to the solver's tolerance).
-  std::istringstream trace(Read(dir / "trace.csv"));
+  std::istringstream trace(test::ReadFileText(dir / "trace.csv"));
   std::string line;
   std::getline(trace, line);
   EXPECT_EQ(line, "t,x.y[0],c.y[0]");
@@ -85,7 +78,7 @@ TEST(RunDirectoryFiles, ACompletedRunWritesEveryFileUnderOneMarker) {
   }
   EXPECT_FALSE(std::getline(trace, line));
 
-  const std::string metrics = Read(dir / "metrics.json");
+  const std::string metrics = test::ReadFileText(dir / "metrics.json");
   EXPECT_THAT(metrics, StartsWith("{\n  \"run_id\": \"20260101T000000Z-1-0000abcd\",\n"));
   EXPECT_THAT(metrics, HasSubstr("\"status\": \"completed\",\n  \"reason\": \"\","));
   EXPECT_THAT(metrics, HasSubstr("\"t_final\": 1,\n  \"t_reached\": 1,"));
@@ -93,18 +86,18 @@ TEST(RunDirectoryFiles, ACompletedRunWritesEveryFileUnderOneMarker) {
   EXPECT_THAT(metrics, HasSubstr("\"never\": null\n"));
   EXPECT_THAT(metrics, HasSubstr("\"metric_notes\": {\n    \"never\": \"no sample in the window [5, 6] s"));
   EXPECT_THAT(metrics, HasSubstr("\"steps\": " + std::to_string(r.stats.steps) + ","));
-  const std::string marker = Read(dir / "run.json");
+  const std::string marker = test::ReadFileText(dir / "run.json");
   EXPECT_THAT(marker, HasSubstr("\"program\": \"blockwork\",\n  \"status\": \"completed\","));
 
   // The saved diagram is the file as run, and carries the id.
-  const std::string yaml = Read(dir / "diagram.yaml");
+  const std::string yaml = test::ReadFileText(dir / "diagram.yaml");
   EXPECT_THAT(yaml, StartsWith("# blockwork run 20260101T000000Z-1-0000abcd\n"));
   const DiagramFile again = ParseDiagramFile(yaml, "diagram.yaml");
   EXPECT_EQ(FormatDiagramFile(again), FormatDiagramFile(file));
-  EXPECT_THAT(Read(dir / "diagram.dot"), StartsWith("// blockwork run 20260101T000000Z-1-0000abcd\ndigraph"));
-  EXPECT_THAT(Read(dir / "diagram.dot"), ::testing::Not(HasSubstr("log_")));  // the loggers are not drawn
+  EXPECT_THAT(test::ReadFileText(dir / "diagram.dot"), StartsWith("// blockwork run 20260101T000000Z-1-0000abcd\ndigraph"));
+  EXPECT_THAT(test::ReadFileText(dir / "diagram.dot"), ::testing::Not(HasSubstr("log_")));  // the loggers are not drawn
   if (fs::exists(dir / "diagram.svg")) {
-    EXPECT_THAT(Read(dir / "diagram.svg"), HasSubstr("<!-- blockwork run 20260101T000000Z-1-0000abcd -->\n<svg"));
+    EXPECT_THAT(test::ReadFileText(dir / "diagram.svg"), HasSubstr("<!-- blockwork run 20260101T000000Z-1-0000abcd -->\n<svg"));
   } else {
     EXPECT_THAT(notes.str(), HasSubstr("dot (graphviz) not found"));
   }
@@ -117,7 +110,7 @@ TEST(RunDirectoryFiles, TheEndTimeUsedIsSavedAndAFailedRunSaysSo) {
   RunSettings longer;
   longer.t_final = 1.5;
   WriteRunDirectory(dir.string(), file, RunDiagramFile(file, longer));
-  EXPECT_EQ(ParseDiagramFile(Read(dir / "diagram.yaml"), "d.yaml").simulation.t_final, 1.5);
+  EXPECT_EQ(ParseDiagramFile(test::ReadFileText(dir / "diagram.yaml"), "d.yaml").simulation.t_final, 1.5);
   std::ofstream(dir / "notes.txt") << "mine";
   fs::create_directories(dir / "figures");
   std::ofstream(dir / "figures" / "log_0_x.y.png") << "old";
@@ -127,12 +120,12 @@ TEST(RunDirectoryFiles, TheEndTimeUsedIsSavedAndAFailedRunSaysSo) {
   failed.reason = "diverged at t = 1 s: ramp/x.x0 = 2 (guard: finite and |x| <= 1)";
   const std::vector<std::string> written = WriteRunDirectory(dir.string(), file, failed);
   EXPECT_EQ(CheckRunDirectory(dir.string(), DiagramRunLayout()), "");
-  EXPECT_THAT(Read(dir / "run.json"), HasSubstr("\"status\": \"failed\""));
-  EXPECT_THAT(Read(dir / "metrics.json"),
+  EXPECT_THAT(test::ReadFileText(dir / "run.json"), HasSubstr("\"status\": \"failed\""));
+  EXPECT_THAT(test::ReadFileText(dir / "metrics.json"),
               HasSubstr("\"status\": \"failed\",\n  \"reason\": \"diverged at t = 1 s: ramp/x.x0 = 2"));
   EXPECT_FALSE(fs::exists(dir / "figures"));  // the old figure is gone with its folder
-  EXPECT_EQ(Read(dir / "notes.txt"), "mine");
-  EXPECT_EQ(ParseDiagramFile(Read(dir / "diagram.yaml"), "d.yaml").simulation.t_final, 1.0);
+  EXPECT_EQ(test::ReadFileText(dir / "notes.txt"), "mine");
+  EXPECT_EQ(ParseDiagramFile(test::ReadFileText(dir / "diagram.yaml"), "d.yaml").simulation.t_final, 1.0);
 }
 
 }  // namespace

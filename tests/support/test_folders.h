@@ -1,8 +1,11 @@
-// Scratch folders of the tests that write files, under the build tree.
+// Scratch folders of the tests that write files, under the build tree, and
+// reading back what was written.
 #pragma once
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -28,6 +31,14 @@ inline std::vector<std::string> SortedEntries(const std::filesystem::path& dir, 
   }
   std::sort(names.begin(), names.end());
   return names;
+}
+
+/// The whole content of the file at `path`, as bytes ("" when it cannot be read).
+inline std::string ReadFileText(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace blockwork::test

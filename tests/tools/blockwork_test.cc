@@ -33,13 +33,6 @@ using ::testing::IsEmpty;
 using ::testing::Not;
 using ::testing::StartsWith;
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 void Write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 struct Result {
@@ -71,8 +64,8 @@ Result Blockwork(const fs::path& cwd, const std::vector<std::string>& args) {
   ::waitpid(pid, &status, 0);
   Result r;
   r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = Read(out);
-  r.err = Read(err);
+  r.out = test::ReadFileText(out);
+  r.err = test::ReadFileText(err);
   fs::remove(out);
   fs::remove(err);
   return r;
@@ -133,7 +126,7 @@ TEST(BlockworkRun, WritesTheExactSolutionIntoAWholeRunDirectory) {
   EXPECT_THAT(r.err, HasSubstr("completed; out/run.json lists its"));
 
   std::string header;
-  const auto rows = Rows(Read(dir / "out" / "trace.csv"), &header);
+  const auto rows = Rows(test::ReadFileText(dir / "out" / "trace.csv"), &header);
   EXPECT_EQ(header, "t,x.y[0],k.y[0]");
   ASSERT_EQ(rows.size(), 9u);
   for (size_t k = 0; k < rows.size(); ++k) {
@@ -142,7 +135,7 @@ TEST(BlockworkRun, WritesTheExactSolutionIntoAWholeRunDirectory) {
     EXPECT_NEAR(rows[k][1], 0.5 + 1.5 * t, 1e-12) << "t = " << t;
     EXPECT_EQ(rows[k][2], 2 * rows[k][1]);
   }
-  const std::string metrics = Read(dir / "out" / "metrics.json");
+  const std::string metrics = test::ReadFileText(dir / "out" / "metrics.json");
   EXPECT_THAT(metrics, HasSubstr("\"status\": \"completed\""));
   EXPECT_THAT(metrics, HasSubstr("\"t_reached\": 2,"));
   // gap = max |2x - x| = max x over [0, 1] = x(1) = 2.
@@ -151,7 +144,7 @@ TEST(BlockworkRun, WritesTheExactSolutionIntoAWholeRunDirectory) {
   EXPECT_NEAR(std::stod(metrics.substr(at + 7)), 2.0, 1e-12);
   // The marker lists every file under the id that metrics.json names.
   EXPECT_EQ(CheckRunDirectory((dir / "out").string(), io::DiagramRunLayout()), "");
-  const std::string marker = Read(dir / "out" / kRunMarker);
+  const std::string marker = test::ReadFileText(dir / "out" / kRunMarker);
   const size_t id = marker.find("\"run_id\": \"");
   ASSERT_NE(id, std::string::npos);
   EXPECT_THAT(metrics, HasSubstr(marker.substr(id, marker.find('"', id + 11) + 1 - id)));
@@ -166,7 +159,7 @@ TEST(BlockworkRun, SetAndTFinalChangeTheRunAndTheSavedFile) {
                                    "1.5", "--out", "out"});
   ASSERT_EQ(r.status, 0) << r.err;
   std::string header;
-  const auto rows = Rows(Read(dir / "out" / "trace.csv"), &header);
+  const auto rows = Rows(test::ReadFileText(dir / "out" / "trace.csv"), &header);
   ASSERT_EQ(rows.size(), 7u);  // t = 0 ... 1.5
   EXPECT_NEAR(rows.back()[1], 2.0 - 1.5, 1e-12);
   // diagram.yaml is the file as run: it reproduces the run without options.
@@ -188,10 +181,10 @@ TEST(BlockworkRun, ADivergingRunExitsOneNamingTheStateAndItsMarkerSaysFailed) {
   EXPECT_THAT(r.err, HasSubstr("loop/x.x0 = 10"));
   // The folder is whole (the trace up to the divergence), and says it failed.
   EXPECT_EQ(CheckRunDirectory((dir / "out").string(), io::DiagramRunLayout()), "");
-  EXPECT_THAT(Read(dir / "out" / kRunMarker), HasSubstr("\"status\": \"failed\""));
-  EXPECT_THAT(Read(dir / "out" / "metrics.json"), HasSubstr("\"status\": \"failed\",\n  \"reason\": \"diverged at"));
+  EXPECT_THAT(test::ReadFileText(dir / "out" / kRunMarker), HasSubstr("\"status\": \"failed\""));
+  EXPECT_THAT(test::ReadFileText(dir / "out" / "metrics.json"), HasSubstr("\"status\": \"failed\",\n  \"reason\": \"diverged at"));
   std::string header;
-  EXPECT_EQ(Rows(Read(dir / "out" / "trace.csv"), &header).size(), 10u);  // t = 0 ... 4.5
+  EXPECT_EQ(Rows(test::ReadFileText(dir / "out" / "trace.csv"), &header).size(), 10u);  // t = 0 ... 4.5
 }
 
 TEST(BlockworkRun, ABlockThatStopsTheRunIsExitZero) {
@@ -218,7 +211,7 @@ TEST(BlockworkRun, BadInputIsExitTwoAndWritesNothing) {
   Write(dir / "bad.yaml", text);
   // A previous complete run in the folder stays as it was.
   ASSERT_EQ(Blockwork(dir, {"run", "ramp.yaml", "--out", "old"}).status, 0);
-  const std::string old_marker = Read(dir / "old" / kRunMarker);
+  const std::string old_marker = test::ReadFileText(dir / "old" / kRunMarker);
   struct Case {
     std::vector<std::string> args;
     std::string message;
@@ -253,7 +246,7 @@ TEST(BlockworkRun, BadInputIsExitTwoAndWritesNothing) {
   }
   // Nothing was made, and the old run is untouched.
   EXPECT_EQ(test::SortedEntries(dir), (std::vector<std::string>{"bad.yaml", "growth.yaml", "old", "ramp.yaml"}));
-  EXPECT_EQ(Read(dir / "old" / kRunMarker), old_marker);
+  EXPECT_EQ(test::ReadFileText(dir / "old" / kRunMarker), old_marker);
   EXPECT_EQ(CheckRunDirectory((dir / "old").string(), io::DiagramRunLayout()), "");
   // --help is not an error.
   const Result help = Blockwork(dir, {"run", "--help"});
@@ -295,7 +288,7 @@ simulation: {t_final: 300, max_step: 0.0005, max_steps: 10000000}
   EXPECT_THAT(terminal, HasSubstr("\rt = "));
   EXPECT_THAT(terminal, ::testing::MatchesRegex("(.|\r|\n)*t = [0-9.]+ / 300 s \\[#*-*\\] +[0-9]+%  [0-9]+ steps  ETA [0-9]+ s(.|\r|\n)*"));
   EXPECT_THAT(terminal, HasSubstr("\r\033[K"));  // erased at the end
-  const std::string result = Read(out);
+  const std::string result = test::ReadFileText(out);
   EXPECT_THAT(result, StartsWith("completed: t = 300 s"));
   EXPECT_THAT(result, Not(HasSubstr("\r")));
 }
@@ -342,7 +335,7 @@ TEST(BlockworkCommands, GraphBlocksSaveAndVersion) {
   EXPECT_THAT(dot.out, HasSubstr("ramp; bold red: direct feedthrough"));
   EXPECT_THAT(dot.out, Not(HasSubstr("log_0")));  // the loggers are not drawn
   EXPECT_EQ(Blockwork(dir, {"graph", "ramp.yaml", "--out", "g.dot"}).status, 0);
-  EXPECT_EQ(Read(dir / "g.dot"), dot.out);
+  EXPECT_EQ(test::ReadFileText(dir / "g.dot"), dot.out);
   if (!FindProgram("dot").empty()) {
     const Result svg = Blockwork(dir, {"graph", "ramp.yaml", "--format", "svg"});
     EXPECT_EQ(svg.status, 0) << svg.err;
@@ -360,7 +353,7 @@ TEST(BlockworkCommands, GraphBlocksSaveAndVersion) {
   ASSERT_EQ(save.status, 0) << save.err;
   io::DiagramFile expected = io::ParseDiagramFile(kRamp, "ramp.yaml");
   io::SetParameter(expected, {"k.k", "3"}, io::StandardBlockRegistry());
-  EXPECT_EQ(Read(dir / "saved.yaml"), io::FormatDiagramFile(expected));
+  EXPECT_EQ(test::ReadFileText(dir / "saved.yaml"), io::FormatDiagramFile(expected));
 
   const Result version = Blockwork(dir, {"version"});
   EXPECT_EQ(version.status, 0);
