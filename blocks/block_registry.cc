@@ -15,13 +15,14 @@
 #include <blockwork/blocks/saturation.h>
 #include <blockwork/blocks/signal_logger.h>
 #include <blockwork/blocks/zero_order_hold.h>
-#include <cxxabi.h>
-#include <cstdlib>
-#include <typeinfo>
 #include <blockwork/framework/limits.h>
+
+#include <cxxabi.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <typeinfo>
 #include <numeric>
 #include <utility>
 

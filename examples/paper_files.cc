@@ -69,33 +69,33 @@ io::DiagramFile VariantFile(const std::string& variant) {
   return file;
 }
 
+// The first comment lines of every file (FormatVariantFile prefixes each with "# ").
 const char* kHeader =
-    "# Generated from the C++ build (diagrams/paper_closed_loop.cc) by examples/paper_files;\n"
-    "# do not edit: run `paper_files --out diagrams/paper` (ctest paper_files_current checks it).\n";
+    "Generated from the C++ build (diagrams/paper_closed_loop.cc) by examples/paper_files;\n"
+    "do not edit: run `paper_files --out diagrams/paper` (ctest paper_files_current checks it).\n";
+
+// `text` as YAML comment lines.
+std::string Commented(const std::string& text) {
+  std::string out;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const std::size_t end = text.find('\n', pos);
+    out += "# " + text.substr(pos, end - pos) + "\n";
+    pos = end == std::string::npos ? text.size() : end + 1;
+  }
+  return out;
+}
 
 std::map<std::string, std::string> Files() {
   std::map<std::string, std::string> out;
   const io::DiagramFile nominal = VariantFile("nominal");
-  out["nominal.yaml"] = std::string(kHeader) + "# " + diagrams::VariantRegistry::BuiltIn().Get("nominal").description +
-                        "\n" + io::FormatDiagramFile(nominal);
   const diagrams::VariantRegistry registry = diagrams::VariantRegistry::BuiltIn();
+  out["nominal.yaml"] = Commented(kHeader + registry.Get("nominal").description) + io::FormatDiagramFile(nominal);
   for (const std::string& name : registry.names()) {
     if (name == "nominal") continue;
     const diagrams::ClosedLoopVariant& v = registry.Get(name);
-    const std::string comment = std::string(kHeader).substr(2) + v.description +
-                                (v.expected_to_diverge ? " (expected to diverge)" : "");
-    std::string text;
-    // Comment lines: FormatVariantFile prefixes each with "# ".
-    std::string plain;
-    for (std::size_t pos = 0; pos < comment.size();) {
-      const std::size_t end = comment.find('\n', pos);
-      std::string line = comment.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
-      if (line.rfind("# ", 0) == 0) line = line.substr(2);
-      plain += line + "\n";
-      if (end == std::string::npos) break;
-      pos = end + 1;
-    }
-    out[name + ".yaml"] = io::FormatVariantFile(nominal, VariantFile(name), "nominal.yaml", plain);
+    const std::string comment = kHeader + v.description + (v.expected_to_diverge ? " (expected to diverge)" : "");
+    out[name + ".yaml"] = io::FormatVariantFile(nominal, VariantFile(name), "nominal.yaml", comment);
   }
   return out;
 }

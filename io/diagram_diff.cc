@@ -202,11 +202,11 @@ void List(std::ostringstream& out, const char* key, const std::vector<std::strin
 }
 
 // The `simulation:` keys whose values differ, as the writer formats them.
-std::string SimulationLines(const SimulationDescription& s) {
+std::string SimulationLines(const SimulationDescription& s, const BlockRegistry& registry) {
   DiagramFile f;
   f.simulation = s;
   f.diagram.blocks.clear();
-  std::string text = FormatDiagramFile(f, StandardBlockRegistry());
+  std::string text = FormatDiagramFile(f, registry);
   const std::size_t at = text.find("simulation:\n");
   return at == std::string::npos ? "" : text.substr(at + 12);
 }
@@ -262,8 +262,8 @@ std::string FormatVariantFile(const DiagramFile& base, const DiagramFile& varian
     for (const auto& [path, value] : e.set) out << "  " << Scalar(path) << ": " << value << "\n";
   }
   // Settings: the simulation keys that differ; log whole when it differs; metrics added or changed.
-  const std::vector<std::string> b = Entries(SimulationLines(base.simulation));
-  const std::vector<std::string> v = Entries(SimulationLines(variant.simulation));
+  const std::vector<std::string> b = Entries(SimulationLines(base.simulation, registry));
+  const std::vector<std::string> v = Entries(SimulationLines(variant.simulation, registry));
   std::string changed;
   for (const std::string& entry : v) {
     if (std::find(b.begin(), b.end(), entry) == b.end()) changed += entry;

@@ -13,21 +13,19 @@ namespace blockwork::io::yaml_text {
 using Kind = BlockParameterSpec::Kind;
 
 std::string Scalar(const std::string& s) {
-  bool plain = !s.empty();
+  // Plain: a letter or '_' first, then letters, digits and _ / . ] only ('['
+  // starts a YAML list), and not a word YAML reads as a boolean, null or number.
+  bool plain = !s.empty() && (std::isalpha(static_cast<unsigned char>(s.front())) || s.front() == '_');
   for (char c : s) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                    c == '/' || c == '.' || c == '[' || c == ']';
+    const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '/' || c == '.' || c == ']';
     if (!ok) plain = false;
   }
   if (plain) {
-    const char f = s.front();
-    plain = (f >= 'a' && f <= 'z') || (f >= 'A' && f <= 'Z') || f == '_';
+    std::string lower = s;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     for (const char* reserved : {"true", "false", "null", "yes", "no", "on", "off", "inf", "nan", "y", "n"}) {
-      std::string lower = s;
-      for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
       if (lower == reserved) plain = false;
     }
-    if (s.find('[') != std::string::npos) plain = false;
   }
   if (plain) return s;
   std::string out = "\"";
