@@ -14,6 +14,8 @@ std::string to_string(RunStatus status) {
     case RunStatus::kCompleted: return "completed";
     case RunStatus::kStopped: return "stopped";
     case RunStatus::kFailed: return "failed";
+    case RunStatus::kTooSlow: return "too_slow";
+    case RunStatus::kTimedOut: return "timed_out";
   }
   return "?";
 }
@@ -73,13 +75,37 @@ RunResult PreparedRun::Run() {
   long steps = 0;
   GuardedRunOptions guard;
   guard.state_limit = state_limit_;
-  if (settings_.progress) {
+  const RunLimits& limits = settings_.limits;
+  const bool bounded = limits.max_steps > 0 || limits.max_rhs_evaluations > 0 || limits.wall_s > 0;
+  RunStatus over = RunStatus::kCompleted;  // kTooSlow or kTimedOut once a bound stopped the run
+  if (settings_.progress || bounded) {
     guard.monitor = [&](const Context& context) {
       ++steps;
       const auto now = Clock::now();
-      if (std::chrono::duration<double>(now - last).count() >= settings_.progress_interval_s) {
+      const double wall = std::chrono::duration<double>(now - wall0).count();
+      if (bounded) {
+        const SimulatorStats& s = simulator_->stats();
+        const std::string at = " by t = " + FormatNumber(context.time()) + " s";
+        if (limits.max_steps > 0 && s.steps > limits.max_steps) {
+          over = RunStatus::kTooSlow;
+          return MonitorStatus::Stop("too slow: " + std::to_string(s.steps) + " integrator steps" + at +
+                                     ", over the limit max_steps = " + std::to_string(limits.max_steps));
+        }
+        if (limits.max_rhs_evaluations > 0 && s.rhs_evals > limits.max_rhs_evaluations) {
+          over = RunStatus::kTooSlow;
+          return MonitorStatus::Stop("too slow: " + std::to_string(s.rhs_evals) + " right-hand-side evaluations" + at +
+                                     ", over the limit max_rhs_evaluations = " +
+                                     std::to_string(limits.max_rhs_evaluations));
+        }
+        if (limits.wall_s > 0 && wall > limits.wall_s) {
+          over = RunStatus::kTimedOut;
+          return MonitorStatus::Stop("timed out: " + FormatNumber(wall) + " s of wall time" + at +
+                                     ", over the limit wall_s = " + FormatNumber(limits.wall_s));
+        }
+      }
+      if (settings_.progress && std::chrono::duration<double>(now - last).count() >= settings_.progress_interval_s) {
         last = now;
-        settings_.progress({context.time(), t_final_, steps, std::chrono::duration<double>(now - wall0).count()});
+        settings_.progress({context.time(), t_final_, steps, wall});
       }
       return MonitorStatus::Continue();
     };
@@ -92,8 +118,11 @@ RunResult PreparedRun::Run() {
     case GuardedRunOutcome::Ending::kCompleted:
       result.status = RunStatus::kCompleted;
       break;
+    case GuardedRunOutcome::Ending::kStopped:  // only a bound stops the run from the monitor
+      result.status = over;
+      result.reason = out.message;
+      break;
     case GuardedRunOutcome::Ending::kTerminated:
-    case GuardedRunOutcome::Ending::kStopped:  // not reached: the progress monitor never stops a run
       result.status = RunStatus::kStopped;
       result.reason = out.message;
       result.stopped_by = out.stopped_by;

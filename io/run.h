@@ -35,6 +35,15 @@ struct RunProgress {
   double wall_s{0.0};   ///< wall time since the simulation started [s]
 };
 
+/// A run's budget; 0: no bound. The step and evaluation bounds are
+/// deterministic (a run over them is over them on any machine); the wall
+/// time is a safety net against a run that hangs.
+struct RunLimits {
+  long max_steps{0};            ///< integrator steps
+  long max_rhs_evaluations{0};  ///< right-hand-side evaluations (SimulatorStats::rhs_evals)
+  double wall_s{0.0};           ///< wall time of the simulation [s]
+};
+
 /// How RunDiagramFile runs a file.
 struct RunSettings {
   /// The end time [s]; overrides the file's simulation.t_final.
@@ -44,15 +53,20 @@ struct RunSettings {
   std::function<void(const RunProgress&)> progress;
   /// The least wall time between two progress calls [s].
   double progress_interval_s{0.1};
+  /// The run's budget: the run ends as kTooSlow (steps, evaluations) or
+  /// kTimedOut (wall time) after the first step that passes a bound.
+  RunLimits limits;
 };
 
 /// How a run ended.
 enum class RunStatus {
   kCompleted,  ///< reached its end time
   kStopped,    ///< a block ended it (EventStatus::ReachedTermination, e.g. range_stop): a normal end
-  kFailed      ///< diverged (the guard), or the simulation threw (a solver failure, a Zeno run, a NaN, ...)
+  kFailed,     ///< diverged (the guard), or the simulation threw (a solver failure, a Zeno run, a NaN, ...)
+  kTooSlow,    ///< passed RunLimits::max_steps or max_rhs_evaluations
+  kTimedOut    ///< passed RunLimits::wall_s
 };
-/// "completed", "stopped", "failed".
+/// "completed", "stopped", "failed", "too_slow", "timed_out".
 std::string to_string(RunStatus status);
 
 /// What one run did.

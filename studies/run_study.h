@@ -19,6 +19,7 @@
 // StudyRecorder owns the output folder and the journal.
 #pragma once
 
+#include <blockwork/framework/run_directory.h>
 #include <blockwork/studies/cases.h>
 #include <blockwork/studies/study_file.h>
 
@@ -28,6 +29,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -138,7 +140,8 @@ class StudyRecorder {
   /// software, the machine, `summary`'s totals) and the marker, each
   /// atomically; fills summary.counts and summary.written. Throws
   /// blockwork::Error when a case is missing or a file cannot be written.
-  void Finish(StudySummary& summary);
+  /// With `plot`, draws figures/ first (PlotStudy; notes on `notes`).
+  void Finish(StudySummary& summary, bool plot = false, std::ostream* notes = nullptr);
 
   /// The journal's file name in the output folder.
   static constexpr const char* kJournal = "journal.txt";
@@ -152,7 +155,13 @@ class StudyRecorder {
   long resumed_{0};
   long failed_{0};
   std::FILE* journal_{nullptr};
+  std::string run_id_;
 };
+
+/// What a study writes into its output folder (for ClearRunDirectory and
+/// CheckRunDirectory): results.csv, timing.csv, study.json, the journal,
+/// and figures/*.svg and their data (`blockwork sweep --plot`).
+RunDirectoryLayout StudyRunLayout();
 
 /// How RunStudy runs.
 struct StudyOptions {
@@ -164,6 +173,8 @@ struct StudyOptions {
   std::function<void(const StudyProgress&)> progress;
   double progress_interval_s{0.2};  ///< [s]
   const BlockRegistry* registry{nullptr};  ///< nullptr: io::StandardBlockRegistry()
+  bool plot{false};  ///< draw figures/ of the results with gnuplot (PlotStudy)
+  std::ostream* notes{nullptr};  ///< where the figures' notes go (gnuplot missing); may be nullptr
 };
 
 /// Runs every case of `study` (those not yet journaled, when resuming) on

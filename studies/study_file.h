@@ -12,6 +12,7 @@
 #pragma once
 
 #include <blockwork/io/diagram_file.h>
+#include <blockwork/io/run.h>
 
 #include <cstdint>
 #include <optional>
@@ -66,14 +67,11 @@ enum class Sampling {
 /// "monte_carlo", "latin_hypercube".
 std::string to_string(Sampling sampling);
 
-/// A case's budget. The deterministic bounds decide "too slow" (the same
-/// case is too slow on any machine, any thread, any rank); the wall-clock
-/// limit is only a safety net against a case that hangs. 0: no bound.
-struct CaseLimits {
-  long max_steps{0};            ///< integrator steps
-  long max_rhs_evaluations{0};  ///< right-hand-side evaluations
-  double wall_s{0.0};           ///< wall time of the simulation [s]
-};
+/// A case's budget (io::RunLimits): the deterministic bounds (steps,
+/// right-hand-side evaluations) decide "too slow", the same on any machine,
+/// thread or rank; the wall-clock limit is only a safety net against a case
+/// that hangs. 0: no bound.
+using CaseLimits = io::RunLimits;
 
 /// A whole study file.
 struct StudyFile {

@@ -9,6 +9,9 @@ set(BLOCKWORK_TEST_LIBS blockwork::framework blockwork::blocks blockwork::robot 
 if(TARGET blockwork_diagrams)
   list(APPEND BLOCKWORK_TEST_LIBS blockwork::diagrams)
 endif()
+if(TARGET blockwork_studies)
+  list(APPEND BLOCKWORK_TEST_LIBS blockwork::studies)
+endif()
 
 file(GLOB areas RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 list(SORT areas)

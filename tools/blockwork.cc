@@ -5,8 +5,13 @@
 //   blockwork graph FILE [--set PATH=VALUE]... [--format dot|svg] [--out PATH]
 //   blockwork blocks [TYPE]
 //   blockwork save FILE [--set PATH=VALUE]... --out OUT
+//   blockwork sweep STUDY --out DIR [--threads N] [--t-final T] [--plot]
+//   blockwork sweep --resume DIR [--threads N] [--plot]
 //   blockwork version
 //
+// `sweep` runs a study file (docs/studies.md) on threads, or on MPI ranks
+// under mpirun; its exit status is 0 when the study finished, whatever its
+// cases did (their statuses are in results.csv).
 // `run` prints how the run ended and its metrics on stdout; with --out it
 // writes the run directory (docs/diagram-files.md, "Run directory"). A
 // progress bar is drawn on stderr when stderr is a terminal, never on a pipe.
@@ -20,6 +25,7 @@
 // temporary files are removed, no marker is written, exit 128 + the signal.
 #include "check_listing.h"
 #include "progress_bar.h"
+#include "sweep.h"
 
 #include <blockwork/framework/atomic_file.h>
 #include <blockwork/framework/helper_program.h>
@@ -47,10 +53,7 @@ namespace {
 constexpr const char* kProgram = "blockwork";
 constexpr int kOk = 0, kFailed = 1, kBadInput = 2;
 
-// A usage error found after parsing: reported like CLI11's, exit status 2.
-struct UsageError : Error {
-  using Error::Error;
-};
+using tools::UsageError;
 
 // Runs `write` (an output of a valid input): its errors are exit status 1, not bad input.
 template <class F>
@@ -263,6 +266,18 @@ int main(int argc, char** argv) {
   set_option(save);
   save->add_option("--out", a.out, "the file to write")->required()->type_name("OUT");
 
+  tools::SweepArgs sweep_args;
+  CLI::App* sweep = app.add_subcommand("sweep", "run a study: a sweep or Monte Carlo of a diagram file (docs/studies.md)");
+  sweep->add_option("STUDY", sweep_args.study, "the study file (YAML)");
+  sweep->add_option("--out", sweep_args.out, "the output folder: results.csv, timing.csv, study.json, journal.txt")
+      ->type_name("DIR");
+  sweep->add_option("--resume", sweep_args.resume, "finish the study journaled in DIR, without re-running its cases")
+      ->type_name("DIR");
+  sweep->add_option("--threads", sweep_args.threads, "worker threads (per rank under mpirun); default: one per core")
+      ->type_name("N");
+  sweep->add_option("--t-final", sweep_args.t_final, "each case's end time [s], instead of the study's")->type_name("T");
+  sweep->add_flag("--plot", sweep_args.plot, "draw figures/ of each metric with gnuplot");
+
   CLI::App* version = app.add_subcommand("version", "print the version");
 
   // A first word that names no command: say so (CLI11 would only say that one is required).
@@ -292,6 +307,10 @@ int main(int argc, char** argv) {
     if (*graph) return Graph(a);
     if (*blocks) return Blocks(a);
     if (*save) return Save(a);
+    if (*sweep) {
+      InstallTerminationHandlers();
+      return tools::Sweep(sweep_args, argc, argv);
+    }
     if (*version) {
       std::cout << kProgram << " " << BLOCKWORK_VERSION << "\n";
       return kOk;

@@ -1,0 +1,101 @@
+// `blockwork sweep`: see sweep.h.
+#include "sweep.h"
+
+#include "progress_bar.h"
+
+#include <blockwork/io/numbers.h>
+#include <blockwork/studies/run_study.h>
+#include <blockwork/studies/study_file.h>
+#ifdef BLOCKWORK_HAVE_MPI
+#include <blockwork/studies/mpi/mpi_study.h>
+#endif
+
+#include <cmath>
+#include <iostream>
+#include <thread>
+
+namespace blockwork::tools {
+
+namespace {
+
+constexpr const char* kProgram = "blockwork";
+
+void PrintSummary(const studies::StudySummary& s, const std::string& out) {
+  std::cout << s.total << " cases";
+  const char* sep = ": ";
+  for (int k = 0; k < studies::kCaseStatusCount; ++k) {
+    if (s.counts[static_cast<std::size_t>(k)] == 0) continue;
+    std::cout << sep << s.counts[static_cast<std::size_t>(k)] << " " << to_string(static_cast<studies::CaseStatus>(k));
+    sep = ", ";
+  }
+  std::cout << " (" << s.ran << " run now";
+  if (s.resumed > 0) std::cout << ", " << s.resumed << " from the journal";
+  std::cout << "; " << s.threads << " thread" << (s.threads == 1 ? "" : "s");
+  if (s.ranks > 1) std::cout << " x " << s.ranks << " ranks";
+  char wall[32];
+  std::snprintf(wall, sizeof wall, "%.3g", s.wall_s);
+  std::cout << ", " << wall << " s wall)\n";
+  for (const std::string& f : s.written) std::cout << out << "/" << f << "\n";
+}
+
+}  // namespace
+
+int Sweep(const SweepArgs& a, int& argc, char**& argv) {
+  if (a.resume.empty() == a.study.empty())
+    throw UsageError(a.study.empty() ? "sweep needs STUDY.yaml (with --out DIR), or --resume DIR"
+                                     : "give STUDY.yaml with --out DIR, or --resume DIR alone (the journal names its study)");
+  if (!a.study.empty() && a.out.empty()) throw UsageError("sweep STUDY.yaml needs --out DIR");
+  if (!a.resume.empty() && !a.out.empty() && a.out != a.resume)
+    throw UsageError("--resume DIR writes into DIR; leave out --out (or give the same folder)");
+  const std::string out = a.resume.empty() ? a.out : a.resume;
+  if (out.find_first_not_of(" \t\n") == std::string::npos || out[0] == '-')
+    throw UsageError("the output folder '" + out + "' is empty or looks like an option");
+  studies::StudyOptions options;
+  options.out = out;
+  options.resume = !a.resume.empty();
+  options.plot = a.plot;
+  options.notes = &std::cerr;
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  options.threads = a.threads ? *a.threads : static_cast<int>(cores);
+  if (options.threads < 1 || options.threads > 4096)
+    throw UsageError("--threads " + std::to_string(options.threads) + ": expected 1..4096");
+
+  const std::string study_path = options.resume ? studies::JournaledStudyPath(a.resume) : a.study;
+  studies::StudyFile study = studies::LoadStudyFile(study_path);
+  if (a.t_final) {
+    const double t = io::ParseNumber(*a.t_final, "--t-final '" + *a.t_final + "'");
+    if (!std::isfinite(t) || t < 0) throw UsageError("--t-final " + *a.t_final + ": expected a finite time >= 0 s");
+    study.t_final = t;
+  }
+
+  ProgressBar bar;
+  int rank = 0;
+  studies::StudySummary summary;
+  auto progress = [&bar](const studies::StudyProgress& p) { bar.Show(p); };
+#ifdef BLOCKWORK_HAVE_MPI
+  if (studies::mpi::StartedByMpiLauncher()) {
+    studies::mpi::MpiSession session(argc, argv);
+    rank = session.rank();
+    if (rank == 0 && bar.enabled()) options.progress = progress;
+    if (rank == 0)
+      std::cerr << kProgram << ": study '" << study.name << "' (" << studies::CaseCount(study) << " cases) on "
+                << session.size() << " ranks x " << options.threads << " threads into " << out << "/\n";
+    summary = studies::mpi::RunStudyMpi(study, options, session);
+  } else
+#endif
+  {
+    (void)argc;
+    (void)argv;
+    if (bar.enabled()) options.progress = progress;
+    std::cerr << kProgram << ": study '" << study.name << "' (" << studies::CaseCount(study) << " cases) on "
+              << options.threads << " threads into " << out << "/; if it is stopped, `" << kProgram
+              << " sweep --resume " << out << "` finishes it\n";
+    summary = studies::RunStudy(study, options);
+  }
+  bar.Clear();
+  if (rank != 0) return 0;
+  PrintSummary(summary, out);
+  return 0;
+}
+
+}  // namespace blockwork::tools
