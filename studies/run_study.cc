@@ -121,7 +121,7 @@ StudyLayout MakeStudyLayout(const StudyFile& study, const BlockRegistry& registr
 CaseRecord RunCase(const StudyFile& study, const StudyLayout& layout, const StudyCase& study_case,
                    const CasePlace& place, const BlockRegistry& registry) {
   const auto t0 = Clock::now();
-  auto t1 = t0;
+  auto t1 = t0, t2 = t0;
   CaseRecord record;
   record.id = study_case.id;
   std::vector<std::string> metric_cells(layout.metric_columns.size());
@@ -135,6 +135,9 @@ CaseRecord RunCase(const StudyFile& study, const StudyLayout& layout, const Stud
     io::PreparedRun prepared(file, CaseSettings(study), registry);
     t1 = Clock::now();
     const io::RunResult r = prepared.Run();
+    // run_s is the simulation alone: the rest of the case (the row, taking
+    // down the diagram and the simulator) is in neither column.
+    t2 = Clock::now();
     record.status = StatusOf(r.status);
     t_reached = r.t_reached;
     steps = r.stats.steps;
@@ -154,9 +157,8 @@ CaseRecord RunCase(const StudyFile& study, const StudyLayout& layout, const Stud
     // own trouble, not the study's.
     record.status = CaseStatus::kInvalid;
     message = e.what();
-    t1 = Clock::now();
+    t1 = t2 = Clock::now();
   }
-  const auto t2 = Clock::now();
   std::vector<std::string> cells{std::to_string(study_case.id)};
   cells.insert(cells.end(), study_case.cells.begin(), study_case.cells.end());
   cells.insert(cells.end(), metric_cells.begin(), metric_cells.end());
