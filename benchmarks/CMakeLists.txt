@@ -22,3 +22,14 @@ foreach(src IN LISTS bench_sources)
   target_compile_options(bench_${stem} PRIVATE ${BLOCKWORK_WARNINGS})
   target_compile_definitions(bench_${stem} PRIVATE BLOCKWORK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# Studies: RunStudy in process, and the built `blockwork sweep` (and, with
+# the MPI runner, `mpirun -n N blockwork sweep`) as child processes.
+if(TARGET bench_study)
+  target_link_libraries(bench_study PRIVATE blockwork::studies)
+  target_compile_definitions(bench_study PRIVATE BLOCKWORK_PROGRAM="$<TARGET_FILE:blockwork>")
+  if(TARGET blockwork_studies_mpi AND MPIEXEC_EXECUTABLE)
+    target_compile_definitions(bench_study PRIVATE BLOCKWORK_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
+  add_dependencies(bench_study blockwork)
+endif()
