@@ -31,12 +31,16 @@
 //                 shared memory, `--mca btl self,vader`), when blockwork is
 //                 built with the MPI runner (studies/mpi/).
 //
-// The summary after the table gives, per family, the cases a second on one
-// and on two workers and the parallel efficiency rate(2) / (2 rate(1)), of
-// the whole command and of the study alone (study.json's wall time).
-// With --benchmark_repetitions the medians are used; with
-// --benchmark_enable_random_interleaving=true the repetitions of the
-// families alternate, so that both worker counts see the same load.
+// Every benchmark reports others_cores, the cores the machine's other
+// processes used meanwhile (/proc/stat less this process and its
+// children): this VM's 2 cores are shared, and a figure measured with
+// others_cores above ~0.05 is the neighbours', not the runner's. The
+// summary after the table takes each benchmark's fastest repetition (the
+// least disturbed; run with --benchmark_repetitions=5
+// --benchmark_enable_random_interleaving=true) and gives per family the
+// cases a second on one and on two workers, the parallel efficiency
+// rate(2) / (2 rate(1)) of the whole command and of the study alone
+// (study.json's wall time), and the overhead.
 #include "bench_util.h"
 
 #include <blockwork/studies/run_study.h>
@@ -44,9 +48,11 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -91,6 +97,45 @@ std::string ReadText(const std::string& path) {
 
 double Elapsed(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
+// The machine's other work while a benchmark runs: this 2-core VM is shared,
+// and a neighbour's build on one core halves what 2 workers can do. From
+// /proc/stat (every process's CPU time) less this process's and its
+// children's (getrusage): the cores the rest used on average.
+class OtherLoad {
+ public:
+  void Start() {
+    busy_s_ = MachineBusySeconds();
+    own_s_ = OwnSeconds();
+    start_ = Clock::now();
+  }
+  void Stop() {
+    others_s_ += (MachineBusySeconds() - busy_s_) - (OwnSeconds() - own_s_);
+    wall_s_ += Elapsed(start_);
+  }
+  double cores() const { return wall_s_ > 0 ? std::max(0.0, others_s_ / wall_s_) : 0.0; }
+
+ private:
+  static double MachineBusySeconds() {
+    std::ifstream in("/proc/stat");
+    std::string cpu;
+    double user = 0, nice = 0, system = 0, idle = 0, iowait = 0, irq = 0, softirq = 0, steal = 0;
+    in >> cpu >> user >> nice >> system >> idle >> iowait >> irq >> softirq >> steal;
+    return (user + nice + system + irq + softirq + steal) / static_cast<double>(sysconf(_SC_CLK_TCK));
+  }
+  static double OwnSeconds() {
+    double s = 0.0;
+    for (int who : {RUSAGE_SELF, RUSAGE_CHILDREN}) {
+      rusage u{};
+      getrusage(who, &u);
+      s += static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+    }
+    return s;
+  }
+  double busy_s_{0}, own_s_{0}, others_s_{0}, wall_s_{0};
+  Clock::time_point start_;
+};
+
 // ---- in-process: studies::RunStudy ----------------------------------------------------------
 
 // The sums of timing.csv's build_s and run_s columns.
@@ -119,10 +164,13 @@ void BM_Threads(benchmark::State& state) {
   options.threads = threads;
   double build = 0.0, run = 0.0, case_s = 0.0, wall = 0.0;
   long ran = 0, completed = 0;
+  OtherLoad others;
   for (auto _ : state) {
     options.out = FreshFolder("threads");
     const auto start = Clock::now();
+    others.Start();
     const studies::StudySummary s = studies::RunStudy(study, options);
+    others.Stop();
     wall += Elapsed(start);
     const auto [b, r] = TimingSums(options.out);
     build += b;
@@ -143,6 +191,7 @@ void BM_Threads(benchmark::State& state) {
   state.counters["overhead_pct"] = 100.0 * (case_s - run) / run;
   const double iterations = static_cast<double>(state.iterations());
   state.counters["study_ms"] = 1e3 * (wall - case_s / threads) / iterations;
+  state.counters["others_cores"] = others.cores();
 }
 
 BENCHMARK(BM_Threads)->Name("Threads")->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
@@ -244,6 +293,7 @@ void TimeSweep(benchmark::State& state, const std::vector<std::string>& launcher
   const long cases = studies::CaseCount(studies::LoadStudyFile(StudyPath()));
   double study_wall = 0.0, wall = 0.0;
   long runs = 0;
+  OtherLoad others;
   for (auto _ : state) {
     const std::string out = FreshFolder("sweep");
     std::vector<std::string> argv = launcher;
@@ -253,7 +303,9 @@ void TimeSweep(benchmark::State& state, const std::vector<std::string>& launcher
       argv.push_back(a);
     const std::string log = out + ".log";
     const auto start = Clock::now();
+    others.Start();
     const int status = RunProgram(argv, log);
+    others.Stop();
     wall += Elapsed(start);
     if (status != 0) {
       state.SkipWithError((argv[0] + " exited with " + std::to_string(status) + ": " + ReadText(log)).c_str());
@@ -271,6 +323,7 @@ void TimeSweep(benchmark::State& state, const std::vector<std::string>& launcher
   state.counters["start_ms"] = 1e3 * (wall - study_wall) / static_cast<double>(runs);
   // The study's own rate, from its study.json (its wall_s).
   state.counters["study_cases_per_s"] = static_cast<double>(cases * runs) / study_wall;
+  state.counters["others_cores"] = others.cores();
 }
 
 void BM_Sweep(benchmark::State& state) { TimeSweep(state, {}, static_cast<int>(state.range(0))); }
@@ -293,36 +346,55 @@ BENCHMARK(BM_Ranks)->Name("Ranks")->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Us
 
 // ---- the summary: efficiency ---------------------------------------------------------------------
 
-// Per family: cases a second on one and two workers, the efficiency
-// rate(2) / (2 rate(1)) of the whole run and of the study alone (without
-// the program's start), and the per-case overhead on one worker.
-void PrintEfficiency(const RatioReporter& reporter) {
-  std::map<std::string, std::map<std::string, const RatioReporter::Entry*>> by_family;
-  for (const RatioReporter::Entry& e : reporter.entries())
-    if (e.counters.count("cases_per_s") != 0) by_family[e.family][e.args] = &e;
-  std::printf("\n%-10s %14s %14s %12s %18s %14s\n", "family", "1 [cases/s]", "2 [cases/s]", "efficiency",
-              "study efficiency", "overhead [%]");
-  for (const auto& [family, runs] : by_family) {
-    if (runs.count("1") == 0 || runs.count("2") == 0) continue;
-    const std::map<std::string, double>& c1 = runs.at("1")->counters;
-    const std::map<std::string, double>& c2 = runs.at("2")->counters;
-    const double efficiency = c2.at("cases_per_s") / (2.0 * c1.at("cases_per_s"));
-    const double study_efficiency = c2.at("study_cases_per_s") / (2.0 * c1.at("study_cases_per_s"));
-    std::printf("%-10s %14.2f %14.2f %12.3f %18.3f", family.c_str(), c1.at("cases_per_s"), c2.at("cases_per_s"),
-                efficiency, study_efficiency);
-    if (c1.count("overhead_pct") != 0)
-      std::printf(" %14.2f\n", c1.at("overhead_pct"));
-    else
-      std::printf(" %14s\n", "-");
+// Keeps, besides the medians, the fastest repetition of each benchmark:
+// the one the neighbours disturbed least (others_cores tells by how much).
+class StudyReporter : public RatioReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& reports) override {
+    RatioReporter::ReportRuns(reports);
+    for (const Run& r : reports) {
+      if (r.error_occurred || r.run_type != Run::RT_Iteration) continue;
+      const auto rate = r.counters.find("cases_per_s");
+      if (rate == r.counters.end()) continue;
+      std::map<std::string, double>& best = fastest_[r.run_name.function_name][r.run_name.args];
+      if (best.count("cases_per_s") != 0 && best.at("cases_per_s") >= rate->second.value) continue;
+      best.clear();
+      for (const auto& [name, c] : r.counters) best[name] = c.value;
+    }
   }
-}
+
+  // Per family: cases a second on one and two workers (the fastest
+  // repetitions), the efficiency rate(2) / (2 rate(1)) of the whole run and
+  // of the study alone, the per-case overhead on one worker, and the cores
+  // the neighbours took meanwhile.
+  void PrintEfficiency() const {
+    std::printf("\nfastest repetitions:\n%-10s %12s %12s %11s %17s %13s %15s\n", "family", "1 [cases/s]",
+                "2 [cases/s]", "efficiency", "study efficiency", "overhead [%]", "others [cores]");
+    for (const auto& [family, runs] : fastest_) {
+      if (runs.count("1") == 0 || runs.count("2") == 0) continue;
+      const std::map<std::string, double>& c1 = runs.at("1");
+      const std::map<std::string, double>& c2 = runs.at("2");
+      std::printf("%-10s %12.2f %12.2f %11.3f %17.3f", family.c_str(), c1.at("cases_per_s"), c2.at("cases_per_s"),
+                  c2.at("cases_per_s") / (2.0 * c1.at("cases_per_s")),
+                  c2.at("study_cases_per_s") / (2.0 * c1.at("study_cases_per_s")));
+      if (c1.count("overhead_pct") != 0)
+        std::printf(" %13.2f", c1.at("overhead_pct"));
+      else
+        std::printf(" %13s", "-");
+      std::printf("   %5.2f, %5.2f\n", c1.at("others_cores"), c2.at("others_cores"));
+    }
+  }
+
+ private:
+  std::map<std::string, std::map<std::string, std::map<std::string, double>>> fastest_;
+};
 
 int Main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  RatioReporter reporter;
+  StudyReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  PrintEfficiency(reporter);
+  reporter.PrintEfficiency();
   benchmark::Shutdown();
   return 0;
 }
