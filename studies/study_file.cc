@@ -229,6 +229,7 @@ class StudyReader {
           if (v == "log") log = true;
           else if (v != "linear") FailAt(sp->where, "spacing is 'linear' or 'log', not '" + v + "'");
         }
+        a.log_spacing = log;
         if (log && !(from > 0 && to > 0)) FailAt(how->where, "a log range needs from > 0 and to > 0");
         if (n == 1 && from != to) FailAt(how->where, "a range of 1 point needs from = to");
         for (long k = 0; k < n; ++k) {

@@ -46,6 +46,9 @@ struct ParameterAxis {
   /// per_entry, when each entry takes its own draw.
   int size{1};
   bool per_entry{false};  ///< a random axis of a vector parameter: one draw per entry
+  /// kRange: the points are log spaced (`spacing: log`); the study's
+  /// figures draw the axis on a log scale.
+  bool log_spacing{false};
   io::SourcePosition where;  ///< the parameter's entry in the study file
 
   /// True for a grid axis (kValues, kRange).
