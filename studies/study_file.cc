@@ -210,6 +210,7 @@ class StudyReader {
       case ParameterAxis::Kind::kValues:
         io::Expect(*how, YamlNode::Kind::kSequence, "values of " + what);
         if (how->items.empty()) FailAt(how->where, "values of " + what + " is empty");
+        CountGridPoints(static_cast<long>(how->items.size()), how->where);
         for (const YamlNode& v : how->items) {
           a.values.push_back(YamlText(v));
           Check(diagram, a.path, a.values.back(), v.where);  // a value the block rejects: now, not per case
@@ -223,6 +224,7 @@ class StudyReader {
         const double from = io::FiniteNumber(*how->Find("from"), "from");
         const double to = io::FiniteNumber(*how->Find("to"), "to");
         const long n = io::Integer(*how->Find("points"), "points", 1, kMaxStudyCases);
+        CountGridPoints(n, how->where);
         bool log = false;
         if (const YamlNode* sp = how->Find("spacing")) {
           const std::string v = io::Text(*sp, "spacing");
@@ -238,7 +240,7 @@ class StudyReader {
           if (k == n - 1) x = to;
           a.values.push_back(io::FormatNumber(x));
         }
-        for (const std::string& v : a.values) Check(diagram, a.path, Broadcast(io::ParseNumber(v, "range"), a.size), how->where);
+        for (double end : {from, to}) Check(diagram, a.path, Broadcast(end, a.size), how->where);  // between them, too
         break;
       }
       case ParameterAxis::Kind::kUniform:
@@ -289,12 +291,18 @@ class StudyReader {
     return "";
   }
 
-  // Sets `value` on a copy of the diagram file, so a value that does not fit
-  // is an error of the study file, found before any case runs.
+  // Sets `value` on a copy of the diagram file and builds it, so a value
+  // that does not fit or that the block rejects is an error of the study
+  // file, found before any case runs.
   void Check(const io::DiagramFile& diagram, const std::string& path, const std::string& value,
              const io::SourcePosition& where) {
     io::DiagramFile copy = diagram;
     io::SetParameter(copy, {path, value}, registry_, where);
+    try {
+      io::BuildDiagram(copy, registry_);
+    } catch (const Error& e) {
+      FailAt(where, "parameter '" + path + "' = " + value + ": " + e.what());
+    }
   }
 
   static void ReadSamples(const YamlNode& root, StudyFile& s) {
@@ -311,14 +319,18 @@ class StudyReader {
     if (s.sampling == Sampling::kLatinHypercube && !random)
       FailAt(root.Find("sampling")->where, "a Latin hypercube needs a random parameter (uniform, normal, log_uniform)");
     long grid = 1;
-    for (const ParameterAxis& a : s.parameters) {
-      if (!a.is_grid()) continue;
-      const long v = static_cast<long>(a.values.size());
-      if (grid > kMaxStudyCases / v) FailAt(a.where, "the grid has more than " + std::to_string(kMaxStudyCases) + " points");
-      grid *= v;
-    }
+    for (const ParameterAxis& a : s.parameters)
+      if (a.is_grid()) grid *= static_cast<long>(a.values.size());
     if (grid > kMaxStudyCases / s.samples)
       FailAt(n ? n->where : root.where, "the study has more than " + std::to_string(kMaxStudyCases) + " cases");
+  }
+
+  // Counts an axis of n points into the grid, failing (before its values
+  // are made) when the grid passes kMaxStudyCases.
+  void CountGridPoints(long n, const io::SourcePosition& where) {
+    if (grid_points_ > kMaxStudyCases / n)
+      FailAt(where, "the grid has more than " + std::to_string(kMaxStudyCases) + " points");
+    grid_points_ *= n;
   }
 
   static void ReadLimits(const YamlNode& n, CaseLimits& limits) {
@@ -335,6 +347,7 @@ class StudyReader {
   }
 
   const BlockRegistry& registry_;
+  long grid_points_{1};  // the product of the grid axes read so far
 };
 
 }  // namespace
