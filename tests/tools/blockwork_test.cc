@@ -2,6 +2,7 @@
 // program, CMake passes its path) on small files written here: exit
 // statuses, what it prints, and the run directory it writes, checked
 // against the exact solution of an integrator of a constant.
+#include "tools/command.h"
 #include "support/test_folders.h"
 
 #include <blockwork/framework/helper_program.h>
@@ -13,7 +14,6 @@
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
-#include <pty.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -34,42 +34,6 @@ using ::testing::Not;
 using ::testing::StartsWith;
 
 void Write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
-
-struct Result {
-  int status{-1};  // the exit status, or -1 when not exited normally
-  std::string out, err;
-};
-
-// Runs the program with `args` in folder `cwd`: stdin /dev/null, stdout and
-// stderr to files (not a terminal: no progress bar).
-Result Blockwork(const fs::path& cwd, const std::vector<std::string>& args) {
-  const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
-  std::vector<std::string> all = {BLOCKWORK_PROGRAM};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int in = ::open("/dev/null", O_RDONLY);
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (in < 0 || o < 0 || e < 0 || ::dup2(in, 0) < 0 || ::dup2(o, 1) < 0 || ::dup2(e, 2) < 0 ||
-        ::chdir(cwd.c_str()) != 0)
-      ::_exit(126);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  Result r;
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = test::ReadFileText(out);
-  r.err = test::ReadFileText(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
 
 // x' = 1.5, x(0) = 0.5: x(t) = 0.5 + 1.5 t, logged every 0.25 s with k = 2 x.
 const char* kRamp = R"(name: ramp
@@ -267,28 +231,13 @@ blocks:
 connections: ["w.y -> x.u"]
 simulation: {t_final: 300, max_step: 0.0005, max_steps: 10000000}
 )");
-  const fs::path out = dir / ".stdout";
-  int master = -1;
-  const pid_t pid = ::forkpty(&master, nullptr, nullptr, nullptr);
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (o < 0 || ::dup2(o, 1) < 0 || ::chdir(dir.c_str()) != 0) ::_exit(126);
-    ::execl(BLOCKWORK_PROGRAM, BLOCKWORK_PROGRAM, "run", "long.yaml", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  std::string terminal;
-  char buffer[4096];
-  for (ssize_t n; (n = ::read(master, buffer, sizeof buffer)) > 0;) terminal.append(buffer, n);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  ::close(master);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0) << terminal;
+  const Result r = BlockworkOnTerminal(dir, {"run", "long.yaml"});
+  const std::string& terminal = r.err;
+  EXPECT_EQ(r.status, 0) << terminal;
   EXPECT_THAT(terminal, HasSubstr("\rt = "));
   EXPECT_THAT(terminal, ::testing::MatchesRegex("(.|\r|\n)*t = [0-9.]+ / 300 s \\[#*-*\\] +[0-9]+%  [0-9]+ steps  ETA [0-9]+ s(.|\r|\n)*"));
   EXPECT_THAT(terminal, HasSubstr("\r\033[K"));  // erased at the end
-  const std::string result = test::ReadFileText(out);
+  const std::string& result = r.out;
   EXPECT_THAT(result, StartsWith("completed: t = 300 s"));
   EXPECT_THAT(result, Not(HasSubstr("\r")));
 }
