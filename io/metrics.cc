@@ -64,9 +64,11 @@ std::string Window(const MetricDescription& m) {
 }  // namespace
 
 const LoggedData::Signal* LoggedData::Find(const std::string& path) const {
+  for (const Signal& s : signals)  // as written in log.ports: no parsing
+    if (s.path == path) return &s;
   const std::string port = PortOf(path);
   for (const Signal& s : signals)
-    if (s.path == path || PortOf(s.path) == port) return &s;
+    if (PortOf(s.path) == port) return &s;
   return nullptr;
 }
 

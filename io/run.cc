@@ -84,23 +84,32 @@ RunResult PreparedRun::Run() {
       const auto now = Clock::now();
       const double wall = std::chrono::duration<double>(now - wall0).count();
       if (bounded) {
-        const SimulatorStats& s = simulator_->stats();
-        const std::string at = " by t = " + FormatNumber(context.time()) + " s";
-        if (limits.max_steps > 0 && s.steps > limits.max_steps) {
-          over = RunStatus::kTooSlow;
-          return MonitorStatus::Stop("too slow: " + std::to_string(s.steps) + " integrator steps" + at +
-                                     ", over the limit max_steps = " + std::to_string(limits.max_steps));
-        }
-        if (limits.max_rhs_evaluations > 0 && s.rhs_evals > limits.max_rhs_evaluations) {
-          over = RunStatus::kTooSlow;
-          return MonitorStatus::Stop("too slow: " + std::to_string(s.rhs_evals) + " right-hand-side evaluations" + at +
-                                     ", over the limit max_rhs_evaluations = " +
-                                     std::to_string(limits.max_rhs_evaluations));
+        // The simulator's counters are read only when a bound may have
+        // been passed: after more monitor calls than max_steps (each
+        // integrator step is one), and every 16th call for the RHS bound
+        // (a fixed stride, so the stopping step is the same on every run).
+        const bool check_steps = limits.max_steps > 0 && steps > limits.max_steps;
+        const bool check_rhs = limits.max_rhs_evaluations > 0 && steps % 16 == 0;
+        if (check_steps || check_rhs) {
+          const SimulatorStats& s = simulator_->stats();
+          const std::string at = " by t = " + FormatNumber(context.time()) + " s";
+          if (check_steps && s.steps > limits.max_steps) {
+            over = RunStatus::kTooSlow;
+            return MonitorStatus::Stop("too slow: " + std::to_string(s.steps) + " integrator steps" + at +
+                                       ", over the limit max_steps = " + std::to_string(limits.max_steps));
+          }
+          if (check_rhs && s.rhs_evals > limits.max_rhs_evaluations) {
+            over = RunStatus::kTooSlow;
+            return MonitorStatus::Stop("too slow: " + std::to_string(s.rhs_evals) + " right-hand-side evaluations" +
+                                       at + ", over the limit max_rhs_evaluations = " +
+                                       std::to_string(limits.max_rhs_evaluations));
+          }
         }
         if (limits.wall_s > 0 && wall > limits.wall_s) {
           over = RunStatus::kTimedOut;
-          return MonitorStatus::Stop("timed out: " + FormatNumber(wall) + " s of wall time" + at +
-                                     ", over the limit wall_s = " + FormatNumber(limits.wall_s));
+          return MonitorStatus::Stop("timed out: " + FormatNumber(wall) + " s of wall time by t = " +
+                                     FormatNumber(context.time()) + " s, over the limit wall_s = " +
+                                     FormatNumber(limits.wall_s));
         }
       }
       if (settings_.progress && std::chrono::duration<double>(now - last).count() >= settings_.progress_interval_s) {

@@ -150,6 +150,22 @@ limits: {max_steps: 300}
   EXPECT_THAT(slow.row, HasSubstr("over the limit max_steps = 300"));
   EXPECT_EQ(RunCase(study, layout, cases[1]).row, slow.row);
   EXPECT_EQ(RunCase(study, layout, cases[0]).status, CaseStatus::kCompleted);
+
+  // The RHS bound, checked every 16 steps: stopped soon after it is passed.
+  const StudyFile by_rhs = LoadStudyFile(Write(R"(
+parameters:
+  - {path: k.k, values: [-1, -100]}
+limits: {max_rhs_evaluations: 300}
+)"));
+  const CaseRecord r = RunCase(by_rhs, MakeStudyLayout(by_rhs), GenerateCases(by_rhs)[1]);
+  EXPECT_EQ(r.status, CaseStatus::kTooSlow) << r.row;
+  const std::size_t at = r.row.find("too slow: ");
+  ASSERT_NE(at, std::string::npos) << r.row;
+  const long rhs = std::stol(r.row.substr(at + 10));
+  EXPECT_GT(rhs, 300);
+  EXPECT_LT(rhs, 300 + 16 * 3);  // a step takes one to three evaluations here
+  EXPECT_THAT(r.row, HasSubstr("right-hand-side evaluations by t = "));
+  EXPECT_EQ(RunCase(by_rhs, MakeStudyLayout(by_rhs), GenerateCases(by_rhs)[0]).status, CaseStatus::kCompleted);
 }
 
 TEST_F(RunStudyTest, AnyNumberOfThreadsWritesTheSameResults) {
