@@ -6,6 +6,11 @@ set(_bw_targets blockwork_framework blockwork_blocks blockwork_robot blockwork_i
 if(TARGET blockwork_diagrams)
   list(APPEND _bw_targets blockwork_diagrams)
 endif()
+foreach(t blockwork_studies blockwork_studies_mpi)
+  if(TARGET ${t})
+    list(APPEND _bw_targets ${t})
+  endif()
+endforeach()
 install(TARGETS ${_bw_targets} EXPORT blockworkTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -16,7 +21,7 @@ install(TARGETS ${_bw_targets} EXPORT blockworkTargets
 # framework/ or blocks/. Sub-folders of framework/ hold its private parts
 # (the SUNDIALS back-ends; SUNDIALS is a private dependency) and are not
 # installed, except analysis/ (Linearize), which is public.
-set(_bw_header_dirs framework framework/analysis blocks blocks/robot diagrams io)
+set(_bw_header_dirs framework framework/analysis blocks blocks/robot diagrams io studies studies/mpi)
 foreach(group IN LISTS BLOCKWORK_LIBRARY_GROUPS)
   list(APPEND _bw_header_dirs blocks/${group})
 endforeach()

@@ -39,6 +39,10 @@ foreach(area IN LISTS areas)
   if(area MATCHES "^blocks_")
     target_link_libraries(${name} PRIVATE blockwork::framework blockwork::blocks GTest::gmock GTest::gtest
                                           GTest::gtest_main Threads::Threads)
+  elseif(area MATCHES "^studies")
+    # The studies' tests need no paper loop or test models: the
+    # ThreadSanitizer build compiles what they link, and no more.
+    target_link_libraries(${name} PRIVATE blockwork::studies GTest::gmock GTest::gtest GTest::gtest_main Threads::Threads)
   elseif(area STREQUAL "framework" OR area STREQUAL "simulator" OR area STREQUAL "randomized" OR area STREQUAL "graphviz")
     target_link_libraries(${name} PRIVATE blockwork::framework GTest::gmock GTest::gtest GTest::gtest_main
                                           Threads::Threads)
