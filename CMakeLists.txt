@@ -142,31 +142,29 @@ target_link_libraries(blockwork_io PUBLIC blockwork_robot Threads::Threads PRIVA
 target_compile_options(blockwork_io PRIVATE ${BLOCKWORK_WARNINGS})
 target_precompile_headers(blockwork_io REUSE_FROM blockwork_blocks)
 
-# The blockwork command (tools/; docs/diagram-files.md): the only place that
-# sees CLI11 (Debian libcli11-dev, header-only). Installed with the libraries.
-if(NOT BLOCKWORK_FUZZ)
-  # studies/: case generation, the thread runner, the journal; studies/mpi/
-  # the MPI runner, the only code that sees MPI.
-  file(GLOB BLOCKWORK_STUDIES_SOURCES CONFIGURE_DEPENDS studies/*.cc)
-  add_library(blockwork_studies ${BLOCKWORK_STUDIES_SOURCES})
-  add_library(blockwork::studies ALIAS blockwork_studies)
-  set_target_properties(blockwork_studies PROPERTIES EXPORT_NAME studies OUTPUT_NAME blockwork_studies)
-  target_link_libraries(blockwork_studies PUBLIC blockwork_io Threads::Threads)
-  target_compile_options(blockwork_studies PRIVATE ${BLOCKWORK_WARNINGS})
-  target_compile_definitions(blockwork_studies PRIVATE BLOCKWORK_VERSION="${PROJECT_VERSION}")
-  target_precompile_headers(blockwork_studies REUSE_FROM blockwork_blocks)
+# studies/: case generation, the thread runner, the journal; studies/mpi/
+# the MPI runner, the only code that sees MPI.
+file(GLOB BLOCKWORK_STUDIES_SOURCES CONFIGURE_DEPENDS studies/*.cc)
+add_library(blockwork_studies ${BLOCKWORK_STUDIES_SOURCES})
+add_library(blockwork::studies ALIAS blockwork_studies)
+set_target_properties(blockwork_studies PROPERTIES EXPORT_NAME studies OUTPUT_NAME blockwork_studies)
+target_link_libraries(blockwork_studies PUBLIC blockwork_io Threads::Threads)
+target_compile_options(blockwork_studies PRIVATE ${BLOCKWORK_WARNINGS})
+target_compile_definitions(blockwork_studies PRIVATE BLOCKWORK_VERSION="${PROJECT_VERSION}")
+target_precompile_headers(blockwork_studies REUSE_FROM blockwork_blocks)
 
-  find_package(MPI REQUIRED COMPONENTS CXX)
-  file(GLOB BLOCKWORK_STUDIES_MPI_SOURCES CONFIGURE_DEPENDS studies/mpi/*.cc)
-  if(BLOCKWORK_STUDIES_MPI_SOURCES)
+find_package(MPI REQUIRED COMPONENTS CXX)
+file(GLOB BLOCKWORK_STUDIES_MPI_SOURCES CONFIGURE_DEPENDS studies/mpi/*.cc)
+if(BLOCKWORK_STUDIES_MPI_SOURCES)
   add_library(blockwork_studies_mpi ${BLOCKWORK_STUDIES_MPI_SOURCES})
   add_library(blockwork::studies_mpi ALIAS blockwork_studies_mpi)
   set_target_properties(blockwork_studies_mpi PROPERTIES EXPORT_NAME studies_mpi OUTPUT_NAME blockwork_studies_mpi)
   target_link_libraries(blockwork_studies_mpi PUBLIC blockwork_studies PRIVATE MPI::MPI_CXX)
   target_compile_options(blockwork_studies_mpi PRIVATE ${BLOCKWORK_WARNINGS})
-  endif()
 endif()
 
+# The blockwork command (tools/; docs/diagram-files.md): the only place that
+# sees CLI11 (Debian libcli11-dev, header-only). Installed with the libraries.
 find_package(CLI11 CONFIG REQUIRED)
 file(GLOB BLOCKWORK_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cc)
 add_executable(blockwork ${BLOCKWORK_TOOL_SOURCES})
