@@ -79,12 +79,13 @@ std::string Label(const std::string& value) {
   return buffer;
 }
 
-// figures/<stem>: the metric's name with every character but letters,
-// digits, '_', '-' and '.' (not first) made '_', kept apart from the
-// stems already taken.
+// figures/<stem>: the metric's name with ']' dropped and every other
+// character but letters, digits, '_', '-' and '.' (not first) made '_'
+// ("lag_end[0]" -> "lag_end_0"), kept apart from the stems already taken.
 std::string Stem(const std::string& name, std::set<std::string>& taken) {
   std::string s;
   for (char c : name) {
+    if (c == ']') continue;
     const bool plain = std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || (c == '.' && !s.empty());
     s += plain ? c : '_';
   }
@@ -368,6 +369,7 @@ class Plotter {
       bins = 1;
       width = lo != 0 ? std::abs(lo) * 0.1 : 1.0;
       lo -= 0.5 * width;
+      hi = lo + width;
     }
     std::vector<long> count(bins, 0);
     for (const auto& v : values)
@@ -375,7 +377,7 @@ class Plotter {
     f.data += "\n\n# bins: low high cases\n";
     for (std::size_t b = 0; b < bins; ++b)
       f.data += io::FormatNumber(lo + static_cast<double>(b) * width) + " " +
-                io::FormatNumber(b + 1 == bins && hi > lo ? hi : lo + static_cast<double>(b + 1) * width) + " " +
+                io::FormatNumber(b + 1 == bins ? hi : lo + static_cast<double>(b + 1) * width) + " " +
                 std::to_string(count[b]) + "\n";
 
     const std::string second = LeftOut(failed_, static_cast<long>(cases_.size()), not_finite);
