@@ -253,12 +253,16 @@ class Plotter {
       return k;
     };
     long not_finite = 0;
+    double y_lo = INFINITY, y_hi = -INFINITY;
     for (const Case& c : cases_) {
       if (!c.ok) continue;
-      if (!Finite(c.metrics[m])) {
+      const std::optional<double> y = Finite(c.metrics[m]);
+      if (!y) {
         ++not_finite;
         continue;
       }
+      y_lo = std::min(y_lo, *y);
+      y_hi = std::max(y_hi, *y);
       groups[{panels ? c.grid.back() : 0, curve_of(c)}].push_back(&c);
     }
 
@@ -290,12 +294,12 @@ class Plotter {
     g << Terminal(svg, panels ? 520 * static_cast<int>(cols) : 900, panels ? 440 * static_cast<int>(rows) + 60 : 560);
     g << "set grid; set key noenhanced opaque; set xlabel " << GnuplotString(x.axis->path) << " noenhanced; set ylabel "
       << GnuplotString(layout_.metric_columns[m]) << " noenhanced; ";
-    std::string xscale;
+    std::string ranges;
     if (!x.numeric) {
       std::vector<std::string> tics;
       for (std::size_t k = 0; k < x.axis->values.size(); ++k)
         tics.push_back(GnuplotString(x.axis->values[k]) + " " + std::to_string(k));
-      xscale = "set xtics (" + Join(tics, ", ") + "); set xrange [-0.5:" + std::to_string(x.axis->values.size()) +
+      ranges = "set xtics (" + Join(tics, ", ") + "); set xrange [-0.5:" + std::to_string(x.axis->values.size()) +
                "-0.5]; ";
     } else {
       // Tics at the grid's values (up to 12 of them), 5 % of the span beside them.
@@ -303,20 +307,24 @@ class Plotter {
       for (const std::string& s : x.axis->values) v.push_back(*Finite(s));
       const double lo = *std::min_element(v.begin(), v.end()), hi = *std::max_element(v.begin(), v.end());
       const bool log = x.axis->log_spacing && lo > 0;
-      if (log) xscale = "set logscale x; ";
+      if (log) ranges = "set logscale x; ";
       if (hi > lo) {
         const double a = log ? lo / std::pow(hi / lo, 0.05) : lo - 0.05 * (hi - lo);
         const double b = log ? hi * std::pow(hi / lo, 0.05) : hi + 0.05 * (hi - lo);
-        xscale += "set xrange [" + io::FormatNumber(a) + ":" + io::FormatNumber(b) + "]; ";
+        ranges += "set xrange [" + io::FormatNumber(a) + ":" + io::FormatNumber(b) + "]; ";
       }
       if (v.size() <= kMaxCurves) {
         std::vector<std::string> tics;
         for (std::size_t k = 0; k < v.size(); ++k)
           tics.push_back(GnuplotString(Label(x.axis->values[k])) + " " + x.axis->values[k]);
-        xscale += "set xtics (" + Join(tics, ", ") + "); ";
+        ranges += "set xtics (" + Join(tics, ", ") + "); ";
       }
     }
-    g << xscale;
+    // Panels share the y range (5 % beside the values), so that they compare.
+    if (panels && y_hi > y_lo && std::isfinite(y_hi - y_lo))
+      ranges += "set yrange [" + io::FormatNumber(y_lo - 0.05 * (y_hi - y_lo)) + ":" +
+                io::FormatNumber(y_hi + 0.05 * (y_hi - y_lo)) + "]; ";
+    g << ranges;
     const std::string style = study_.samples > 1 ? "points" : "linespoints";
     if (panels) g << "set multiplot layout " << rows << "," << cols << " title " << Title(name, second) << " noenhanced; ";
     else g << "set title " << Title(name, second) << " noenhanced; ";
@@ -324,7 +332,7 @@ class Plotter {
       if (panels) g << "set title " << GnuplotString(grid_.back().name + " = " + Label(grid_.back().axis->values[p])) << " noenhanced; ";
       if (curves[p].empty()) {
         g << "unset logscale x; set xrange [0:1]; set yrange [0:1]; set label 1 'no case to draw' at graph 0.5,0.5 center; "
-          << "plot NaN notitle; unset label 1; set autoscale; " << xscale;
+          << "plot NaN notitle; unset label 1; set autoscale; " << ranges;
         continue;
       }
       std::vector<std::string> plots;
