@@ -96,6 +96,13 @@ struct StudyProgress {
   double wall_s{0.0};  ///< wall time since the run began [s]
 };
 
+/// The output of a study whose cases all ran could not be written (a full
+/// disk, a folder made read-only meanwhile): the journal holds every case,
+/// and `--resume` writes the output without running any.
+struct StudyOutputError : Error {
+  using Error::Error;
+};
+
 /// A study's totals.
 struct StudySummary {
   long total{0};    ///< every case
@@ -139,7 +146,8 @@ class StudyRecorder {
   /// recorded, study.json (the study as resolved, the files' hashes, the
   /// software, the machine, `summary`'s totals) and the marker, each
   /// atomically; fills summary.counts and summary.written. Throws
-  /// blockwork::Error when a case is missing or a file cannot be written.
+  /// blockwork::Error when a case is missing, StudyOutputError when a file
+  /// cannot be written (gnuplot failing included).
   /// With `plot`, draws figures/ first (PlotStudy; notes on `notes`).
   void Finish(StudySummary& summary, bool plot = false, std::ostream* notes = nullptr);
 

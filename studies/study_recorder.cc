@@ -343,15 +343,20 @@ void StudyRecorder::Finish(StudySummary& summary, bool plot, std::ostream* notes
           ", \"threads\": " + std::to_string(summary.threads) + ", \"ranks\": " + std::to_string(summary.ranks) +
           ", \"wall_s\": " + JsonNumber(summary.wall_s) + ", \"case_s\": " + JsonNumber(summary.case_s) + "}\n}\n";
 
-  const std::filesystem::path d(dir_);
-  WriteFileAtomically((d / "results.csv").string(), results, kProgram);
-  WriteFileAtomically((d / "timing.csv").string(), timing, kProgram);
-  WriteFileAtomically((d / "study.json").string(), json, kProgram);
-  summary.written = {"results.csv", "timing.csv", "study.json", kJournal};
-  if (plot) {
-    for (const std::string& f : PlotStudy(study_, layout_, results, dir_, notes)) summary.written.push_back(f);
+  try {
+    const std::filesystem::path d(dir_);
+    WriteFileAtomically((d / "results.csv").string(), results, kProgram);
+    WriteFileAtomically((d / "timing.csv").string(), timing, kProgram);
+    WriteFileAtomically((d / "study.json").string(), json, kProgram);
+    summary.written = {"results.csv", "timing.csv", "study.json", kJournal};
+    if (plot) {
+      for (const std::string& f : PlotStudy(study_, layout_, results, dir_, notes)) summary.written.push_back(f);
+    }
+    WriteRunMarker(dir_, run_id_, kProgram, summary.written, "completed");
+  } catch (const Error& e) {
+    throw StudyOutputError(std::string(e.what()) + " (every case is in the journal: `blockwork sweep --resume " + dir_ +
+                           "` writes the output without running any)");
   }
-  WriteRunMarker(dir_, run_id_, kProgram, summary.written, "completed");
   summary.written.push_back(kRunMarker);
 }
 

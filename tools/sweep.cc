@@ -80,7 +80,12 @@ int Sweep(const SweepArgs& a, int& argc, char**& argv) {
     if (rank == 0)
       std::cerr << kProgram << ": study '" << study.name << "' (" << studies::CaseCount(study) << " cases) on "
                 << session.size() << " ranks x " << options.threads << " threads into " << out << "/\n";
-    summary = studies::mpi::RunStudyMpi(study, options, session);
+    try {
+      summary = studies::mpi::RunStudyMpi(study, options, session);
+    } catch (const studies::StudyOutputError& e) {
+      std::cerr << kProgram << ": " << e.what() << "\n";
+      return 1;
+    }
   } else
 #endif
   {
@@ -90,7 +95,13 @@ int Sweep(const SweepArgs& a, int& argc, char**& argv) {
     std::cerr << kProgram << ": study '" << study.name << "' (" << studies::CaseCount(study) << " cases) on "
               << options.threads << " threads into " << out << "/; if it is stopped, `" << kProgram
               << " sweep --resume " << out << "` finishes it\n";
-    summary = studies::RunStudy(study, options);
+    try {
+      summary = studies::RunStudy(study, options);
+    } catch (const studies::StudyOutputError& e) {
+      bar.Clear();
+      std::cerr << kProgram << ": " << e.what() << "\n";
+      return 1;
+    }
   }
   bar.Clear();
   if (rank != 0) return 0;

@@ -25,10 +25,12 @@ struct SweepArgs {
   bool plot{false};              ///< --plot: figures/ of each metric against the grid
 };
 
-/// Runs the sweep; returns the exit status (0 the study finished, whatever
-/// its cases' statuses; 1 an output could not be written; bad input throws
-/// blockwork::Error or UsageError before anything is written). argc and
-/// argv go to MPI_Init when started by mpirun.
+/// Runs the sweep; returns the exit status: 0 the study finished, whatever
+/// its cases did (their statuses are results); 1 its output could not be
+/// written at the end (studies::StudyOutputError; the journal holds every
+/// case). Bad input, and an output folder that cannot be used, throw
+/// blockwork::Error or UsageError before any case runs (exit status 2).
+/// argc and argv go to MPI_Init when started by mpirun.
 int Sweep(const SweepArgs& args, int& argc, char**& argv);
 
 }  // namespace blockwork::tools

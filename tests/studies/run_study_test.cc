@@ -232,6 +232,25 @@ parameters:
   EXPECT_THAT(ErrorOf([&] { Run(study, "cut", 2, true); }), HasSubstr("is finished"));
 }
 
+TEST_F(RunStudyTest, OutputThatCannotBeWrittenLeavesTheJournalToWriteItFrom) {
+  const StudyFile study = LoadStudyFile(Write("parameters:\n  - {path: k.k, values: [-1, 1, 2]}\n"));
+  Interrupt(study, (dir_ / "out").string(), 3);  // every case journaled
+  std::filesystem::create_directories(dir_ / "out" / "results.csv" / "in_the_way");
+  try {
+    Run(study, "out", 1, true);
+    ADD_FAILURE() << "no StudyOutputError";
+  } catch (const StudyOutputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("results.csv"));
+    EXPECT_THAT(e.what(), HasSubstr("every case is in the journal"));
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "out" / kRunMarker));
+  std::filesystem::remove_all(dir_ / "out" / "results.csv");
+  const StudySummary s = Run(study, "out", 1, true);
+  EXPECT_EQ(s.ran, 0);
+  EXPECT_EQ(s.resumed, 3);
+  EXPECT_EQ(Lines(Results("out")).size(), 4u);
+}
+
 TEST_F(RunStudyTest, ResumingAfterAChangeToAFileTheStudyReadIsRefused) {
   const std::string path = Write("parameters:\n  - {path: k.k, values: [-1, 1, 2]}\n");
   const StudyFile study = LoadStudyFile(path);
