@@ -40,8 +40,10 @@ std::vector<std::vector<std::string>> ParseCsv(const std::string& text) {
     }
     any = true;
     if (c == '"' && cell.empty()) quoted = true;
-    else if (c == ',') row.push_back(std::move(cell)), cell.clear();
-    else if (c == '\n') {
+    else if (c == ',') {
+      row.push_back(std::move(cell));
+      cell.clear();
+    } else if (c == '\n') {
       if (!cell.empty() && cell.back() == '\r') cell.pop_back();
       row.push_back(std::move(cell));
       cell.clear();
@@ -164,9 +166,8 @@ class Plotter {
       : study_(study), layout_(layout) {
     const std::vector<std::vector<std::string>> rows = ParseCsv(results_csv);
     if (rows.empty()) throw Error("--plot: results.csv is empty");
-    header_ = rows[0];
-    const std::vector<std::string> expected = ParseCsv(layout.results_header() + "\n").at(0);
-    if (header_ != expected)
+    const std::vector<std::string>& header = rows[0];
+    if (header != ParseCsv(layout.results_header() + "\n").at(0))
       throw Error("--plot: results.csv's header is not the study's (" + layout.results_header() + ")");
     const std::size_t metric0 = 1 + layout.parameter_columns.size();
     const std::size_t status = metric0 + layout.metric_columns.size();
@@ -195,8 +196,8 @@ class Plotter {
     for (std::size_t r = 1; r < rows.size(); ++r) {
       const std::vector<std::string>& row = rows[r];
       const std::string where = "--plot: results.csv line " + std::to_string(r + 1) + ": ";
-      if (row.size() != header_.size())
-        throw Error(where + std::to_string(row.size()) + " cells, expected " + std::to_string(header_.size()));
+      if (row.size() != header.size())
+        throw Error(where + std::to_string(row.size()) + " cells, expected " + std::to_string(header.size()));
       Case c;
       c.id = static_cast<long>(r - 1);
       if (row[0] != std::to_string(c.id)) throw Error(where + "case " + row[0] + ", expected " + std::to_string(c.id));
@@ -326,12 +327,16 @@ class Plotter {
                 io::FormatNumber(y_hi + 0.05 * (y_hi - y_lo)) + "]; ";
     g << ranges;
     const std::string style = study_.samples > 1 ? "points" : "linespoints";
-    if (panels) g << "set multiplot layout " << rows << "," << cols << " title " << Title(name, second) << " noenhanced; ";
+    if (panels)
+      g << "set multiplot layout " << rows << "," << cols << " title " << Title(name, second) << " noenhanced; ";
     else g << "set title " << Title(name, second) << " noenhanced; ";
     for (std::size_t p = 0; p < panel_count; ++p) {
-      if (panels) g << "set title " << GnuplotString(grid_.back().name + " = " + Label(grid_.back().axis->values[p])) << " noenhanced; ";
+      if (panels)
+        g << "set title " << GnuplotString(grid_.back().name + " = " + Label(grid_.back().axis->values[p]))
+          << " noenhanced; ";
       if (curves[p].empty()) {
-        g << "unset logscale x; set xrange [0:1]; set yrange [0:1]; set label 1 'no case to draw' at graph 0.5,0.5 center; "
+        g << "unset logscale x; set xrange [0:1]; set yrange [0:1]; "
+          << "set label 1 'no case to draw' at graph 0.5,0.5 center; "
           << "plot NaN notitle; unset label 1; set autoscale; " << ranges;
         continue;
       }
@@ -391,7 +396,8 @@ class Plotter {
     const std::string second = LeftOut(failed_, static_cast<long>(cases_.size()), not_finite);
     std::ostringstream g;
     g << Terminal(svg, 900, 560) << "set grid; set title "
-      << Title(layout_.metric_columns[m] + " over " + std::to_string(values.size()) + " cases (study " + study_.name + ")",
+      << Title(layout_.metric_columns[m] + " over " + std::to_string(values.size()) + " cases (study " + study_.name +
+                   ")",
                second)
       << " noenhanced; set xlabel " << GnuplotString(layout_.metric_columns[m]) << " noenhanced; set ylabel 'cases'; "
       << "set yrange [0:*]; set style fill solid 0.5 border -1; plot " << GnuplotString(data_path)
@@ -402,7 +408,6 @@ class Plotter {
 
   const StudyFile& study_;
   const StudyLayout& layout_;
-  std::vector<std::string> header_;
   std::vector<GridAxis> grid_;
   std::vector<Case> cases_;
   std::map<std::string, long> failed_;  // cases not completed or stopped, by status
@@ -429,7 +434,9 @@ std::vector<std::string> PlotStudy(const StudyFile& study, const StudyLayout& la
     WriteFileAtomically(data_path, f.data, kProgram);
     written.push_back("figures/" + stem + ".dat");
     if (f.commands.empty()) {
-      if (notes) *notes << "note: metric '" << layout.metric_columns[m] << "' has no finite value of a completed case; no figure\n";
+      if (notes)
+        *notes << "note: metric '" << layout.metric_columns[m]
+               << "' has no finite value of a completed case; no figure\n";
       continue;
     }
     const GnuplotFigures drawn = MakeFiguresWithGnuplot(gnuplot, {"-e", f.commands}, figures.string());

@@ -83,11 +83,13 @@ bool IsSvg(const std::string& text) { return text.rfind("<?xml", 0) == 0 || text
 class PlotTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = blockwork::test::FreshFolder("studies_plot", ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = blockwork::test::FreshFolder("studies_plot", name);
     test::WriteFile(dir_, "exp.yaml", test::ExponentialDiagram());
   }
   StudyFile Load(const std::string& body) {
-    return LoadStudyFile(test::WriteFile(dir_, "study.yaml", "blockwork_study: 1\nname: plot\ndiagram: exp.yaml\n" + body));
+    const std::string head = "blockwork_study: 1\nname: plot\ndiagram: exp.yaml\n";
+    return LoadStudyFile(test::WriteFile(dir_, "study.yaml", head + body));
   }
   StudySummary Run(const StudyFile& study, std::ostream* notes = nullptr) {
     StudyOptions options;
@@ -195,7 +197,8 @@ TEST_F(PlotTest, QuotedCellsAreReadAndAValueThatIsNotFiniteIsLeftOut) {
   const std::vector<Block> x = Blocks(data);
   ASSERT_EQ(x.size(), 2u);
   EXPECT_EQ(x[0].comments.back(), "# initial_value = 1");
-  EXPECT_EQ(x[0].rows, (std::vector<std::vector<std::string>>{{"0", "-1", "0.25"}, {"2", "0.5", "1e-07"}, {"4", "13.5", "1e+300"}}));
+  using Rows = std::vector<std::vector<std::string>>;
+  EXPECT_EQ(x[0].rows, (Rows{{"0", "-1", "0.25"}, {"2", "0.5", "1e-07"}, {"4", "13.5", "1e+300"}}));
   EXPECT_EQ(x[1].comments, std::vector<std::string>{"# initial_value = 2"});
   EXPECT_EQ(x[1].rows, (std::vector<std::vector<std::string>>{{"3", "0.5", "-2.5"}}));
   const std::vector<Block> lag = Blocks(ReadFileText(dir_ / "out" / "figures" / "lag_end_1.dat"));

@@ -80,7 +80,8 @@ TEST(WorkedExample, ACaseOfTheGainsStudyIsTheNominalRunWithItsValues) {
 
     // The run by hand: nominal.yaml with the case's --set values, to 1.5 s.
     io::DiagramFile file = io::LoadDiagramFile(nominal);
-    for (const io::ParameterSetting& setting : cases[k].settings) io::SetParameter(file, setting, io::StandardBlockRegistry());
+    for (const io::ParameterSetting& setting : cases[k].settings)
+      io::SetParameter(file, setting, io::StandardBlockRegistry());
     io::RunSettings settings;
     settings.t_final = t_final;
     const io::RunResult by_hand = io::RunDiagramFile(file, settings);
