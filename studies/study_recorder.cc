@@ -142,8 +142,10 @@ std::string Machine() {
 std::string ParameterJson(const ParameterAxis& a) {
   std::string out = "{\"path\": " + JsonString(a.path) + ", \"kind\": " + JsonString(to_string(a.kind));
   switch (a.kind) {
-    case ParameterAxis::Kind::kValues:
-    case ParameterAxis::Kind::kRange: out += ", \"values\": " + JsonList(a.values); break;
+    case ParameterAxis::Kind::kValues: out += ", \"values\": " + JsonList(a.values); break;
+    case ParameterAxis::Kind::kRange:
+      out += ", \"values\": " + JsonList(a.values) + ", \"spacing\": " + (a.log_spacing ? "\"log\"" : "\"linear\"");
+      break;
     case ParameterAxis::Kind::kUniform:
     case ParameterAxis::Kind::kLogUniform: out += ", \"low\": " + JsonNumber(a.a) + ", \"high\": " + JsonNumber(a.b); break;
     case ParameterAxis::Kind::kNormal: out += ", \"mean\": " + JsonNumber(a.a) + ", \"std\": " + JsonNumber(a.b); break;
