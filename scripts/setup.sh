@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libsundials-dev libboost-graph-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libyaml-cpp-dev
   clang-14 libclang-rt-14-dev
+  libopenmpi-dev openmpi-bin
   graphviz gnuplot-nox doxygen
 )
 missing=()

@@ -33,7 +33,10 @@ class MpiSession {
   /// MPI_Init_thread; throws blockwork::Error when MPI cannot give the
   /// thread support needed.
   MpiSession(int& argc, char**& argv);
-  /// MPI_Finalize.
+  /// MPI_Finalize, unless an error only this rank has is leaving the
+  /// session's scope (an exception RunStudyMpi did not agree on with every
+  /// rank): then the process ends without it, which makes the launcher end
+  /// the other ranks instead of leaving them waiting for this one.
   ~MpiSession();
   MpiSession(const MpiSession&) = delete;
   MpiSession& operator=(const MpiSession&) = delete;
@@ -41,8 +44,11 @@ class MpiSession {
   int size() const { return size_; }  ///< the number of ranks
 
  private:
+  friend StudySummary RunStudyMpi(const StudyFile& study, const StudyOptions& options, const MpiSession& session);
   int rank_{0};
   int size_{1};
+  int uncaught_{0};                     // std::uncaught_exceptions() when the session began
+  mutable bool failed_together_{false};  // every rank is throwing the same error (RunStudyMpi)
 };
 
 /// Runs `study` on every rank of `session` (RunStudy's contract, with
