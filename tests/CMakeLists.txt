@@ -75,6 +75,18 @@ if(TARGET tools_tests)
   add_dependencies(tools_tests blockwork)
 endif()
 
+# tests/studies_mpi/ runs the built blockwork command under OpenMPI's
+# launcher (FindMPI's MPIEXEC_EXECUTABLE), with the LeakSanitizer
+# suppressions for OpenMPI's own leaks at exit; it unit-tests the runner's
+# pieces too.
+if(TARGET studies_mpi_tests)
+  target_compile_definitions(studies_mpi_tests PRIVATE BLOCKWORK_PROGRAM="$<TARGET_FILE:blockwork>"
+                             BLOCKWORK_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+                             BLOCKWORK_MPI_SUPPRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/studies_mpi/openmpi.supp")
+  target_link_libraries(studies_mpi_tests PRIVATE blockwork_studies_mpi)
+  add_dependencies(studies_mpi_tests blockwork)
+endif()
+
 # The diagram-file fuzz target's corpus, replayed as a test (tests/fuzz/).
 add_subdirectory(fuzz)
 
