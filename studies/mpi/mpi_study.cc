@@ -145,8 +145,7 @@ class Workers {
       : study_(study), layout_(layout), cases_(cases), registry_(registry), rank_(rank), done_(std::move(done)) {
     running_ = static_cast<int>(first.size());
     for (int t = 0; t < threads; ++t) {
-      std::optional<long> id;
-      if (t < static_cast<int>(first.size())) id = first[t];
+      const long id = t < static_cast<int>(first.size()) ? first[static_cast<size_t>(t)] : -1;
       threads_.emplace_back([this, t, id] { Loop(t, id); });
     }
   }
@@ -201,10 +200,11 @@ class Workers {
   }
 
  private:
-  void Loop(int thread, std::optional<long> id) {
+  // Runs case `id` (-1: none yet), then those it takes from the queue.
+  void Loop(int thread, long id) {
     try {
       for (;;) {
-        if (!id) {
+        if (id < 0) {
           std::unique_lock<std::mutex> lock(mutex_);
           ready_cv_.wait(lock, [&] { return stop_ || closed_ || !ready_.empty(); });
           if (stop_ || ready_.empty()) return;
@@ -214,12 +214,12 @@ class Workers {
         }
         const Clock::time_point t0 = Clock::now();
         FinishedCase f;
-        f.record = RunCase(study_, layout_, cases_.at(static_cast<size_t>(*id)), CasePlace{rank_, thread}, registry_);
+        f.record = RunCase(study_, layout_, cases_.at(static_cast<size_t>(id)), CasePlace{rank_, thread}, registry_);
         f.case_s = Since(t0);
         done_(std::move(f));
         std::lock_guard<std::mutex> lock(mutex_);
         --running_;
-        id.reset();
+        id = -1;
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -470,9 +470,9 @@ StudySummary RunStudyMpi(const StudyFile& study, const StudyOptions& options, co
   std::unique_ptr<StudyRecorder> recorder;
   std::vector<long> pending;
   try {
-    if (options.out.empty()) throw Error(study.name + ": a study needs an output folder (--out)");
-    if (options.threads < 1)
-      throw Error(study.name + ": --threads must be at least 1, not " + std::to_string(options.threads));
+    if (options.threads < 1 || options.threads > 4096)
+      throw Error("RunStudyMpi: threads is " + std::to_string(options.threads) + "; expected 1..4096");
+    if (options.out.empty()) throw Error("RunStudyMpi: no output folder (StudyOptions::out)");
     layout = MakeStudyLayout(study, registry);
     cases = GenerateCases(study);
     if (rank == 0) {
@@ -500,7 +500,7 @@ StudySummary RunStudyMpi(const StudyFile& study, const StudyOptions& options, co
     summary.resumed = recorder->resumed();
     summary.wall_s = Since(t0);
     try {
-      recorder->Finish(summary);
+      recorder->Finish(summary, options.plot, options.notes);
     } catch (...) {
       error = CurrentError();
     }

@@ -45,7 +45,7 @@ struct Result {
 // Runs `args` (args[0] a program path) in `cwd` with `env` added to the
 // environment: stdin /dev/null, stdout and stderr to files. Its own process
 // group, killed whole after kTimeoutS.
-Result Run(const fs::path& cwd, std::vector<std::string> args, const std::vector<std::string>& env = {}) {
+Result Launch(const fs::path& cwd, std::vector<std::string> args, const std::vector<std::string>& env = {}) {
   const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -110,13 +110,13 @@ Result MpiSweep(const fs::path& cwd, int ranks, const std::vector<std::string>& 
   all.push_back(BLOCKWORK_PROGRAM);
   all.push_back("sweep");
   all.insert(all.end(), args.begin(), args.end());
-  return Run(cwd, all, {kLsan});
+  return Launch(cwd, all, {kLsan});
 }
 // `blockwork sweep args...` in `cwd`, without MPI.
 Result Sweep(const fs::path& cwd, const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
   std::vector<std::string> all = {BLOCKWORK_PROGRAM, "sweep"};
   all.insert(all.end(), args.begin(), args.end());
-  return Run(cwd, all, env);
+  return Launch(cwd, all, env);
 }
 
 std::vector<std::string> Lines(const std::string& text) {
@@ -160,7 +160,7 @@ const char* kHeld = R"(name: held
 blocks:
   - {name: c, type: constant, parameters: {value: 1.5}}
   - {name: x, type: integrator, parameters: {initial_value: 0.5}}
-  - {name: h, type: zero_order_hold, parameters: {period: 0.01}}
+  - {name: h, type: zero_order_hold, parameters: {period: 0.01, size: 1}}
 connections: ["c.y -> x.u", "x.y -> h.u"]
 simulation: {t_final: 0.5, rtol: 1e-9, atol: 1e-12}
 log: {period: 0.125, ports: [x.y, h.y]}
@@ -199,16 +199,15 @@ TEST(MpiSweep, ResultsAreTheSameByteForByteOnThreadsAndOnOneOrTwoRanks) {
   const Result threads = Sweep(dir, {"grid.yaml", "--out", "threads", "--threads", "2"});
   ASSERT_EQ(threads.status, 0) << threads.err;
   const std::string expected = test::ReadFileText(dir / "threads" / "results.csv");
-  ASSERT_EQ(Lines(expected).size(), 13u) << expected;  // the header and 12 cases
-  // Every case has its own x0 (a draw) and reached x0 + c t_final.
-  for (const std::string& line : std::vector<std::string>(Lines(expected).begin() + 1, Lines(expected).end()))
-    EXPECT_THAT(line, HasSubstr(",completed,")) << line;
+  const std::vector<std::string> rows = Lines(expected);
+  ASSERT_EQ(rows.size(), 13u) << expected;  // the header and 12 cases
+  for (size_t k = 1; k < rows.size(); ++k) EXPECT_THAT(rows[k], HasSubstr(",completed,")) << rows[k];
 
-  struct Run {
+  struct Config {
     int ranks;
     int threads;
   };
-  for (const Run run : {Run{1, 1}, Run{2, 1}, Run{2, 2}}) {
+  for (const Config run : {Config{1, 1}, Config{2, 1}, Config{2, 2}}) {
     const std::string out = "mpi_" + std::to_string(run.ranks) + "x" + std::to_string(run.threads);
     const Result r = MpiSweep(dir, run.ranks, {"grid.yaml", "--out", out, "--threads", std::to_string(run.threads)});
     ASSERT_EQ(r.status, 0) << out << "\n" << r.out << r.err;
@@ -302,7 +301,7 @@ TEST(MpiSweep, ARankThatReadADifferentDiagramFileStopsEveryRankBeforeAnyCase) {
                                std::string(BLOCKWORK_PROGRAM), std::string("sweep"), std::string("grid.yaml"),
                                std::string("--out"), std::string("out")})
     args.push_back(s);
-  const Result r = Run(dir, args, {kLsan});
+  const Result r = Launch(dir, args, {kLsan});
   EXPECT_NE(r.status, 0);
   EXPECT_THAT(r.err, Not(HasSubstr("[killed after")));
   // Both ranks end with rank 1's message: the file and both hashes.
@@ -324,7 +323,7 @@ TEST(MpiSweep, APlainRunNeverInitializesMpi) {
   // The launcher's environment is what makes the command initialize MPI.
   const Result launched = Sweep(dir, {"grid.yaml", "--out", "launched"}, {no_btl, "OMPI_COMM_WORLD_SIZE=1"});
   EXPECT_NE(launched.status, 0);
-  EXPECT_THAT(launched.err, HasSubstr("MPI_Init"));
+  EXPECT_THAT(launched.err, HasSubstr("no_such_transport"));  // OpenMPI names the transport it could not open
   EXPECT_FALSE(fs::exists(dir / "launched" / "results.csv"));
 }
 
