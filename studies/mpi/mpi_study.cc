@@ -110,7 +110,7 @@ std::string FileHashes(const StudyFile& study, std::string& error) {
 }
 
 // Where this rank's files differ from rank 0's ("" when they do not).
-std::string CompareHashes(const StudyFile& study, const std::string& mine, const std::string& rank0s) {
+std::string CompareHashes(const StudyFile& study, const std::string& mine, const std::string& rank0s, int rank) {
   if (mine == rank0s) return "";
   std::vector<std::string> a, b;
   for (std::istringstream in(mine); a.emplace_back(), std::getline(in, a.back());) {}
@@ -120,12 +120,12 @@ std::string CompareHashes(const StudyFile& study, const std::string& mine, const
   const std::string study_name = study.path.empty() ? study.name : study.path;
   const std::string rule = " (every rank must read the same study and diagram files)";
   if (a.size() != b.size())
-    return study_name + ": this rank read " + std::to_string(a.size()) + " files, rank 0 read " +
+    return study_name + ": rank " + std::to_string(rank) + " read " + std::to_string(a.size()) + " files, rank 0 read " +
            std::to_string(b.size()) + rule;
   for (size_t k = 0; k < a.size(); ++k)
     if (a[k] != b[k])
-      return study.files_read[k] + ": differs from rank 0's (SHA-256 " + a[k] + " here, " + b[k] +
-             " on rank 0)" + rule;
+      return study.files_read[k] + ": differs from rank 0's (SHA-256 " + a[k] + " on rank " + std::to_string(rank) +
+             ", " + b[k] + " on rank 0)" + rule;
   return study_name + ": the files read differ from rank 0's" + rule;
 }
 
@@ -461,7 +461,7 @@ StudySummary RunStudyMpi(const StudyFile& study, const StudyOptions& options, co
   agree(error);
   std::string rank0s = mine;
   Broadcast(rank0s, 0, rank);
-  agree(rank == 0 ? "" : CompareHashes(study, mine, rank0s));
+  agree(rank == 0 ? "" : CompareHashes(study, mine, rank0s, rank));
 
   // 2. The cases and columns on every rank; the output folder on rank 0.
   const BlockRegistry& registry = options.registry != nullptr ? *options.registry : io::StandardBlockRegistry();

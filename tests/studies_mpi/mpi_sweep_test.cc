@@ -104,6 +104,15 @@ std::vector<std::string> MpirunArgs(int ranks) {
 }
 const std::string kLsan = std::string("LSAN_OPTIONS=suppressions=") + BLOCKWORK_MPI_SUPPRESSIONS;
 
+// For a run that must fail on every rank by itself: mpirun leaves each rank
+// to end on its own (it would kill the others when the first one fails) and
+// each rank's exit status is printed, "rank exited N". A rank left waiting
+// shows as the timeout.
+const std::vector<std::string> kNoAbort = {"--mca", "orte_abort_on_non_zero_status", "0"};
+const std::vector<std::string> kExitStatus = {"/bin/sh", "-c",
+                                              "\"$0\" \"$@\"; s=$?; echo \"rank exited $s\" >&2; exit $s",
+                                              BLOCKWORK_PROGRAM};
+
 // `mpirun -n ranks blockwork sweep args...` in `cwd`.
 Result MpiSweep(const fs::path& cwd, int ranks, const std::vector<std::string>& args) {
   std::vector<std::string> all = MpirunArgs(ranks);
@@ -266,11 +275,19 @@ TEST(MpiSweep, AnUnfinishedStudyStopsEveryRankWithoutResumeAndResumesOnTwoRanks)
   const std::string journal = test::ReadFileText(dir / "out" / "journal.txt");
 
   // Without --resume rank 0 refuses the folder: both ranks end with its
-  // message (none waits for the other) and the journal is untouched.
-  const Result refused = MpiSweep(dir, 2, {"grid.yaml", "--out", "out"});
-  EXPECT_NE(refused.status, 0);
+  // message and exit status 2 (none waits for the other), and the journal
+  // is untouched.
+  std::vector<std::string> args = MpirunArgs(2);
+  args.pop_back();  // the rank count goes after the MCA option
+  args.pop_back();
+  args.insert(args.end(), kNoAbort.begin(), kNoAbort.end());
+  args.insert(args.end(), {"-n", "2"});
+  args.insert(args.end(), kExitStatus.begin(), kExitStatus.end());
+  for (const char* a : {"sweep", "grid.yaml", "--out", "out"}) args.push_back(a);
+  const Result refused = Launch(dir, args, {kLsan});
   EXPECT_THAT(refused.err, Not(HasSubstr("[killed after")));
   EXPECT_EQ(Count(refused.err, "holds an unfinished study"), 2u) << refused.err;
+  EXPECT_EQ(Count(refused.err, "rank exited 2"), 2u) << refused.err;
   EXPECT_EQ(test::ReadFileText(dir / "out" / "journal.txt"), journal);
   EXPECT_FALSE(fs::exists(dir / "out" / "results.csv"));
 
@@ -295,19 +312,23 @@ TEST(MpiSweep, ARankThatReadADifferentDiagramFileStopsEveryRankBeforeAnyCase) {
   Write(b / "held.yaml", other);
   // Two ranks, each started in its own folder (mpirun's MPMD form).
   std::vector<std::string> args = MpirunArgs(1);
-  for (const std::string& s : {std::string("-wdir"), a.string(), std::string(BLOCKWORK_PROGRAM), std::string("sweep"),
-                               std::string("grid.yaml"), std::string("--out"), std::string("out"), std::string(":"),
-                               std::string("-n"), std::string("1"), std::string("-wdir"), b.string(),
-                               std::string(BLOCKWORK_PROGRAM), std::string("sweep"), std::string("grid.yaml"),
-                               std::string("--out"), std::string("out")})
-    args.push_back(s);
+  args.pop_back();
+  args.pop_back();
+  args.insert(args.end(), kNoAbort.begin(), kNoAbort.end());
+  for (const fs::path& d : {a, b}) {
+    if (d == b) args.push_back(":");
+    args.insert(args.end(), {"-n", "1", "-wdir", d.string()});
+    args.insert(args.end(), kExitStatus.begin(), kExitStatus.end());
+    args.insert(args.end(), {"sweep", "grid.yaml", "--out", "out"});
+  }
   const Result r = Launch(dir, args, {kLsan});
-  EXPECT_NE(r.status, 0);
   EXPECT_THAT(r.err, Not(HasSubstr("[killed after")));
-  // Both ranks end with rank 1's message: the file and both hashes.
-  EXPECT_EQ(Count(r.err, "rank 1: held.yaml: differs from rank 0's (SHA-256 "), 2u) << r.err;
-  EXPECT_THAT(r.err, HasSubstr(Sha256Hex(kHeld) + " on rank 0"));
-  EXPECT_THAT(r.err, HasSubstr(Sha256Hex(other) + " here"));
+  // Both ranks end with rank 1's message (the file and both hashes) and exit status 2.
+  EXPECT_EQ(Count(r.err, "rank 1: held.yaml: differs from rank 0's (SHA-256 " + Sha256Hex(other) + " on rank 1, " +
+                             Sha256Hex(kHeld) + " on rank 0)"),
+            2u)
+      << r.err;
+  EXPECT_EQ(Count(r.err, "rank exited 2"), 2u) << r.err;
   EXPECT_FALSE(fs::exists(a / "out"));  // rank 0 opened no folder
   EXPECT_FALSE(fs::exists(b / "out"));
 }
