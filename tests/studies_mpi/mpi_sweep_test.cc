@@ -102,7 +102,10 @@ std::vector<std::string> MpirunArgs(int ranks) {
   a.push_back(std::to_string(ranks));
   return a;
 }
-const std::string kLsan = std::string("LSAN_OPTIONS=suppressions=") + BLOCKWORK_MPI_SUPPRESSIONS;
+// OpenMPI's libraries have no frame pointers: only the slow unwinder
+// finds their frames in a leak's stack, for the suppressions to match.
+const std::string kLsan =
+    std::string("LSAN_OPTIONS=suppressions=") + BLOCKWORK_MPI_SUPPRESSIONS + ":fast_unwind_on_malloc=0";
 
 // For a run that must fail on every rank by itself: mpirun leaves each rank
 // to end on its own (it would kill the others when the first one fails) and
