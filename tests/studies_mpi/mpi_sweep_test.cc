@@ -347,7 +347,7 @@ TEST(MpiSweep, APlainRunNeverInitializesMpi) {
   // The launcher's environment is what makes the command initialize MPI.
   const Result launched = Sweep(dir, {"grid.yaml", "--out", "launched"}, {no_btl, "OMPI_COMM_WORLD_SIZE=1"});
   EXPECT_NE(launched.status, 0);
-  EXPECT_THAT(launched.err, HasSubstr("no_such_transport"));  // OpenMPI names the transport it could not open
+  EXPECT_THAT(launched.err, HasSubstr("MPI_INIT failed"));  // OpenMPI's words (its help text naming the transport may be lost)
   EXPECT_FALSE(fs::exists(dir / "launched" / "results.csv"));
 }
 
