@@ -191,11 +191,14 @@ parameters:
 samples: 4
 )";
 
-// Case 0 samples 20 times as often as the others: 20 x the events.
+// Case 0 samples 400 times as often as the others: 400 x the events, so
+// that even on a loaded machine rank 1 is through the other five long
+// before rank 0 is through case 0 (at 20 x, a rank 1 descheduled for
+// 40 ms let rank 0 take a short case).
 const char* kOneLong = R"(name: one_long
 diagram: held.yaml
 parameters:
-  - {path: h.period, values: [0.00005, 0.001, 0.00099, 0.00098, 0.00097, 0.00096]}
+  - {path: h.period, values: [0.0000025, 0.001, 0.00099, 0.00098, 0.00097, 0.00096]}
 )";
 
 fs::path Folder(const std::string& name) {
@@ -244,7 +247,7 @@ TEST(MpiSweep, ALongCaseOnRankZeroLeavesEveryOtherCaseToRankOne) {
   const Result r = MpiSweep(dir, 2, {"one_long.yaml", "--out", "out", "--threads", "1"});
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   // Rank 0's one worker takes case 0 before rank 1 is served; while it runs
-  // that case (20 x the others' events), rank 1 takes and finishes the
+  // that case (400 x the others' events), rank 1 takes and finishes the
   // other five: the queue never waits for rank 0.
   const std::map<long, int> ranks = RankOfCase(dir / "out");
   ASSERT_EQ(ranks.size(), 6u);
