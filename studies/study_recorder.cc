@@ -142,8 +142,10 @@ std::string Machine() {
 std::string ParameterJson(const ParameterAxis& a) {
   std::string out = "{\"path\": " + JsonString(a.path) + ", \"kind\": " + JsonString(to_string(a.kind));
   switch (a.kind) {
-    case ParameterAxis::Kind::kValues:
-    case ParameterAxis::Kind::kRange: out += ", \"values\": " + JsonList(a.values); break;
+    case ParameterAxis::Kind::kValues: out += ", \"values\": " + JsonList(a.values); break;
+    case ParameterAxis::Kind::kRange:
+      out += ", \"values\": " + JsonList(a.values) + ", \"spacing\": " + (a.log_spacing ? "\"log\"" : "\"linear\"");
+      break;
     case ParameterAxis::Kind::kUniform:
     case ParameterAxis::Kind::kLogUniform: out += ", \"low\": " + JsonNumber(a.a) + ", \"high\": " + JsonNumber(a.b); break;
     case ParameterAxis::Kind::kNormal: out += ", \"mean\": " + JsonNumber(a.a) + ", \"std\": " + JsonNumber(a.b); break;
@@ -343,15 +345,20 @@ void StudyRecorder::Finish(StudySummary& summary, bool plot, std::ostream* notes
           ", \"threads\": " + std::to_string(summary.threads) + ", \"ranks\": " + std::to_string(summary.ranks) +
           ", \"wall_s\": " + JsonNumber(summary.wall_s) + ", \"case_s\": " + JsonNumber(summary.case_s) + "}\n}\n";
 
-  const std::filesystem::path d(dir_);
-  WriteFileAtomically((d / "results.csv").string(), results, kProgram);
-  WriteFileAtomically((d / "timing.csv").string(), timing, kProgram);
-  WriteFileAtomically((d / "study.json").string(), json, kProgram);
-  summary.written = {"results.csv", "timing.csv", "study.json", kJournal};
-  if (plot) {
-    for (const std::string& f : PlotStudy(study_, layout_, results, dir_, notes)) summary.written.push_back(f);
+  try {
+    const std::filesystem::path d(dir_);
+    WriteFileAtomically((d / "results.csv").string(), results, kProgram);
+    WriteFileAtomically((d / "timing.csv").string(), timing, kProgram);
+    WriteFileAtomically((d / "study.json").string(), json, kProgram);
+    summary.written = {"results.csv", "timing.csv", "study.json", kJournal};
+    if (plot) {
+      for (const std::string& f : PlotStudy(study_, layout_, results, dir_, notes)) summary.written.push_back(f);
+    }
+    WriteRunMarker(dir_, run_id_, kProgram, summary.written, "completed");
+  } catch (const Error& e) {
+    throw StudyOutputError(std::string(e.what()) + " (every case is in the journal: `blockwork sweep --resume " + dir_ +
+                           "` writes the output without running any)");
   }
-  WriteRunMarker(dir_, run_id_, kProgram, summary.written, "completed");
   summary.written.push_back(kRunMarker);
 }
 

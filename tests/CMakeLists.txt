@@ -39,6 +39,10 @@ foreach(area IN LISTS areas)
   if(area MATCHES "^blocks_")
     target_link_libraries(${name} PRIVATE blockwork::framework blockwork::blocks GTest::gmock GTest::gtest
                                           GTest::gtest_main Threads::Threads)
+  elseif(area MATCHES "^studies")
+    # The studies' tests need no paper loop or test models: the
+    # ThreadSanitizer build compiles what they link, and no more.
+    target_link_libraries(${name} PRIVATE blockwork::studies GTest::gmock GTest::gtest GTest::gtest_main Threads::Threads)
   elseif(area STREQUAL "framework" OR area STREQUAL "simulator" OR area STREQUAL "randomized" OR area STREQUAL "graphviz")
     target_link_libraries(${name} PRIVATE blockwork::framework GTest::gmock GTest::gtest GTest::gtest_main
                                           Threads::Threads)
@@ -76,6 +80,18 @@ if(TARGET tools_tests)
   target_compile_definitions(tools_tests PRIVATE BLOCKWORK_PROGRAM="$<TARGET_FILE:blockwork>")
   target_link_libraries(tools_tests PRIVATE util)  # forkpty: a terminal for the progress bar
   add_dependencies(tools_tests blockwork)
+endif()
+
+# tests/studies_mpi/ runs the built blockwork command under OpenMPI's
+# launcher (FindMPI's MPIEXEC_EXECUTABLE), with the LeakSanitizer
+# suppressions for OpenMPI's own leaks at exit; it unit-tests the runner's
+# pieces too.
+if(TARGET studies_mpi_tests)
+  target_compile_definitions(studies_mpi_tests PRIVATE BLOCKWORK_PROGRAM="$<TARGET_FILE:blockwork>"
+                             BLOCKWORK_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+                             BLOCKWORK_MPI_SUPPRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/studies_mpi/openmpi.supp")
+  target_link_libraries(studies_mpi_tests PRIVATE blockwork_studies_mpi)
+  add_dependencies(studies_mpi_tests blockwork)
 endif()
 
 # The diagram-file fuzz target's corpus, replayed as a test (tests/fuzz/).
