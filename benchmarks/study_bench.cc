@@ -43,6 +43,8 @@
 // (study.json's wall time), and the overhead.
 #include "bench_util.h"
 
+#include <cstdlib>
+
 #include <blockwork/studies/run_study.h>
 #include <blockwork/studies/study_file.h>
 
@@ -390,6 +392,11 @@ class StudyReporter : public RatioReporter {
 };
 
 int Main(int argc, char** argv) {
+  // As `blockwork sweep` runs (studies::KeepFreedMemoryMapped); without it,
+  // BLOCKWORK_DEFAULT_ALLOCATOR=1, each case's teardown and page faults
+  // cost 0.4 % more (docs/performance.md, "Studies").
+  const char* plain = std::getenv("BLOCKWORK_DEFAULT_ALLOCATOR");
+  if (!plain || std::string(plain) != "1") studies::KeepFreedMemoryMapped();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   StudyReporter reporter;

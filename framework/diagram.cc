@@ -20,8 +20,11 @@ using internal::PortAccess;
 using internal::SystemAccess;
 
 namespace {
-// Bidirectional: the evaluation subsets follow the edges backwards.
-using PortGraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::bidirectionalS>;
+// Bidirectional: the evaluation subsets follow the edges backwards. The
+// graph's edge list is a vector (EdgeListS = vecS) rather than Boost's
+// default list: one allocation per edge was a tenth of building a diagram.
+using PortGraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::bidirectionalS, boost::no_property,
+                                        boost::no_property, boost::no_property, boost::vecS>;
 using Vertex = boost::graph_traits<PortGraph>::vertex_descriptor;
 using Edge = boost::graph_traits<PortGraph>::edge_descriptor;
 

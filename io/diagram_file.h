@@ -178,6 +178,10 @@ DiagramFile ParseDiagramFile(const std::string& text, const std::string& name = 
 /// position reported, such as the `set:` entry; empty for a command line).
 void SetParameter(DiagramFile& file, const ParameterSetting& setting, const BlockRegistry& registry,
                   const SourcePosition& where = {"--set"});
+/// The same with the value already parsed (a study sets the same values on
+/// many copies of a file, and parses each once).
+void SetParameter(DiagramFile& file, const std::string& path, const YamlNode& value, const BlockRegistry& registry,
+                  const SourcePosition& where = {"--set"});
 
 /// One logged port of a built diagram.
 struct LoggedPort {

@@ -807,13 +807,17 @@ DiagramFile ParseDiagramFile(const std::string& text, const std::string& name, c
 
 void SetParameter(DiagramFile& file, const ParameterSetting& setting, const BlockRegistry& registry,
                   const SourcePosition& where) {
+  const std::string origin = where.ToString() + " " + setting.path;
+  SetParameter(file, setting.path, ParseYaml(setting.value, origin), registry, where);
+}
+
+void SetParameter(DiagramFile& file, const std::string& path, const YamlNode& value, const BlockRegistry& registry,
+                  const SourcePosition& where) {
   Reader reader(registry);
   YamlNode key;
   key.kind = YamlNode::Kind::kScalar;
-  key.value = setting.path;
+  key.value = path;
   key.where = where;
-  const std::string origin = where.ToString() + " " + setting.path;
-  YamlNode value = ParseYaml(setting.value, origin);
   reader.SetFromNode(file, key, value);
 }
 

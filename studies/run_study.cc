@@ -9,10 +9,15 @@
 #include <blockwork/studies/csv.h>
 
 #include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <thread>
+
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 namespace blockwork::studies {
 
@@ -100,6 +105,85 @@ std::string Seconds6(double s) {
   return buffer;
 }
 
+
+// The blocks a case's settings name, in the scratch file and in the
+// study's: their parameters are put back when the case is built (or
+// failed to), whatever the settings did to them.
+class Touched {
+ public:
+  Touched(io::DiagramFile& scratch, const io::DiagramFile& base, const std::vector<io::ParameterSetting>& settings) {
+    for (const io::ParameterSetting& s : settings) {
+      io::BlockDescription* to = Find(scratch.diagram, s.path);
+      const io::BlockDescription* from = Find(const_cast<io::DiagramDescription&>(base.diagram), s.path);
+      if (to && from) blocks_.emplace_back(to, from);
+    }
+  }
+  ~Touched() {
+    for (const auto& [to, from] : blocks_) {
+      to->numbers = from->numbers;
+      to->strings = from->strings;
+      to->parameter_where = from->parameter_where;
+    }
+  }
+  Touched(const Touched&) = delete;
+  Touched& operator=(const Touched&) = delete;
+
+ private:
+  // The block a parameter path names, or nullptr (SetParameter reports it).
+  static io::BlockDescription* Find(io::DiagramDescription& d, const std::string& path) {
+    io::Path p;
+    try {
+      p = io::ParsePath(path);
+    } catch (const Error&) {
+      return nullptr;
+    }
+    io::DiagramDescription* in = &d;
+    io::BlockDescription* b = nullptr;
+    for (const std::string& name : p.blocks) {
+      if (!in || !(b = in->FindBlock(name))) return nullptr;
+      in = b->diagram.get();
+    }
+    return b;
+  }
+  std::vector<std::pair<io::BlockDescription*, const io::BlockDescription*>> blocks_;
+};
+
+// A case's value as YAML: a number or a list of numbers in the form
+// io::FormatNumber writes (every range point and draw) made directly, the
+// rest (a listed value) parsed.
+io::YamlNode ParseValue(const std::string& text, const io::SourcePosition& where) {
+  auto plain = [](const std::string& t) {
+    if (t.empty()) return false;
+    for (char c : t)
+      if (!std::isdigit(static_cast<unsigned char>(c)) && c != '-' && c != '+' && c != '.' && c != 'e') return false;
+    return true;
+  };
+  auto scalar = [&](std::string t) {
+    io::YamlNode n;
+    n.kind = io::YamlNode::Kind::kScalar;
+    n.value = std::move(t);
+    n.where = where;
+    return n;
+  };
+  if (plain(text)) return scalar(text);
+  if (text.size() > 2 && text.front() == '[' && text.back() == ']') {
+    io::YamlNode list;
+    list.kind = io::YamlNode::Kind::kSequence;
+    list.where = where;
+    std::size_t at = 1;
+    bool ok = true;
+    while (ok && at < text.size()) {
+      const std::size_t end = std::min(text.find(", ", at), text.size() - 1);
+      const std::string item = text.substr(at, end - at);
+      ok = plain(item);
+      list.items.push_back(scalar(item));
+      at = end + 2;
+    }
+    if (ok) return list;
+  }
+  return io::ParseYaml(text, where.ToString());
+}
+
 }  // namespace
 
 StudyLayout MakeStudyLayout(const StudyFile& study, const BlockRegistry& registry) {
@@ -120,23 +204,34 @@ StudyLayout MakeStudyLayout(const StudyFile& study, const BlockRegistry& registr
 
 CaseRecord RunCase(const StudyFile& study, const StudyLayout& layout, const StudyCase& study_case,
                    const CasePlace& place, const BlockRegistry& registry) {
+  return CaseRunner(study, layout, registry).Run(study_case, place);
+}
+
+CaseRunner::CaseRunner(const StudyFile& study, const StudyLayout& layout, const BlockRegistry& registry)
+    : study_(study), layout_(layout), registry_(registry), file_(study.diagram) {
+  PrepareCaseFile(study, file_);
+}
+
+CaseRecord CaseRunner::Run(const StudyCase& study_case, const CasePlace& place) {
   const auto t0 = Clock::now();
   auto t1 = t0, t2 = t0;
   CaseRecord record;
   record.id = study_case.id;
-  std::vector<std::string> metric_cells(layout.metric_columns.size());
+  std::vector<std::string> metric_cells(layout_.metric_columns.size());
   double t_reached = 0.0;
   long steps = 0, rhs = 0;
   std::string message;
   try {
-    io::DiagramFile file = study.diagram;
-    for (const io::ParameterSetting& s : study_case.settings) io::SetParameter(file, s, registry, {"case " + std::to_string(study_case.id)});
-    PrepareCaseFile(study, file);
-    io::PreparedRun prepared(file, CaseSettings(study), registry);
+    std::unique_ptr<io::PreparedRun> prepared;
+    {
+      const Touched touched(file_, study_.diagram, study_case.settings);
+      const io::SourcePosition where{"case " + std::to_string(study_case.id)};
+      for (const io::ParameterSetting& s : study_case.settings)
+        io::SetParameter(file_, s.path, ParseValue(s.value, where), registry_, where);
+      prepared = std::make_unique<io::PreparedRun>(file_, CaseSettings(study_), registry_);
+    }  // the touched blocks' parameters are the study's again
     t1 = Clock::now();
-    const io::RunResult r = prepared.Run();
-    // run_s is the simulation alone: the rest of the case (the row, taking
-    // down the diagram and the simulator) is in neither column.
+    const io::RunResult r = prepared->Run();
     t2 = Clock::now();
     record.status = StatusOf(r.status);
     t_reached = r.t_reached;
@@ -144,12 +239,13 @@ CaseRecord RunCase(const StudyFile& study, const StudyLayout& layout, const Stud
     rhs = r.stats.rhs_evals;
     message = r.reason;
     for (const io::MetricValue& m : r.metrics) {
-      const auto at = std::find(layout.metric_columns.begin(), layout.metric_columns.end(), m.name);
-      if (at == layout.metric_columns.end()) {
-        message += std::string(message.empty() ? "" : "; ") + "metric '" + m.name + "' has no column (its size changed with the case's values)";
+      const auto at = std::find(layout_.metric_columns.begin(), layout_.metric_columns.end(), m.name);
+      if (at == layout_.metric_columns.end()) {
+        message += std::string(message.empty() ? "" : "; ") + "metric '" + m.name +
+                   "' has no column (its size changed with the case's values)";
         continue;
       }
-      metric_cells[static_cast<std::size_t>(at - layout.metric_columns.begin())] = io::FormatNumber(m.value);
+      metric_cells[static_cast<std::size_t>(at - layout_.metric_columns.begin())] = io::FormatNumber(m.value);
       if (!m.note.empty()) message += std::string(message.empty() ? "" : "; ") + m.name + ": " + m.note;
     }
   } catch (const std::exception& e) {
@@ -168,6 +264,13 @@ CaseRecord RunCase(const StudyFile& study, const StudyLayout& layout, const Stud
   record.timing = CsvLine({std::to_string(study_case.id), std::to_string(place.rank), std::to_string(place.thread),
                            Seconds6(Seconds(t0, t1)), Seconds6(Seconds(t1, t2))});
   return record;
+}
+
+void KeepFreedMemoryMapped() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
 }
 
 StudySummary RunStudy(const StudyFile& study, const StudyOptions& options) {
@@ -191,9 +294,10 @@ StudySummary RunStudy(const StudyFile& study, const StudyOptions& options) {
   std::vector<std::thread> workers;
   for (int w = 0; w < options.threads; ++w) {
     workers.emplace_back([&, w] {
+      CaseRunner runner(study, layout, registry);
       for (std::size_t i = next++; i < pending.size(); i = next++) {
         const auto a = Clock::now();
-        recorder.Record(RunCase(study, layout, cases[static_cast<std::size_t>(pending[i])], {0, w}, registry));
+        recorder.Record(runner.Run(cases[static_cast<std::size_t>(pending[i])], {0, w}));
         case_s[static_cast<std::size_t>(w)] += Seconds(a, Clock::now());
       }
       --running;

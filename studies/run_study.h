@@ -80,12 +80,32 @@ struct CasePlace {
   int thread{0};  ///< the worker thread on that rank
 };
 
-/// Runs one case: copies the diagram file, sets the case's values, logs
+/// Runs one case: sets the case's values on the parsed diagram file, logs
 /// only the ports the metrics read (the same sample times, so the same
-/// steps), runs it with the study's end time and limits, and formats its
-/// row. Never throws for the case's own trouble.
+/// steps), builds and runs it with the study's end time and limits, and
+/// formats its row. Never throws for the case's own trouble.
 CaseRecord RunCase(const StudyFile& study, const StudyLayout& layout, const StudyCase& study_case,
                    const CasePlace& place = {}, const BlockRegistry& registry = io::StandardBlockRegistry());
+
+/// RunCase for one thread's cases, one after another: it keeps one copy of
+/// the parsed diagram file, sets each case's values on it, and after the
+/// case's build puts back the parameters of the blocks the case touched, so
+/// that a case costs no copy of the file (docs/performance.md, "Studies").
+/// Each case is built from the same description as with RunCase and gives
+/// the same row. Not shared between threads: one per worker.
+class CaseRunner {
+ public:
+  CaseRunner(const StudyFile& study, const StudyLayout& layout,
+             const BlockRegistry& registry = io::StandardBlockRegistry());
+  /// The case's row; never throws for the case's own trouble.
+  CaseRecord Run(const StudyCase& study_case, const CasePlace& place = {});
+
+ private:
+  const StudyFile& study_;
+  const StudyLayout& layout_;
+  const BlockRegistry& registry_;
+  io::DiagramFile file_;  // study.diagram with the log and metrics a case runs with
+};
 
 /// Where a study is, for a progress display.
 struct StudyProgress {
@@ -191,6 +211,16 @@ struct StudyOptions {
 /// for bad options or an output folder that cannot be used, before any case
 /// runs; never for a case.
 StudySummary RunStudy(const StudyFile& study, const StudyOptions& options);
+
+/// Tells the C library's allocator to keep freed memory mapped (glibc:
+/// mmap and trim thresholds of 64 MiB and 1 GiB; nothing elsewhere), for a
+/// process that runs many cases. By default each case's larger blocks (the
+/// logs, the solver's work space) go back to the system when the case is
+/// freed and fault in again in the next: measured on the paper loop, that
+/// is 3.5 % of a 2 s case's run time and 0.13 ms of its teardown
+/// (docs/performance.md, "Studies"). It changes the whole process, so the
+/// library never calls it: `blockwork sweep` does, and a program may.
+void KeepFreedMemoryMapped();
 
 /// `dir`'s study file, from its journal (for `blockwork sweep --resume DIR`).
 /// Throws blockwork::Error when `dir` holds no journal.

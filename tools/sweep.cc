@@ -68,6 +68,7 @@ int Sweep(const SweepArgs& a, int& argc, char**& argv) {
     study.t_final = t;
   }
 
+  studies::KeepFreedMemoryMapped();  // a case's freed memory serves the next one
   ProgressBar bar;
   int rank = 0;
   studies::StudySummary summary;

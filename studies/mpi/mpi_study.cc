@@ -193,7 +193,7 @@ class Workers {
     std::lock_guard<std::mutex> lock(mutex_);
     return static_cast<long>(ready_.size()) + running_;
   }
-  // Rethrows a worker's unexpected exception (RunCase does not throw for a case's own trouble).
+  // Rethrows a worker's unexpected exception (CaseRunner does not throw for a case's own trouble).
   void RethrowError() const {
     std::lock_guard<std::mutex> lock(mutex_);
     if (error_) std::rethrow_exception(error_);
@@ -203,6 +203,7 @@ class Workers {
   // Runs case `id` (-1: none yet), then those it takes from the queue.
   void Loop(int thread, long id) {
     try {
+      CaseRunner runner(study_, layout_, registry_);
       for (;;) {
         if (id < 0) {
           std::unique_lock<std::mutex> lock(mutex_);
@@ -214,7 +215,7 @@ class Workers {
         }
         const Clock::time_point t0 = Clock::now();
         FinishedCase f;
-        f.record = RunCase(study_, layout_, cases_.at(static_cast<size_t>(id)), CasePlace{rank_, thread}, registry_);
+        f.record = runner.Run(cases_.at(static_cast<size_t>(id)), CasePlace{rank_, thread});
         f.case_s = Since(t0);
         done_(std::move(f));
         std::lock_guard<std::mutex> lock(mutex_);

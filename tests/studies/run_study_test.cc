@@ -95,6 +95,23 @@ parameters:
   }
 }
 
+TEST_F(RunStudyTest, ACaseRunnerPutsBackWhatACaseSet) {
+  const StudyFile study = LoadStudyFile(Write("parameters:\n  - {path: k.k, values: [-1, 2]}\n"));
+  const StudyLayout layout = MakeStudyLayout(study);
+  const std::vector<StudyCase> cases = GenerateCases(study);
+  StudyCase plain;  // sets nothing: the file as it is (k = 1)
+  plain.id = 7;
+  StudyCase rejected = cases[0];  // a value the block rejects, after one it takes
+  rejected.settings = {{"lag.tau", "0.25"}, {"lag.tau", "-1"}};
+  CaseRunner runner(study, layout);
+  const std::string first = runner.Run(plain).row;
+  EXPECT_EQ(runner.Run(cases[1]).row, RunCase(study, layout, cases[1]).row);
+  EXPECT_EQ(runner.Run(rejected).status, CaseStatus::kInvalid);
+  EXPECT_EQ(runner.Run(plain).row, first);  // neither k = 2 nor tau = 0.25 stayed
+  EXPECT_THAT(first, HasSubstr(",completed,1,"));
+  EXPECT_NEAR(io::ParseNumber(Cells(first)[1], "x_end"), std::exp(1.0), 1e-7);  // no parameter cells: [1]
+}
+
 TEST_F(RunStudyTest, TroubleInACaseIsItsRowAndTheStudyGoesOn) {
   const StudyFile study = LoadStudyFile(Write(R"(
 parameters:

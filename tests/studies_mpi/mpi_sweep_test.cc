@@ -350,7 +350,9 @@ TEST(MpiSweep, APlainRunNeverInitializesMpi) {
   // The launcher's environment is what makes the command initialize MPI.
   const Result launched = Sweep(dir, {"grid.yaml", "--out", "launched"}, {no_btl, "OMPI_COMM_WORLD_SIZE=1"});
   EXPECT_NE(launched.status, 0);
-  EXPECT_THAT(launched.err, HasSubstr("MPI_INIT failed"));  // OpenMPI's words (its help text naming the transport may be lost)
+  // OpenMPI's words vary ("MPI_INIT failed", or "An error occurred in
+  // MPI_Init_thread" when its help text is lost): either names MPI_Init.
+  EXPECT_THAT(launched.err, ::testing::AnyOf(HasSubstr("MPI_INIT"), HasSubstr("MPI_Init_thread"))) << launched.err;
   EXPECT_FALSE(fs::exists(dir / "launched" / "results.csv"));
 }
 
