@@ -68,8 +68,8 @@ StudyLayout MakeStudyLayout(const StudyFile& study, const BlockRegistry& registr
 
 /// One finished case, as journaled and written.
 struct CaseRecord {
-  long id{0};
-  CaseStatus status{CaseStatus::kCompleted};
+  long id{0};  ///< the case id
+  CaseStatus status{CaseStatus::kCompleted};  ///< how it ended
   std::string row;     ///< its results.csv line, without the newline
   std::string timing;  ///< its timing.csv line, without the newline
 };
@@ -95,6 +95,7 @@ CaseRecord RunCase(const StudyFile& study, const StudyLayout& layout, const Stud
 /// the same row. Not shared between threads: one per worker.
 class CaseRunner {
  public:
+  /// A runner of `study`'s cases (both must outlive it), with its copy of the parsed file.
   CaseRunner(const StudyFile& study, const StudyLayout& layout,
              const BlockRegistry& registry = io::StandardBlockRegistry());
   /// The case's row; never throws for the case's own trouble.

@@ -34,7 +34,7 @@ struct ParameterAxis {
     kSeed         ///< a noise seed per case: an integer in [0, 2^32) from (study seed, case id)
   };
   std::string path;  ///< "controller/rigid_controller.r", "robot_environment/arm.q0[1]"
-  Kind kind{Kind::kValues};
+  Kind kind{Kind::kValues};  ///< how the values are chosen
   /// kValues: each value's YAML text as written; kRange: the points, in
   /// their shortest exact form (io::FormatNumber).
   std::vector<std::string> values;
@@ -86,7 +86,7 @@ struct StudyFile {
   std::optional<double> t_final;  ///< each case's end time; else the diagram file's
   std::vector<ParameterAxis> parameters;  ///< in file order (results.csv's column order)
   long samples{1};           ///< draws per grid point (1 when there is no random or seed axis)
-  Sampling sampling{Sampling::kMonteCarlo};
+  Sampling sampling{Sampling::kMonteCarlo};  ///< how the random axes are drawn
   /// The metrics: the diagram file's (unless `diagram_metrics: false`),
   /// then the study's own, in the diagram files' syntax.
   std::vector<io::MetricDescription> metrics;

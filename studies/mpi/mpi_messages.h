@@ -15,14 +15,14 @@ namespace blockwork::studies::mpi::internal {
 
 /// A case finished on some rank, and its own wall time (build + run) [s].
 struct FinishedCase {
-  CaseRecord record;
-  double case_s{0.0};
+  CaseRecord record;  ///< its row, as journaled
+  double case_s{0.0};  ///< its wall time on that rank (build + run) [s]
 };
 
 /// A rank's report to rank 0.
 struct Report {
   long want{0};  ///< more case ids wanted (0: no reply expected)
-  std::vector<FinishedCase> finished;
+  std::vector<FinishedCase> finished;  ///< the cases finished since the last report
 };
 
 /// `report` as bytes.
