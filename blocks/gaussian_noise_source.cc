@@ -1,6 +1,7 @@
 #include <blockwork/blocks/gaussian_noise_source.h>
 
 #include <blockwork/blocks/block_checks.h>
+#include <blockwork/framework/splitmix.h>
 
 #include <cmath>
 
@@ -8,14 +9,8 @@ namespace blockwork {
 
 namespace {
 
-// SplitMix64's output function: a bijective 64-bit mix with good avalanche,
-// enough to turn (seed, k, i) counters into independent-looking uniforms.
-std::uint64_t Mix(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
+// SplitMix64 (framework/splitmix.h) turns counters into independent-looking uniforms.
+constexpr auto Mix = SplitMix64;
 
 // Uniform in [0, 1) from the top 53 bits.
 double Uniform(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }

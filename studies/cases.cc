@@ -1,6 +1,7 @@
 // The cases of a study: see cases.h.
 #include <blockwork/studies/cases.h>
 
+#include <blockwork/framework/splitmix.h>
 #include <blockwork/io/numbers.h>
 
 #include <boost/math/special_functions/erf.hpp>
@@ -12,13 +13,8 @@ namespace blockwork::studies {
 
 namespace {
 
-// SplitMix64's finalizer: a bijection of 64-bit words that mixes every bit.
-std::uint64_t Mix(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
+// SplitMix64 (framework/splitmix.h) turns counters into independent-looking uniforms.
+constexpr auto Mix = SplitMix64;
 
 // The Latin hypercube's permutations use their own stream, apart from the cases'.
 constexpr std::uint64_t kPermutationStream = 0x4c48532d7065726dULL;  // "LHS-perm"

@@ -5,6 +5,7 @@
 // threads and on 1 or 2 ranks must give the same results.csv byte for
 // byte; a long case on rank 0 must leave every other case to rank 1; a
 // start-up error must end every rank; --resume must finish a journal.
+#include "support/child_process.h"
 #include "support/test_folders.h"
 
 #include <blockwork/framework/run_directory.h>
@@ -37,53 +38,12 @@ constexpr int kTimeoutS = 120;
 
 void Write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
-struct Result {
-  int status{-1};  // the exit status, or -1 when not exited normally (or killed at the timeout)
-  std::string out, err;
-};
+using Result = test::ProgramResult;
 
 // Runs `args` (args[0] a program path) in `cwd` with `env` added to the
-// environment: stdin /dev/null, stdout and stderr to files. Its own process
-// group, killed whole after kTimeoutS.
+// environment, its process group killed whole after kTimeoutS.
 Result Launch(const fs::path& cwd, std::vector<std::string> args, const std::vector<std::string>& env = {}) {
-  const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::setpgid(0, 0);
-    const int in = ::open("/dev/null", O_RDONLY);
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (in < 0 || o < 0 || e < 0 || ::dup2(in, 0) < 0 || ::dup2(o, 1) < 0 || ::dup2(e, 2) < 0 ||
-        ::chdir(cwd.c_str()) != 0)
-      ::_exit(126);
-    for (const std::string& kv : env) ::putenv(const_cast<char*>(kv.c_str()));
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  ::setpgid(pid, pid);  // either side may run first
-  int status = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kTimeoutS);
-  bool killed = false;
-  while (::waitpid(pid, &status, WNOHANG) == 0) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      ::kill(-pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      killed = true;
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  Result r;
-  r.status = !killed && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = test::ReadFileText(out);
-  r.err = test::ReadFileText(err);
-  if (killed) r.err += "\n[killed after " + std::to_string(kTimeoutS) + " s]";
-  fs::remove(out);
-  fs::remove(err);
-  return r;
+  return test::RunProgram(cwd, args, env, kTimeoutS);
 }
 
 // OpenMPI kept on this machine and quiet: shared memory between ranks
