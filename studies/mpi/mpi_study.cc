@@ -1,3 +1,4 @@
+// The MPI runner of studies: see mpi_study.h and docs/studies.md, "On a cluster".
 #include <blockwork/studies/mpi/mpi_study.h>
 
 #include <blockwork/framework/run_directory.h>
