@@ -20,7 +20,7 @@ namespace {
 class CasesTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = blockwork::test::FreshFolder("studies", "cases");
+    dir_ = blockwork::test::FreshFolder("studies_cases", ::testing::UnitTest::GetInstance()->current_test_info()->name());
     test::WriteFile(dir_, "exp.yaml", test::ExponentialDiagram());
   }
   StudyFile Parse(const std::string& body) {

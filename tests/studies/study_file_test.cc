@@ -18,7 +18,7 @@ using blockwork::test::ErrorOf;
 class StudyFileTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = blockwork::test::FreshFolder("studies", "study_file");
+    dir_ = blockwork::test::FreshFolder("studies_file", ::testing::UnitTest::GetInstance()->current_test_info()->name());
     test::WriteFile(dir_, "exp.yaml", test::ExponentialDiagram());
   }
   StudyFile Parse(const std::string& body) {
