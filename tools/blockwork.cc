@@ -273,7 +273,7 @@ int main(int argc, char** argv) {
       ->type_name("DIR");
   sweep->add_option("--resume", sweep_args.resume, "finish the study journaled in DIR, without re-running its cases")
       ->type_name("DIR");
-  sweep->add_option("--threads", sweep_args.threads, "worker threads (per rank under mpirun); default: one per core")
+  sweep->add_option("--threads", sweep_args.threads, "worker threads (per rank under mpirun); default: one per core (under mpirun: cores / ranks on the machine)")
       ->type_name("N");
   sweep->add_option("--t-final", sweep_args.t_final, "each case's end time [s], instead of the study's")->type_name("T");
   sweep->add_flag("--plot", sweep_args.plot, "draw figures/ of each metric with gnuplot");

@@ -10,7 +10,9 @@
 #include <blockwork/studies/mpi/mpi_study.h>
 #endif
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <thread>
 
@@ -38,6 +40,23 @@ void PrintSummary(const studies::StudySummary& s, const std::string& out) {
   for (const std::string& f : s.written) std::cout << out << "/" << f << "\n";
 }
 
+// Worker threads when --threads is not given: one per core, shared among
+// the ranks a launcher started on this machine (OpenMPI's
+// OMPI_COMM_WORLD_LOCAL_SIZE, MPICH's MPI_LOCALNRANKS, Slurm's
+// SLURM_NTASKS_PER_NODE; one thread a rank when none says), so that
+// `mpirun -n 4` on 4 cores runs 4 cases at a time, not 16.
+int DefaultThreads(bool under_launcher) {
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!under_launcher) return cores;
+  for (const char* name : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS", "SLURM_NTASKS_PER_NODE"}) {
+    const char* value = std::getenv(name);
+    if (!value) continue;
+    const long ranks = std::strtol(value, nullptr, 10);  // "8(x2)" reads 8
+    if (ranks > 0) return std::max(1, cores / static_cast<int>(std::min<long>(ranks, cores)));
+  }
+  return 1;
+}
+
 }  // namespace
 
 int Sweep(const SweepArgs& a, int& argc, char**& argv) {
@@ -55,8 +74,12 @@ int Sweep(const SweepArgs& a, int& argc, char**& argv) {
   options.resume = !a.resume.empty();
   options.plot = a.plot;
   options.notes = &std::cerr;
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  options.threads = a.threads ? *a.threads : static_cast<int>(cores);
+#ifdef BLOCKWORK_HAVE_MPI
+  const bool under_launcher = studies::mpi::StartedByMpiLauncher();
+#else
+  const bool under_launcher = false;
+#endif
+  options.threads = a.threads ? *a.threads : DefaultThreads(under_launcher);
   if (options.threads < 1 || options.threads > 4096)
     throw UsageError("--threads " + std::to_string(options.threads) + ": expected 1..4096");
 

@@ -20,7 +20,7 @@ struct SweepArgs {
   std::string study;             ///< STUDY.yaml; empty with --resume (the journal names it)
   std::string out;               ///< --out DIR
   std::string resume;            ///< --resume DIR
-  std::optional<int> threads;    ///< --threads N; default: one per core
+  std::optional<int> threads;    ///< --threads N; default: one per core (under mpirun, the cores shared among the machine's ranks)
   std::optional<std::string> t_final;  ///< --t-final T, overriding the study's
   bool plot{false};              ///< --plot: figures/ of each metric against the grid
 };

@@ -299,6 +299,19 @@ TEST(MpiSweep, ARankThatReadADifferentDiagramFileStopsEveryRankBeforeAnyCase) {
   EXPECT_FALSE(fs::exists(b / "out"));
 }
 
+TEST(MpiSweep, WithoutThreadsTheRanksShareTheMachinesCores) {
+  const fs::path dir = Folder("default_threads");
+  const Result r = MpiSweep(dir, 2, {"grid.yaml", "--out", "out"});
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  // 2 ranks on this machine: each runs cores / 2 worker threads (at least one).
+  const int expected = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / 2);
+  EXPECT_THAT(test::ReadFileText(dir / "out" / "study.json"), HasSubstr("\"threads\": " + std::to_string(expected) + ","));
+  for (const std::string& line : Lines(test::ReadFileText(dir / "out" / "timing.csv"))) {
+    if (line.rfind("case", 0) == 0) continue;
+    EXPECT_LT(std::stoi(Cells(line).at(2)), expected) << line;  // the thread column
+  }
+}
+
 TEST(MpiSweep, APlainRunNeverInitializesMpi) {
   const fs::path dir = Folder("plain");
   // OpenMPI cannot initialize with a transport that does not exist: a run
