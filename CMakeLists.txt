@@ -27,7 +27,37 @@ option(BLOCKWORK_REQUIRE_KLU "Fail the configure step if SUNDIALS has no KLU lin
 option(BLOCKWORK_REQUIRE_DOXYGEN "Fail the configure step if doxygen is not found (tests)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# SUNDIALS: the optimized build scripts/sundials.sh makes from Debian's
+# source package (the set-up runs it), unless told to use Debian's binary
+# package, which is compiled without optimization (docs/simulator.md,
+# "SUNDIALS"): the same steps and results, about 1.6 times the time.
+option(BLOCKWORK_USE_DEBIAN_SUNDIALS "Use Debian's libsundials-dev (compiled without optimization)" OFF)
+option(BLOCKWORK_REQUIRE_OPTIMIZED_SUNDIALS "Fail the configure step unless the optimized SUNDIALS is used" OFF)
+set(BLOCKWORK_SUNDIALS_OPTIMIZED OFF)
+if(NOT BLOCKWORK_USE_DEBIAN_SUNDIALS AND NOT SUNDIALS_DIR)
+  execute_process(COMMAND dpkg-query -W "-f=\${Version}" libsundials-dev OUTPUT_VARIABLE _bw_sundials_version
+                  RESULT_VARIABLE _bw_dpkg ERROR_QUIET)
+  if(DEFINED ENV{BLOCKWORK_CACHE})
+    set(_bw_cache $ENV{BLOCKWORK_CACHE})
+  else()
+    set(_bw_cache $ENV{HOME}/.cache/blockwork)
+  endif()
+  set(_bw_optimized ${_bw_cache}/sundials-${_bw_sundials_version}-O2/install)
+  if(_bw_dpkg EQUAL 0 AND EXISTS ${_bw_optimized}/.blockwork-complete)
+    set(SUNDIALS_DIR ${_bw_optimized}/lib/cmake/sundials CACHE PATH "SUNDIALS's CMake package" FORCE)
+  endif()
+endif()
 find_package(SUNDIALS REQUIRED)
+if(SUNDIALS_DIR MATCHES "/sundials-[^/]*-O2/install/")
+  set(BLOCKWORK_SUNDIALS_OPTIMIZED ON)
+  message(STATUS "SUNDIALS: the optimized build in ${SUNDIALS_DIR}")
+elseif(BLOCKWORK_REQUIRE_OPTIMIZED_SUNDIALS)
+  message(FATAL_ERROR "BLOCKWORK_REQUIRE_OPTIMIZED_SUNDIALS: found SUNDIALS in '${SUNDIALS_DIR}', not the optimized build "
+                      "of scripts/sundials.sh (run it, or scripts/setup.sh)")
+elseif(NOT BLOCKWORK_USE_DEBIAN_SUNDIALS)
+  message(WARNING "SUNDIALS: using Debian's libsundials-dev, compiled without optimization: simulations take about "
+                  "1.6 times as long (the same steps and results). scripts/sundials.sh builds the optimized one.")
+endif()
 find_package(Boost 1.71 REQUIRED)  # Boost.Graph is header-only
 find_package(yaml-cpp REQUIRED)    # io/ only (diagram files)
 

@@ -9,6 +9,7 @@ packages=(
   clang-14 libclang-rt-14-dev
   libopenmpi-dev openmpi-bin
   graphviz gnuplot-nox doxygen
+  dpkg-dev libsuitesparse-dev
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -23,3 +24,5 @@ if ((${#missing[@]})); then
 else
   echo "setup: all packages present" >&2
 fi
+# SUNDIALS at -O2 from Debian's source package, into the cache (once).
+"$(dirname "$0")/sundials.sh" > /dev/null

@@ -21,7 +21,7 @@ set -euo pipefail
 version=$(dpkg-query -W -f='${Version}' libsundials-dev)
 upstream=${version#*:}; upstream=${upstream%%+*}; upstream=${upstream%%-*}
 cache=${BLOCKWORK_CACHE:-$HOME/.cache/blockwork}
-root="$cache/sundials-$version"
+root="$cache/sundials-$version-O2"  # the build flags in the name: a change makes a new cache entry
 prefix="$root/install"
 if [ -f "$prefix/.blockwork-complete" ]; then
   echo "$prefix"
@@ -55,7 +55,7 @@ echo "sundials.sh: building sundials $upstream at -O2 into $prefix" >&2
 cmake -S "$srcdir" -B "$root/build" -DCMAKE_BUILD_TYPE=Release \
       -DCMAKE_C_FLAGS_RELEASE="-O2 -DNDEBUG" -DCMAKE_C_FLAGS="-fPIC -ffp-contract=off -fcommon" \
       -DCMAKE_INSTALL_PREFIX="$prefix" -DCMAKE_INSTALL_LIBDIR=lib \
-      -DBUILD_SHARED_LIBS=ON -DBUILD_STATIC_LIBS=OFF \
+      -DBUILD_SHARED_LIBS=OFF -DBUILD_STATIC_LIBS=ON \
       -DBUILD_CVODE=ON -DBUILD_ARKODE=ON -DBUILD_CVODES=OFF -DBUILD_IDA=OFF -DBUILD_IDAS=OFF -DBUILD_KINSOL=OFF \
       -DBUILD_FORTRAN_MODULE_INTERFACE=OFF -DEXAMPLES_ENABLE_C=OFF -DEXAMPLES_INSTALL=OFF \
       -DENABLE_KLU=ON -DKLU_INCLUDE_DIR=/usr/include/suitesparse -DKLU_LIBRARY_DIR=/usr/lib/x86_64-linux-gnu \

@@ -12,7 +12,8 @@ jobs=2
 fast=0
 [ "${1:-}" = "--fast" ] && fast=1
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBLOCKWORK_REQUIRE_KLU=ON -DBLOCKWORK_REQUIRE_DOXYGEN=ON
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBLOCKWORK_REQUIRE_KLU=ON -DBLOCKWORK_REQUIRE_DOXYGEN=ON \
+      -DBLOCKWORK_REQUIRE_OPTIMIZED_SUNDIALS=ON
 cmake --build build -j"$jobs"
 (cd build && ctest --output-on-failure -j"$jobs")
 
@@ -22,7 +23,7 @@ if [ "$fast" -eq 0 ]; then
   # checks are costly to optimize), the same test time, and stack traces with
   # file and line.
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-        -DBLOCKWORK_SANITIZE=ON -DBLOCKWORK_REQUIRE_KLU=ON \
+        -DBLOCKWORK_SANITIZE=ON -DBLOCKWORK_REQUIRE_KLU=ON -DBLOCKWORK_USE_DEBIAN_SUNDIALS=ON \
         -DBLOCKWORK_BUILD_BENCHMARKS=OFF -DBLOCKWORK_BUILD_EXAMPLES=OFF
   cmake --build build-asan -j"$jobs"
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
