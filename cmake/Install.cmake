@@ -32,6 +32,18 @@ foreach(dir IN LISTS _bw_header_dirs)
   endif()
 endforeach()
 
+# The optimized SUNDIALS (static, from the cache of scripts/sundials.sh)
+# goes with the package, into a private folder, so that the installed
+# package neither refers to nor needs the cache; its CMake package is
+# relocatable (paths relative to its own folder).
+set(BLOCKWORK_SUNDIALS_HINT "")
+if(BLOCKWORK_SUNDIALS_OPTIMIZED)
+  get_filename_component(_bw_sundials_prefix "${SUNDIALS_DIR}/../../.." ABSOLUTE)
+  install(DIRECTORY ${_bw_sundials_prefix}/lib ${_bw_sundials_prefix}/include
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/blockwork/sundials)
+  set(BLOCKWORK_SUNDIALS_HINT "HINTS \"\${_blockwork_prefix}/${CMAKE_INSTALL_LIBDIR}/blockwork/sundials\" NO_DEFAULT_PATH")
+endif()
+
 set(_bw_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/blockwork)
 install(EXPORT blockworkTargets NAMESPACE blockwork:: DESTINATION ${_bw_cmake_dir})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/blockworkConfig.cmake.in

@@ -6,6 +6,7 @@ endif()
 add_test(NAME downstream_install
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK=${PROJECT_BINARY_DIR}/downstream "-DEXTRA_FLAGS=${_bw_downstream_flags}"
+          "-DSUNDIALS_USED=${SUNDIALS_DIR}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.cmake)
 set_tests_properties(downstream_install PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 
