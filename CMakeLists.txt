@@ -34,6 +34,14 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 option(BLOCKWORK_USE_DEBIAN_SUNDIALS "Use Debian's libsundials-dev (compiled without optimization)" OFF)
 option(BLOCKWORK_REQUIRE_OPTIMIZED_SUNDIALS "Fail the configure step unless the optimized SUNDIALS is used" OFF)
 set(BLOCKWORK_SUNDIALS_OPTIMIZED OFF)
+# A build folder configured before the optimized build existed has
+# Debian's package cached in SUNDIALS_DIR: that is not a choice (the option
+# is), so it is looked up again.
+if(NOT BLOCKWORK_USE_DEBIAN_SUNDIALS AND SUNDIALS_DIR MATCHES "^/usr/lib/([^/]+/)?cmake/sundials/?$")
+  unset(SUNDIALS_DIR CACHE)
+elseif(BLOCKWORK_USE_DEBIAN_SUNDIALS AND SUNDIALS_DIR MATCHES "/sundials-[^/]*-O2/install/")
+  unset(SUNDIALS_DIR CACHE)  # and the other way
+endif()
 if(NOT BLOCKWORK_USE_DEBIAN_SUNDIALS AND NOT SUNDIALS_DIR)
   execute_process(COMMAND dpkg-query -W "-f=\${Version}" libsundials-dev OUTPUT_VARIABLE _bw_sundials_version
                   RESULT_VARIABLE _bw_dpkg ERROR_QUIET)
