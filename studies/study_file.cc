@@ -136,6 +136,8 @@ class StudyReader {
     }
     s.files_read.push_back(s.path.empty() ? file : s.path);
     s.files_read.insert(s.files_read.end(), s.diagram.files_read.begin(), s.diagram.files_read.end());
+    for (const std::string& f : s.files_read)
+      s.file_sha256.push_back(f.empty() || f.front() == '<' ? "" : Sha256Hex(io::ReadFile(f, diagram->where, "file")));
 
     if (const YamlNode* v = root.Find("seed"))
       s.seed = static_cast<std::uint64_t>(io::Integer(*v, "seed", 0, (1L << 53)));

@@ -95,6 +95,10 @@ struct StudyFile {
   /// its includes); study.json records the SHA-256 of each and --resume
   /// refuses to go on when one changed.
   std::vector<std::string> files_read;
+  /// The SHA-256 of each of files_read as it was when the study was loaded
+  /// ("" for a text that is no file): what study.json records, the journal
+  /// compares on --resume and the MPI ranks compare, taken once.
+  std::vector<std::string> file_sha256;
   io::SourcePosition where;  ///< the study file's root map
 };
 

@@ -58,13 +58,12 @@ std::string Absolute(const std::string& path) {
   return ec ? path : p.lexically_normal().string();
 }
 
-// (path, SHA-256) of every file the study read that is a file ("<text>" is not).
+// (absolute path, SHA-256 when loaded) of every file the study read that is
+// a file ("<text>" is not).
 std::vector<std::pair<std::string, std::string>> FileHashes(const StudyFile& study) {
   std::vector<std::pair<std::string, std::string>> out;
-  for (const std::string& f : study.files_read) {
-    if (f.empty() || f.front() == '<') continue;
-    out.emplace_back(Absolute(f), Sha256Hex(ReadAll(f)));
-  }
+  for (std::size_t k = 0; k < study.files_read.size() && k < study.file_sha256.size(); ++k)
+    if (!study.file_sha256[k].empty()) out.emplace_back(Absolute(study.files_read[k]), study.file_sha256[k]);
   return out;
 }
 

@@ -16,7 +16,6 @@
 #include <cstdlib>
 #include <deque>
 #include <exception>
-#include <fstream>
 #include <functional>
 #include <list>
 #include <mutex>
@@ -93,20 +92,10 @@ std::string CurrentError() {
   }
 }
 
-// The SHA-256 of every file the study read, one per line; "" and `error`
-// set when one cannot be read.
-std::string FileHashes(const StudyFile& study, std::string& error) {
+// The SHA-256 of every file the study read (taken when it was loaded), one per line.
+std::string FileHashes(const StudyFile& study) {
   std::string hashes;
-  for (const std::string& path : study.files_read) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream bytes;
-    if (in.is_open()) bytes << in.rdbuf();
-    if (!in.is_open() || in.bad()) {
-      error = path + ": cannot be read to compare it with rank 0's";
-      return "";
-    }
-    hashes += Sha256Hex(bytes.str()) + "\n";
-  }
+  for (const std::string& h : study.file_sha256) hashes += h + "\n";
   return hashes;
 }
 
@@ -459,8 +448,7 @@ StudySummary RunStudyMpi(const StudyFile& study, const StudyOptions& options, co
 
   // 1. The same files on every rank.
   std::string error;
-  const std::string mine = FileHashes(study, error);
-  agree(error);
+  const std::string mine = FileHashes(study);
   std::string rank0s = mine;
   Broadcast(rank0s, 0, rank);
   agree(rank == 0 ? "" : CompareHashes(study, mine, rank0s, rank));
